@@ -1,0 +1,77 @@
+# Paper-scale configuration. Every value carries its source:
+#   "paper §x.y"        stated in the paper (also listed in paper/spec.yaml, checked by validate-env)
+#   "assumed: <reason>" not given by the paper; each is explained in paper/ASSUMPTIONS.md
+# Other config files given with --config (or snakemake --configfile) override this one key by key.
+
+results: results                  # assumed: output folder of the DAG (runs, parquet, recordings)
+figures: figures                  # assumed: folder of the committed figures and tables
+variants: [attention, baseline]   # paper §4: critic with multi-head attention vs classical double Q-network
+seeds: [0, 1, 2, 3, 4]            # assumed: the paper reports one run; 5 seeds give a 95% CI
+
+env:
+  world_width: 800                # paper §3.1 (px)
+  world_height: 600               # paper §3.1 (px)
+  n_uavs: 3                       # paper §3.1
+  uav_radius: 10                  # paper §3.1 (px)
+  speed_min: 5                    # paper §3.1 (px/step)
+  speed_max: 30                   # paper §3.1 (px/step)
+  max_speed_change: 5             # paper §3.2 (px/step per step, action range -5..5)
+  max_turn_rate: 0.5235987755982988  # paper §3.1-3.2 (pi/6 rad/step)
+  n_obstacles: 5                  # paper §3.1
+  obstacle_radius: 20             # assumed: collision radius of public pygame UAV envs of this lineage
+  target_radius: 40               # assumed: goal radius of public pygame UAV envs of this lineage
+  max_steps: 300                  # paper §4.1 (step limit; reaching it is a truncation)
+  start_clearance: 30             # assumed: min free gap (px) between any two bodies at reset
+  target_start_distance: 250      # assumed: min distance (px) of each UAV start from the target
+  coverage_cell: 40               # assumed: grid cell (px) for the exploration-range (coverage) metric
+  reward:
+    divisor: 15                   # paper §3.2 (total reward divided by 15)
+    alignment_coef: 3             # paper §3.2 (3 * max(0, cos phi)^2)
+    speed_coef: 2                 # paper §3.2 (2 * exp(-0.5 ((v - v_opt)/(v_max/4))^2))
+    v_opt: 20                     # assumed: preferred cruise speed, two thirds of v_max
+    movement_coef: 1.5            # paper §4.1 (movement reward 1.5), times v / v_max
+    progress_coef: 10             # assumed: reward per v_max of distance closed on the target
+    distance_coef: 1              # assumed: penalty per world diagonal of distance to the target
+    completion_bonus: 200         # paper §3.2 (+200 for each UAV that reaches the target)
+    task_completion_bonus: 50     # assumed: global bonus to every UAV when the mission succeeds
+    formation_coef: 0.5           # assumed: peak formation-keeping reward per UAV
+    formation_distance: 100       # assumed: preferred distance (px) to the nearest other UAV
+    collision_penalty: 150        # paper §3.2 (-150 for each UAV that collides)
+    boundary_coef: 2              # assumed: boundary penalty at the wall
+    boundary_decay: 20            # assumed: e-folding distance (px) of the boundary penalty
+
+sac:
+  episodes: 300                   # paper §4.1
+  batch_size: 128                 # paper §4.1
+  gamma: 0.98                     # paper §4.1
+  tau: 0.01                       # paper §4.1
+  hidden_sizes: [256, 256]        # paper §4.1 (two hidden layers of 256)
+  buffer_size: 500000             # paper §4.1
+  actor_lr: 0.0003                # paper §4.1
+  critic_lr: 0.0003               # paper §4.1
+  warmup_steps: 500               # paper §4.1 (random exploration before training)
+  alpha: 0.2                      # paper §4.1 (fixed entropy coefficient)
+  reward_scale: 0.25              # paper §4.1 (reward scaling inside the TD target)
+  attention_heads: 2              # paper §1, §3.3 (two-head attention)
+  update_every: 1                 # assumed: T_min of Algorithm 1, env steps between update rounds
+  critic_updates: 1               # assumed: K_critic of Algorithm 1
+  actor_updates: 1                # assumed: K_actor of Algorithm 1
+
+exploration:
+  pulse_prob: 0.2                 # paper §4.1 (pulse exploration probability)
+  noise_std: 0.3                  # paper §4.1 (exploration noise)
+  action_bias: [0.5, 0.0]         # paper §4.1 (positive speed bias 0.5), added to exploration actions
+
+train:
+  eval_every: 20                  # paper §4.2 (evaluated every 20 episodes)
+  eval_episodes: 5                # assumed: held-out env seeds per evaluation
+  checkpoint_every: 10            # assumed: episodes between resumable checkpoints
+
+record:
+  seeds: [0]                      # assumed: which training seeds get .rrd recordings
+  episodes: 3                     # assumed: evaluation episodes per recording
+
+stats:
+  bootstrap_samples: 2000         # assumed: resamples for the 95% bootstrap CI
+  bin_episodes: 20                # paper §4.2 (figures bin every 20 episodes)
+  seed: 12345                     # assumed: seed of the bootstrap generator (deterministic figures)

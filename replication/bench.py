@@ -1,0 +1,155 @@
+"""``python -m replication bench``: env step, action and SAC-update costs against their matmul floor.
+
+The floor of an update is its FLOPs (``torch.utils.flop_counter.FlopCounterMode``) divided by the
+matmul throughput of this core at the update's own shapes: every mm/bmm/addmm/baddbmm the update
+dispatches is recorded, replayed alone in this process and timed, and the best FLOP/s among them is
+the throughput. Efficiency = floor / measured update time.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import time
+from collections import Counter
+from collections.abc import Callable
+
+import numpy as np
+import torch
+from torch.utils._python_dispatch import TorchDispatchMode
+from torch.utils.flop_counter import FlopCounterMode
+
+from replication.env import EnvParams, MultiUAVEnv
+from replication.sac import SAC, SACParams
+
+MATMULS = {"mm", "bmm", "addmm", "baddbmm"}
+
+
+class _MatmulRecorder(TorchDispatchMode):
+    """Records the op name and argument shapes of every matrix product dispatched."""
+
+    def __init__(self):
+        super().__init__()
+        self.calls: Counter = Counter()
+
+    def __torch_dispatch__(self, func, types, args=(), kwargs=None):
+        name = func.__name__.split(".")[0]
+        if name in MATMULS:
+            shapes = tuple(tuple(a.shape) if isinstance(a, torch.Tensor) else a for a in args)
+            self.calls[(name, shapes)] += 1
+        return func(*args, **(kwargs or {}))
+
+
+def _best_of(fn: Callable[[], object], repeats: int, warmup: int = 3) -> float:
+    """Median seconds of ``fn`` over ``repeats`` calls after a warm-up."""
+    for _ in range(warmup):
+        fn()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def _matmul_flops(name: str, shapes: tuple) -> int:
+    """2 * m * k * n (times the batch) for one recorded product."""
+    a, b = (shapes[1], shapes[2]) if name in ("addmm", "baddbmm") else (shapes[0], shapes[1])
+    batch = a[0] if len(a) == 3 else 1
+    return 2 * batch * a[-2] * a[-1] * b[-1]
+
+
+def _matmul_throughput(calls: Counter, repeats: int) -> float:
+    """Best FLOP/s among the update's own matrix-product shapes, each replayed alone on fresh tensors."""
+    best = 0.0
+    for name, shapes in calls:
+        args = [torch.randn(s) if isinstance(s, tuple) else s for s in shapes]
+        op = getattr(torch, name)
+        seconds = _best_of(lambda op=op, args=args: op(*args), repeats)
+        best = max(best, _matmul_flops(name, shapes) / seconds)
+    return best
+
+
+def _update_fn(agent: SAC, batch: tuple[torch.Tensor, ...]) -> Callable[[], None]:
+    def update():
+        agent.update_critic(*batch)
+        agent.update_actor(batch[0])
+        agent.update_target()
+
+    return update
+
+
+def measure(repeats: int = 30, params: SACParams | None = None, env_params: EnvParams | None = None) -> dict:
+    """All benchmark numbers at paper sizes, as a flat dict (see the module docstring)."""
+    torch.set_num_threads(1)
+    torch.manual_seed(0)
+    params = params or SACParams()
+    env = MultiUAVEnv(env_params or EnvParams())
+    n, obs_dim = env.observation_space.shape
+    act_dim = env.action_space.shape[1]
+
+    rng = np.random.default_rng(0)
+    env.reset(seed=0)
+    step_times = []
+    for _ in range(3000):
+        action = rng.uniform(-1, 1, size=(n, act_dim)).astype(np.float32)
+        start = time.perf_counter()
+        _, _, terminated, truncated, _ = env.step(action)
+        step_times.append(time.perf_counter() - start)
+        if terminated or truncated:
+            env.reset(seed=int(rng.integers(1 << 31)))
+
+    result: dict = {"env_step_us": statistics.median(step_times) * 1e6}
+    update_ms, floor_ms, gflop, throughput = {}, {}, {}, {}
+    for variant in ("attention", "baseline"):
+        agent = SAC(variant, n, obs_dim, act_dim, params)
+        b = params.batch_size
+        batch = (
+            torch.rand(b, n, obs_dim) * 2 - 1,
+            torch.rand(b, n, act_dim) * 2 - 1,
+            torch.randn(b),
+            torch.rand(b, n, obs_dim) * 2 - 1,
+            torch.zeros(b),
+        )
+        update = _update_fn(agent, batch)
+        if variant == "attention":
+            obs = batch[0][0]
+            result["act_us"] = _best_of(lambda obs=obs, agent=agent: agent.act(obs), 200) * 1e6
+        update_ms[variant] = _best_of(update, repeats) * 1e3
+        with FlopCounterMode(display=False) as flops:
+            update()
+        recorder = _MatmulRecorder()
+        with recorder:
+            update()
+        gflop[variant] = flops.get_total_flops() / 1e9
+        throughput[variant] = _matmul_throughput(recorder.calls, repeats)
+        floor_ms[variant] = flops.get_total_flops() / throughput[variant] * 1e3
+    result["update_ms"] = update_ms
+    result["floor_ms"] = floor_ms
+    result["gflop_per_update"] = gflop
+    result["matmul_gflops_per_s"] = {v: throughput[v] / 1e9 for v in throughput}
+    result["efficiency"] = {v: floor_ms[v] / update_ms[v] for v in update_ms}
+    return result
+
+
+def report(result: dict) -> str:
+    """Human-readable lines for the terminal."""
+    lines = [
+        f"env step           {result['env_step_us']:8.1f} us",
+        f"act (3 agents)     {result['act_us']:8.1f} us",
+    ]
+    for v in result["update_ms"]:
+        lines.append(
+            f"{v:<10} update {result['update_ms'][v]:7.2f} ms   floor {result['floor_ms'][v]:6.2f} ms   "
+            f"{result['gflop_per_update'][v]:.2f} GFLOP at {result['matmul_gflops_per_s'][v]:.0f} GFLOP/s   "
+            f"efficiency {result['efficiency'][v]:.2f}"
+        )
+    return "\n".join(lines)
+
+
+JSON_KEYS = ("env_step_us", "act_us", "update_ms", "floor_ms", "efficiency")
+
+
+def as_json(result: dict) -> str:
+    """The benchmark's contract: one JSON object with exactly JSON_KEYS."""
+    return json.dumps({k: result[k] for k in JSON_KEYS}, sort_keys=True)

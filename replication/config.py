@@ -1,0 +1,134 @@
+"""Configuration: load YAML files, merge them key by key, validate against the JSON schema.
+
+Validation happens before any work is done; every problem is reported on its own line with the key
+path, the offending value and what was expected.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+from collections.abc import Iterable, Mapping
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+
+class ConfigError(ValueError):
+    """A configuration file is unreadable or its merged content breaks the schema."""
+
+
+def schema() -> dict:
+    """The Draft 2020-12 JSON schema of the merged configuration (also used by the Snakefile)."""
+    return json.loads(resources.files("replication").joinpath("config.schema.json").read_text())
+
+
+def schema_path() -> Path:
+    """Filesystem path of the schema, for snakemake's ``validate()``."""
+    return Path(str(resources.files("replication").joinpath("config.schema.json")))
+
+
+def deep_merge(base: Mapping, override: Mapping) -> dict:
+    """Return ``base`` updated by ``override``: mappings merge recursively, everything else replaces."""
+    merged = copy.deepcopy(dict(base))
+    for key, value in override.items():
+        if isinstance(value, Mapping) and isinstance(merged.get(key), Mapping):
+            merged[key] = deep_merge(merged[key], value)
+        else:
+            merged[key] = copy.deepcopy(value)
+    return merged
+
+
+def _read_yaml(path: Path) -> dict:
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except OSError as exc:
+        raise ConfigError(f"cannot read config file {path}: {exc.strerror}") from exc
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"config file {path} is not valid YAML: {exc}") from exc
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"config file {path}: top level must be a mapping, got {type(data).__name__}")
+    return data
+
+
+def _key_path(error: jsonschema.ValidationError) -> str:
+    return ".".join(str(p) for p in error.absolute_path) or "<top level>"
+
+
+def _describe(error: jsonschema.ValidationError) -> str:
+    """One line naming the key path, the value and what the schema expected."""
+    key = _key_path(error)
+    if error.validator == "required":
+        missing = [k for k in error.validator_value if k not in error.instance]
+        return f"{key}: missing required key(s) {', '.join(missing)}"
+    if error.validator == "additionalProperties":
+        allowed = sorted(error.schema.get("properties", {}))
+        extra = sorted(k for k in error.instance if k not in allowed)
+        return f"{key}: unknown key(s) {', '.join(extra)}; expected one of {', '.join(allowed)}"
+    expected = {
+        "type": lambda v: f"a value of type {v}",
+        "minimum": lambda v: f"a value >= {v}",
+        "maximum": lambda v: f"a value <= {v}",
+        "exclusiveMinimum": lambda v: f"a value > {v}",
+        "exclusiveMaximum": lambda v: f"a value < {v}",
+        "enum": lambda v: f"one of {v}",
+        "minItems": lambda v: f"at least {v} item(s)",
+        "uniqueItems": lambda v: "unique items",
+        "minLength": lambda v: f"a string of at least {v} character(s)",
+    }.get(error.validator, lambda v: f"{error.validator} {v}")(error.validator_value)
+    return f"{key}: got {error.instance!r}, expected {expected}"
+
+
+def _semantic_problems(cfg: Mapping) -> list[str]:
+    """Cross-key rules a JSON schema cannot express."""
+    problems = []
+    env = cfg.get("env", {})
+    if env.get("speed_min", 0) >= env.get("speed_max", float("inf")):
+        problems.append(
+            f"env.speed_min: got {env['speed_min']!r}, expected a value < env.speed_max ({env['speed_max']!r})"
+        )
+    v_opt = env.get("reward", {}).get("v_opt")
+    if v_opt is not None and not env.get("speed_min", 0) <= v_opt <= env.get("speed_max", float("inf")):
+        problems.append(
+            f"env.reward.v_opt: got {v_opt!r}, expected a value in "
+            f"[env.speed_min, env.speed_max] = [{env['speed_min']}, {env['speed_max']}]"
+        )
+    unknown_record = sorted(set(cfg.get("record", {}).get("seeds", [])) - set(cfg.get("seeds", [])))
+    if unknown_record:
+        problems.append(f"record.seeds: got {unknown_record!r}, expected seeds listed in seeds {cfg['seeds']!r}")
+    return problems
+
+
+def validate(cfg: Mapping) -> dict:
+    """Validate a merged config; raise ConfigError listing every problem, one per line."""
+    validator = jsonschema.Draft202012Validator(schema())
+    errors = sorted(validator.iter_errors(cfg), key=lambda e: (list(map(str, e.absolute_path)), e.validator))
+    problems = [_describe(e) for e in errors]
+    if not problems:
+        problems = _semantic_problems(cfg)
+    if problems:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
+    return dict(cfg)
+
+
+def load(paths: Iterable[str | Path]) -> dict:
+    """Read, merge (later files win, key by key) and validate config files."""
+    paths = list(paths)
+    if not paths:
+        raise ConfigError("no config file given: pass --config config.yaml")
+    merged: dict = {}
+    for path in paths:
+        merged = deep_merge(merged, _read_yaml(Path(path)))
+    return validate(merged)
+
+
+def config_hash(cfg: Mapping[str, Any], sections: Iterable[str] = ("env", "sac", "exploration", "train")) -> str:
+    """Short SHA-256 of the sections that determine a training run's bytes."""
+    payload = json.dumps({k: cfg[k] for k in sections}, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(payload.encode()).hexdigest()[:16]

@@ -1,0 +1,124 @@
+"""Twin critics Q_k(o, a)_i for every agent i: the MAAC-style attention critic and the twin-Q MLP baseline.
+
+Both take observations (B, N, obs_dim) and actions (B, N, act_dim) and return Q of shape (2, B, N):
+one value per twin k and agent i. Both twins live in one module with stacked weights, so one batched
+matmul (``torch.baddbmm``) evaluates both. Weights are shared across agents (agent-symmetric), and
+agents sit in the batch dimension, never in a Python loop. Both critics see the same information:
+agent i's own observation and action and all other agents' observations and actions.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+N_TWINS = 2
+
+
+class TwinLinear(nn.Module):
+    """K independent linear layers applied as one batched matmul: (K, rows, in) -> (K, rows, out)."""
+
+    def __init__(self, in_features: int, out_features: int, n: int = N_TWINS):
+        super().__init__()
+        bound = 1.0 / math.sqrt(in_features)  # nn.Linear's default init, per twin
+        self.weight = nn.Parameter(torch.empty(n, in_features, out_features).uniform_(-bound, bound))
+        self.bias = nn.Parameter(torch.empty(n, 1, out_features).uniform_(-bound, bound))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.baddbmm(self.bias, x, self.weight)
+
+
+def cyclic_order(n_agents: int) -> torch.Tensor:
+    """(N, N) index: row i lists agents i, i+1, ..., i+N-1 (mod N); agent i's view of the team."""
+    return (torch.arange(n_agents)[:, None] + torch.arange(n_agents)[None, :]) % n_agents
+
+
+class BaselineCritic(nn.Module):
+    """Classical double Q-network: twin MLPs on [o_i, a_i, o_j, a_j for j = i+1, ... (cyclic)]."""
+
+    def __init__(self, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int]):
+        super().__init__()
+        self.n_agents = n_agents
+        self.register_buffer("order", cyclic_order(n_agents), persistent=False)
+        sizes = [n_agents * (obs_dim + act_dim), *hidden_sizes]
+        self.hidden = nn.ModuleList(TwinLinear(a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True))
+        self.out = TwinLinear(sizes[-1], 1)
+
+    def forward(self, obs: torch.Tensor, act: torch.Tensor, need_weights: bool = False) -> tuple[torch.Tensor, None]:
+        batch, n = obs.shape[:2]
+        x = torch.cat((obs, act), dim=-1)[:, self.order].reshape(1, batch * n, -1).expand(N_TWINS, -1, -1)
+        for layer in self.hidden:
+            x = F.relu(layer(x))
+        return self.out(x).view(N_TWINS, batch, n), None
+
+
+class AttentionCritic(nn.Module):
+    """MAAC-style twin critic with multi-head attention over the other agents (§2.3, §3.3).
+
+    e_j = relu(W_e [o_j, a_j]); per head h: q_i = W_q e_i, k_j = W_k e_j, v_j = relu(W_v e_j);
+    x_i = concat_h sum_{j != i} softmax_j(q_i . k_j / sqrt(d_h)) v_j; Q_i = W_2 relu(W_1 [e_i, x_i]).
+    With ``need_weights`` it also returns the attention weights (2, B, heads, N, N), zero on the diagonal.
+    """
+
+    def __init__(self, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int], heads: int):
+        super().__init__()
+        if len(hidden_sizes) != 2:
+            raise ValueError(f"sac.hidden_sizes: got {hidden_sizes}, the attention critic expects two sizes")
+        embed, merged = hidden_sizes
+        if embed % heads:
+            raise ValueError(f"sac.hidden_sizes[0]: got {embed}, expected a multiple of sac.attention_heads={heads}")
+        self.n_agents, self.heads, self.head_dim = n_agents, heads, embed // heads
+        self.encoder = TwinLinear(obs_dim + act_dim, embed)
+        self.query, self.key, self.value = (TwinLinear(embed, embed) for _ in range(3))
+        # The merge layer W_1 [e_i, x_i] is kept as two matmuls, W_1e e_i + W_1x x_i: no concatenation.
+        self.merge_own = TwinLinear(embed, merged)
+        bound = 1.0 / math.sqrt(2 * embed)
+        self.merge_attended = nn.Parameter(torch.empty(N_TWINS, embed, merged).uniform_(-bound, bound))
+        self.out = TwinLinear(merged, 1)
+        self.register_buffer("self_mask", torch.eye(n_agents, dtype=torch.bool), persistent=False)
+
+    def forward(
+        self, obs: torch.Tensor, act: torch.Tensor, need_weights: bool = False
+    ) -> tuple[torch.Tensor, torch.Tensor | None]:
+        batch, n = obs.shape[:2]
+        joint = torch.cat((obs, act), dim=-1).reshape(1, batch * n, -1).expand(N_TWINS, -1, -1)
+        e = F.relu(self.encoder(joint))  # (2, B*N, E)
+        split = (N_TWINS, batch, n, self.heads, self.head_dim)
+        q, k, v = (
+            t.view(split).transpose(2, 3).contiguous()  # (2, B, heads, N, d_h)
+            for t in (self.query(e), self.key(e), F.relu(self.value(e)))
+        )
+        if n > 1:  # PyTorch's fused attention kernel
+            attended = F.scaled_dot_product_attention(q, k, v, attn_mask=~self.self_mask[:n, :n])
+        else:  # a lone agent has no one to attend to
+            attended = torch.zeros_like(q)
+        attended = attended.transpose(2, 3).reshape(N_TWINS, batch * n, -1)  # heads concatenated
+        x = F.relu(torch.baddbmm(self.merge_own(e), attended, self.merge_attended))
+        weights = self._weights(q, k) if need_weights else None
+        return self.out(x).view(N_TWINS, batch, n), weights
+
+    @torch.no_grad()
+    def _weights(self, q: torch.Tensor, k: torch.Tensor) -> torch.Tensor:
+        """The attention map softmax_j(q_i . k_j / sqrt(d_h)), j != i: (2, B, heads, N, N)."""
+        n = q.shape[-2]
+        if n == 1:
+            return torch.zeros(q.shape[:-1] + (1,))
+        scores = (q @ k.transpose(-1, -2)) * (1.0 / math.sqrt(self.head_dim))
+        return torch.softmax(scores.masked_fill(self.self_mask[:n, :n], float("-inf")), dim=-1)
+
+
+def make_critic(variant: str, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int], heads: int):
+    """The critic of a variant name: ``attention`` or ``baseline``."""
+    if variant == "attention":
+        return AttentionCritic(n_agents, obs_dim, act_dim, hidden_sizes, heads)
+    if variant == "baseline":
+        return BaselineCritic(n_agents, obs_dim, act_dim, hidden_sizes)
+    raise ValueError(f"variant: got {variant!r}, expected 'attention' or 'baseline'")
+
+
+def attention_entropy(weights: torch.Tensor) -> torch.Tensor:
+    """Mean entropy (nats) of each query's attention distribution over the other agents."""
+    return -(weights * torch.log(weights.clamp_min(1e-12))).sum(-1).mean()

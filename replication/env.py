@@ -1,0 +1,361 @@
+"""The multi-UAV navigation world of the paper's §3.1-3.2 as a Gymnasium environment."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from replication import rewards
+
+OUTCOMES = ("running", "success", "collision_obstacle", "collision_uav", "timeout")
+UAV_COLORS = ((220, 40, 40), (235, 190, 20), (40, 90, 220))  # red, yellow, blue as in the paper's Fig. 1
+TARGET_COLOR = (60, 170, 70)
+OBSTACLE_COLOR = (140, 140, 140)
+
+
+@dataclasses.dataclass(frozen=True)
+class RewardParams:
+    """Reward constants; the defaults are config.yaml's (a test keeps them equal)."""
+
+    divisor: float = 15.0
+    alignment_coef: float = 3.0
+    speed_coef: float = 2.0
+    v_opt: float = 20.0
+    movement_coef: float = 1.5
+    progress_coef: float = 10.0
+    distance_coef: float = 1.0
+    completion_bonus: float = 200.0
+    task_completion_bonus: float = 50.0
+    formation_coef: float = 0.5
+    formation_distance: float = 100.0
+    collision_penalty: float = 150.0
+    boundary_coef: float = 2.0
+    boundary_decay: float = 20.0
+
+
+@dataclasses.dataclass(frozen=True)
+class EnvParams:
+    """World constants; the defaults are config.yaml's ``env`` section (a test keeps them equal)."""
+
+    world_width: float = 800.0
+    world_height: float = 600.0
+    n_uavs: int = 3
+    uav_radius: float = 10.0
+    speed_min: float = 5.0
+    speed_max: float = 30.0
+    max_speed_change: float = 5.0
+    max_turn_rate: float = math.pi / 6
+    n_obstacles: int = 5
+    obstacle_radius: float = 20.0
+    target_radius: float = 40.0
+    max_steps: int = 300
+    start_clearance: float = 30.0
+    target_start_distance: float = 250.0
+    coverage_cell: float = 40.0
+    reward: RewardParams = RewardParams()
+
+    @classmethod
+    def from_config(cls, env_cfg: Mapping[str, Any]) -> EnvParams:
+        """Build from a config ``env`` mapping (already schema-validated)."""
+        values = dict(env_cfg)
+        reward = RewardParams(**values.pop("reward", {}))
+        return cls(reward=reward, **values)
+
+    @property
+    def obs_dim(self) -> int:
+        """Own state (5) + target (3) + each obstacle (3) + each other UAV (4)."""
+        return 5 + 3 + 3 * self.n_obstacles + 4 * (self.n_uavs - 1)
+
+
+class MultiUAVEnv(gym.Env):
+    """Three UAVs fly to a target through random circular obstacles (the paper's §3.1-3.2).
+
+    ## Description
+    N UAVs (default 3, radius 10 px) fly in a W x H = 800 x 600 px world with M = 5 circular obstacles
+    and one circular target, all placed at random on reset. A UAV moves at speed v in [5, 30] px/step
+    along its heading psi. The team succeeds when a UAV reaches the target; it fails when any UAV hits
+    an obstacle or another UAV, or when the step limit passes.
+
+    ## Action space
+    ``Box(-1, 1, shape=(N, 2), float32)``; row i is UAV i's [speed_change, turn_rate], scaled by
+    ``max_speed_change`` (5 px/step) and ``max_turn_rate`` (pi/6 rad/step). Values outside [-1, 1] are
+    clipped; a wrong shape or a non-finite value raises ``ValueError``.
+
+    ## Dynamics
+    v <- clip(v + 5 a_0, 5, 30); psi <- wrap(psi + pi/6 a_1); (x, y) <- (x, y) + v (cos psi, sin psi),
+    then clipped so that the UAV's disc stays inside the world (the walls are not lethal, see boundary).
+
+    ## Observation space
+    ``Box(-1, 1, shape=(N, obs_dim), float32)``, obs_dim = 5 + 3 + 3 M + 4 (N - 1) (31 by default).
+    Row i, relative to UAV i, normalised by W, H or the diagonal D, in blocks:
+    own [x/W, y/H, (v - v_min)/(v_max - v_min), cos psi, sin psi]; target [dx/W, dy/H, d/D];
+    obstacles [dx_1/W, dy_1/H, ..., dx_M/W, dy_M/H] then [gap_1/D, ..., gap_M/D] (gap = centre distance
+    minus both radii); other UAVs j = i+1, i+2, ... (cyclic) [dx_j/W, dy_j/H, ...] then
+    [cos psi_j, sin psi_j, ...]. The paper's state [x, y, v, psi] is the first block; the rest is what a UAV needs
+    to see the target and the obstacles (an assumption, see paper/ASSUMPTIONS.md).
+
+    ## Rewards
+    One scalar team reward: the sum over UAVs and terms, divided by ``divisor`` (15). The terms
+    (``replication.rewards``, each documented with its formula): alignment, speed, movement, progress,
+    completion (+200 per UAV at the target), distance, task_completion, formation, collision (-150 per
+    UAV that collides), boundary. ``info["reward_terms"]`` holds each term per UAV, before the divisor.
+
+    ## Starting state
+    Target anywhere with its disc inside the world; obstacles not overlapping the target or each other;
+    UAVs at least ``target_start_distance`` from the target; every pair of bodies at least
+    ``start_clearance`` px apart (edge to edge). v ~ U[v_min, v_max], psi ~ U[-pi, pi).
+
+    ## Episode end
+    Terminated: any UAV hits an obstacle (``collision_obstacle``) or another UAV (``collision_uav``), or,
+    with no collision, any UAV's centre is inside the target circle (``success``). A collision in the
+    same step as reaching the target counts as a collision. Truncated: ``max_steps`` steps (``timeout``).
+
+    ## Info
+    ``reward_terms`` (term -> (N,) array), ``uav_state`` ((N, 4): x, y, v, psi), ``target`` ([x, y, r]),
+    ``obstacles`` ((M, 3): x, y, r), ``outcome`` (one of running, success, collision_obstacle,
+    collision_uav, timeout), ``coverage`` (share of ``coverage_cell``-sized grid cells visited so far).
+
+    ## Arguments
+    ``gym.make("replication/MultiUAV-v0", params=EnvParams(...), render_mode="rgb_array")``, or
+    ``config=`` a config ``env`` mapping. ``render_mode="rgb_array"`` draws a frame in the style of Fig. 1.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
+
+    def __init__(
+        self,
+        params: EnvParams | None = None,
+        config: Mapping[str, Any] | None = None,
+        render_mode: str | None = None,
+    ):
+        if params is not None and config is not None:
+            raise ValueError("give either params or config, not both")
+        self.params = EnvParams.from_config(config) if config is not None else (params or EnvParams())
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode: got {render_mode!r}, expected one of {self.metadata['render_modes']}")
+        self.render_mode = render_mode
+        p = self.params
+        n = p.n_uavs
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(n, 2), dtype=np.float32)
+        self.observation_space = spaces.Box(-1.0, 1.0, shape=(n, p.obs_dim), dtype=np.float32)
+        self._diagonal = math.hypot(p.world_width, p.world_height)
+        self._scale_rel = np.array([1.0 / p.world_width, 1.0 / p.world_height])
+        speed_range = p.speed_max - p.speed_min
+        self._own_scale = np.array([1.0 / p.world_width, 1.0 / p.world_height, 1.0 / speed_range])
+        self._own_shift = np.array([0.0, 0.0, -p.speed_min / speed_range])
+        m = p.n_obstacles
+        # Bodies every UAV measures itself against, in one array: target, obstacles, then the UAVs.
+        self._bodies = np.zeros((1 + m + n, 2))
+        self._body_uavs = self._bodies[1 + m :]
+        # Subtracted from centre distances to give edge gaps; -inf on a UAV's own column so it never hits itself.
+        self._gap_offset = np.zeros((n, 1 + m + n))
+        self._gap_offset[:, 1 : 1 + m] = p.obstacle_radius + p.uav_radius
+        self._gap_offset[:, 1 + m :] = 2 * p.uav_radius
+        self._gap_offset[:, 1 + m :][np.eye(n, dtype=bool)] = -np.inf
+        # Columns of the other UAVs of each UAV, in cyclic order i+1, i+2, ...: (N, N-1).
+        others = (np.arange(n)[:, None] + np.arange(1, n)[None, :]) % n
+        self._other_rows = np.repeat(np.arange(n)[:, None], n - 1, axis=1)
+        self._other_cols = others
+        self._other_body_cols = 1 + m + others
+        self._low = np.array([p.uav_radius, p.uav_radius])
+        self._high = np.array([p.world_width - p.uav_radius, p.world_height - p.uav_radius])
+        self._grid_shape = (
+            math.ceil(p.world_height / p.coverage_cell),
+            math.ceil(p.world_width / p.coverage_cell),
+        )
+        # UAV state [x, y, v, psi] per row; pos/speed/heading are views into it.
+        self._state = np.zeros((n, 4))
+        self._pos, self._speed, self._heading = self._state[:, :2], self._state[:, 2], self._state[:, 3]
+        self._target = np.zeros(3)
+        self._obstacles = np.zeros((m, 3))
+        self._visited = np.zeros(self._grid_shape[0] * self._grid_shape[1], dtype=bool)  # row-major grid
+        self._cell_stride = np.array([1, self._grid_shape[1]], dtype=np.intp)  # flat index = column + row * n_cols
+        self._dist = np.zeros(n)
+        self._steps = 0
+        self._outcome = "running"
+
+    # ------------------------------------------------------------------ reset
+    def _place(self, radius: float, keep_out: list[tuple[float, float, float]]) -> np.ndarray:
+        """Rejection-sample a centre whose disc is inside the world and at least d from each (x, y, d)."""
+        p = self.params
+        for _ in range(10_000):
+            xy = self.np_random.uniform((radius, radius), (p.world_width - radius, p.world_height - radius))
+            if all(math.hypot(xy[0] - kx, xy[1] - ky) >= kd for kx, ky, kd in keep_out):
+                return xy
+        raise RuntimeError("could not place all bodies: the world is too crowded for these radii and clearances")
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        p = self.params
+        gap = p.start_clearance
+        tx, ty = self._place(p.target_radius, [])
+        self._target = np.array([tx, ty, p.target_radius])
+        obstacles = []
+        for _ in range(p.n_obstacles):
+            keep_out = [(tx, ty, p.target_radius + p.obstacle_radius + gap)]
+            keep_out += [(ox, oy, 2 * p.obstacle_radius + gap) for ox, oy in obstacles]
+            obstacles.append(tuple(self._place(p.obstacle_radius, keep_out)))
+        uavs = []
+        for _ in range(p.n_uavs):
+            keep_out = [(tx, ty, max(p.target_start_distance, p.target_radius + p.uav_radius + gap))]
+            keep_out += [(ox, oy, p.obstacle_radius + p.uav_radius + gap) for ox, oy in obstacles]
+            keep_out += [(ux, uy, 2 * p.uav_radius + gap) for ux, uy in uavs]
+            uavs.append(tuple(self._place(p.uav_radius, keep_out)))
+        self._obstacles = np.array([(ox, oy, p.obstacle_radius) for ox, oy in obstacles], dtype=float).reshape(
+            p.n_obstacles, 3
+        )
+        self._pos[:] = np.array(uavs, dtype=float)
+        self._speed[:] = self.np_random.uniform(p.speed_min, p.speed_max, size=p.n_uavs)
+        self._heading[:] = self.np_random.uniform(-math.pi, math.pi, size=p.n_uavs)
+        self._bodies[0] = self._target[:2]
+        self._bodies[1 : 1 + p.n_obstacles] = self._obstacles[:, :2]
+        self._steps = 0
+        self._outcome = "running"
+        self._visited[:] = False
+        self._mark_visited()
+        delta, dist, gap = self._measure()
+        self._dist = dist[:, 0]
+        obs = self._observation(delta, gap, np.cos(self._heading), np.sin(self._heading))
+        return obs, self._info(np.zeros((len(rewards.TERM_NAMES), p.n_uavs)))
+
+    # ------------------------------------------------------------------ step
+    def _check_action(self, action) -> np.ndarray:
+        a = np.asarray(action, dtype=np.float64)
+        expected = self.action_space.shape
+        if a.shape != expected:
+            raise ValueError(f"action: got shape {a.shape}, expected {expected} ([speed_change, turn_rate] per UAV)")
+        if not math.isfinite(a.sum()):  # NaN and inf survive the sum
+            raise ValueError(f"action: got non-finite values {a.tolist()}, expected finite values in [-1, 1]")
+        return np.minimum(np.maximum(a, -1.0), 1.0)
+
+    def step(self, action):
+        if self._outcome != "running":
+            raise RuntimeError(f"step() called after the episode ended ({self._outcome}); call reset()")
+        a = self._check_action(action)
+        p, r = self.params, self.params.reward
+        m = p.n_obstacles
+        speed, heading, pos = self._speed, self._heading, self._pos
+        np.minimum(np.maximum(speed + a[:, 0] * p.max_speed_change, p.speed_min), p.speed_max, out=speed)
+        np.mod(heading + a[:, 1] * p.max_turn_rate + math.pi, 2 * math.pi, out=heading)
+        heading -= math.pi
+        cos_h, sin_h = np.cos(heading), np.sin(heading)
+        pos[:, 0] += speed * cos_h
+        pos[:, 1] += speed * sin_h
+        np.minimum(np.maximum(pos, self._low, out=pos), self._high, out=pos)
+        self._steps += 1
+        self._mark_visited()
+
+        delta, dist, gap = self._measure()
+        prev_dist, target_dist = self._dist, dist[:, 0]
+        self._dist = target_dist
+        nearest_obstacle_gap = gap[:, 1 : 1 + m].min(axis=1) if m else np.full(p.n_uavs, np.inf)
+        nearest_uav_gap = gap[:, 1 + m :].min(axis=1)
+        hit_obstacle = nearest_obstacle_gap < 0
+        hit_uav = nearest_uav_gap < 0
+        reached = target_dist < p.target_radius
+        if np.count_nonzero(hit_obstacle):
+            self._outcome = "collision_obstacle"
+        elif np.count_nonzero(hit_uav):
+            self._outcome = "collision_uav"
+        elif np.count_nonzero(reached):
+            self._outcome = "success"
+        elif self._steps >= p.max_steps:
+            self._outcome = "timeout"
+        wall_gap = np.minimum(pos - self._low, self._high - pos).min(axis=1)
+        nearest_uav = nearest_uav_gap + 2 * p.uav_radius  # centre distance; inf for a lone UAV
+
+        terms = np.empty((len(rewards.TERM_NAMES), p.n_uavs))
+        terms[0] = rewards.alignment_reward(heading, delta[:, 0], target_dist, r.alignment_coef)
+        terms[1] = rewards.speed_reward(speed, r.v_opt, p.speed_max, r.speed_coef)
+        terms[2] = rewards.movement_reward(speed, p.speed_max, r.movement_coef)
+        terms[3] = rewards.progress_reward(prev_dist, target_dist, p.speed_max, r.progress_coef)
+        terms[4] = rewards.completion_reward(reached, r.completion_bonus)
+        terms[5] = rewards.distance_penalty(target_dist, self._diagonal, r.distance_coef)
+        terms[6] = rewards.task_completion_reward(self._outcome == "success", r.task_completion_bonus)
+        terms[7] = rewards.formation_reward(nearest_uav, r.formation_distance, r.formation_coef)
+        terms[8] = rewards.collision_penalty(hit_obstacle | hit_uav, r.collision_penalty)
+        terms[9] = rewards.boundary_penalty(wall_gap, r.boundary_coef, r.boundary_decay)
+        reward = float(terms.sum()) / r.divisor
+        terminated = self._outcome in ("success", "collision_obstacle", "collision_uav")
+        truncated = self._outcome == "timeout"
+        obs = self._observation(delta, gap, cos_h, sin_h)
+        return obs, reward, terminated, truncated, self._info(terms)
+
+    # ------------------------------------------------------------------ geometry
+    def _measure(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Offsets (N, B, 2), centre distances (N, B) and edge gaps (N, B) from each UAV to every body.
+
+        Bodies are [target, obstacles..., UAVs...]; a UAV's gap to itself is +inf.
+        """
+        self._body_uavs[:] = self._pos
+        delta = self._bodies[None, :, :] - self._pos[:, None, :]
+        dist = np.hypot(delta[..., 0], delta[..., 1])
+        return delta, dist, dist - self._gap_offset
+
+    def _mark_visited(self) -> None:
+        cells = (self._pos * (1.0 / self.params.coverage_cell)).astype(np.intp)  # (column, row) per UAV
+        self._visited[cells @ self._cell_stride] = True
+
+    def _observation(self, delta: np.ndarray, gap: np.ndarray, cos_h: np.ndarray, sin_h: np.ndarray) -> np.ndarray:
+        """The (N, obs_dim) float32 observation from the offsets and gaps of ``_measure`` (see the class doc)."""
+        p = self.params
+        n, m = p.n_uavs, p.n_obstacles
+        own = np.empty((n, 5))
+        own[:, :3] = self._state[:, :3] * self._own_scale + self._own_shift
+        own[:, 3] = cos_h
+        own[:, 4] = sin_h
+        rel = delta * self._scale_rel  # (N, B, 2): dx/W, dy/H per body
+        scaled_gap = gap * (1.0 / self._diagonal)  # target column: centre distance (its offset is 0)
+        parts = (
+            own,
+            rel[:, 0],
+            scaled_gap[:, :1],
+            rel[:, 1 : 1 + m].reshape(n, -1),
+            scaled_gap[:, 1 : 1 + m],
+            rel[self._other_rows, self._other_body_cols].reshape(n, -1),
+            own[self._other_cols, 3:5].reshape(n, -1),
+        )
+        return np.concatenate(parts, axis=1, dtype=np.float32)
+
+    def _info(self, terms: np.ndarray) -> dict[str, Any]:
+        return {
+            "reward_terms": dict(zip(rewards.TERM_NAMES, terms)),  # noqa: B905 (lengths equal by construction)
+            "uav_state": self._state.copy(),
+            "target": self._target.copy(),
+            "obstacles": self._obstacles.copy(),
+            "outcome": self._outcome,
+            "coverage": float(np.count_nonzero(self._visited)) / self._visited.size,
+        }
+
+    # ------------------------------------------------------------------ render
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        return draw_frame(self.params, self._pos, self._heading, self._target, self._obstacles)
+
+
+def draw_frame(params: EnvParams, pos, heading, target, obstacles) -> np.ndarray:
+    """An (H, W, 3) uint8 picture in the style of the paper's Fig. 1."""
+    h, w = int(params.world_height), int(params.world_width)
+    frame = np.full((h, w, 3), 255, dtype=np.uint8)
+    ys, xs = np.ogrid[:h, :w]
+
+    def disc(cx, cy, radius, color):
+        frame[(xs - cx) ** 2 + (ys - cy) ** 2 <= radius**2] = color
+
+    for ox, oy, orad in obstacles:
+        disc(ox, oy, orad, OBSTACLE_COLOR)
+    disc(target[0], target[1], target[2], TARGET_COLOR)
+    for i, (x, y) in enumerate(pos):
+        color = UAV_COLORS[i % len(UAV_COLORS)]
+        disc(x, y, params.uav_radius, color)
+        tip = np.array([x, y]) + 2 * params.uav_radius * np.array([math.cos(heading[i]), math.sin(heading[i])])
+        for s in np.linspace(0.0, 1.0, 20):
+            disc(x + s * (tip[0] - x), y + s * (tip[1] - y), 2, color)
+    return frame

@@ -1,0 +1,53 @@
+"""``model.pt``: the trained actor and critic of a run, with what is needed to rebuild them."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import torch
+
+from replication.atomic import atomic_path
+from replication.sac import SAC, SACParams
+
+
+class ModelError(ValueError):
+    """A model file is missing, unreadable or does not fit what the caller needs."""
+
+
+def save_model(path: str | Path, agent: SAC, config_hash: str) -> None:
+    """Atomically write the actor and critic weights with their architecture."""
+    payload = {
+        "variant": agent.variant,
+        "shape": dict(agent.shape),
+        "hidden_sizes": list(agent.params.hidden_sizes),
+        "attention_heads": agent.params.attention_heads,
+        "config_hash": config_hash,
+        "actor": agent.actor.state_dict(),
+        "critic": agent.critic.state_dict(),
+    }
+    with atomic_path(path) as tmp:
+        torch.save(payload, tmp)
+
+
+def load_model(
+    path: str | Path, variant: str | None = None, n_agents: int | None = None, obs_dim: int | None = None
+) -> SAC:
+    """Rebuild a SAC agent (actor and critic) from ``model.pt``; check it against what the caller expects."""
+    path = Path(path)
+    if not path.is_file():
+        raise ModelError(f"model file {path} does not exist: train the run first")
+    try:
+        payload = torch.load(path, weights_only=True)
+    except Exception as exc:  # torch raises several types for corrupt files
+        raise ModelError(f"model file {path} is unreadable ({type(exc).__name__}: {exc})") from exc
+    shape = payload["shape"]
+    expected = {"variant": (variant, payload["variant"]), "n_agents": (n_agents, shape["n_agents"])}
+    expected["obs_dim"] = (obs_dim, shape["obs_dim"])
+    for key, (want, got) in expected.items():
+        if want is not None and want != got:
+            raise ModelError(f"model file {path}: {key} is {got!r}, expected {want!r}")
+    params = SACParams(hidden_sizes=tuple(payload["hidden_sizes"]), attention_heads=payload["attention_heads"])
+    agent = SAC(payload["variant"], shape["n_agents"], shape["obs_dim"], shape["act_dim"], params)
+    agent.actor.load_state_dict(payload["actor"])
+    agent.critic.load_state_dict(payload["critic"])
+    return agent

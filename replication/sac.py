@@ -1,0 +1,123 @@
+"""Soft Actor-Critic with a twin critic, per the paper's Algorithm 1 (§3.4) and §4.1.
+
+Critic target: y_i = reward_scale * r + gamma * (1 - d) * (min_k Q'_k(o', a')_i - alpha * log pi(a'_i | o'_i)),
+with a' ~ pi(o') for every agent; critic loss 1/2 [MSE(Q_1, y) + MSE(Q_2, y)]; actor loss
+mean_i(alpha * log pi(a_i | o_i) - min_k Q_k(o, a)_i) with every agent's action resampled; Polyak
+averaging of the target critic with rate tau. alpha is fixed. d is termination only: a truncated
+(step-limit) transition bootstraps.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from collections.abc import Mapping
+
+import torch
+from torch.nn import functional as F
+
+from replication.actor import Actor
+from replication.critics import attention_entropy, make_critic
+
+
+@dataclasses.dataclass(frozen=True)
+class SACParams:
+    """The learner's hyperparameters (config ``sac`` section)."""
+
+    batch_size: int = 128
+    gamma: float = 0.98
+    tau: float = 0.01
+    hidden_sizes: tuple[int, ...] = (256, 256)
+    actor_lr: float = 3e-4
+    critic_lr: float = 3e-4
+    alpha: float = 0.2
+    reward_scale: float = 0.25
+    attention_heads: int = 2
+
+    @classmethod
+    def from_config(cls, sac_cfg: Mapping) -> SACParams:
+        names = {f.name for f in dataclasses.fields(cls)}
+        values = {k: v for k, v in sac_cfg.items() if k in names}
+        values["hidden_sizes"] = tuple(values.get("hidden_sizes", cls.hidden_sizes))
+        return cls(**values)
+
+
+class NonFiniteLoss(RuntimeError):
+    """A loss or Q value became NaN or infinite: training diverged."""
+
+
+def _adam(params, lr: float) -> torch.optim.Adam:
+    return torch.optim.Adam(params, lr=lr, fused=True)
+
+
+class SAC:
+    """Actor, twin critic, target critic and their optimisers, with one-step update methods."""
+
+    def __init__(self, variant: str, n_agents: int, obs_dim: int, act_dim: int, params: SACParams):
+        self.variant, self.params = variant, params
+        self.shape = {"n_agents": n_agents, "obs_dim": obs_dim, "act_dim": act_dim}
+        hidden = list(params.hidden_sizes)
+        self.actor = Actor(obs_dim, act_dim, hidden)
+        self.critic = make_critic(variant, n_agents, obs_dim, act_dim, hidden, params.attention_heads)
+        self.target_critic = copy.deepcopy(self.critic).requires_grad_(False)
+        self.actor_optimizer = _adam(self.actor.parameters(), params.actor_lr)
+        self.critic_optimizer = _adam(self.critic.parameters(), params.critic_lr)
+        self._critic_params = list(self.critic.parameters())
+        self._target_params = list(self.target_critic.parameters())
+
+    @torch.no_grad()
+    def act(self, obs: torch.Tensor, deterministic: bool = False) -> torch.Tensor:
+        """Actions (N, act_dim) for observations (N, obs_dim)."""
+        return self.actor.deterministic(obs) if deterministic else self.actor.sample(obs)[0]
+
+    def update_critic(self, obs, action, reward, next_obs, terminated) -> tuple[float, float | None]:
+        """One gradient step on the twin critic; returns (loss, attention entropy or None)."""
+        p = self.params
+        with torch.no_grad():
+            next_action, next_log_prob = self.actor.sample(next_obs)
+            target_q, _ = self.target_critic(next_obs, next_action)
+            soft_value = target_q.min(dim=0).values - p.alpha * next_log_prob  # (B, N)
+            y = p.reward_scale * reward[:, None] + p.gamma * (1.0 - terminated)[:, None] * soft_value
+        q, weights = self.critic(obs, action, need_weights=True)
+        loss = 0.5 * (F.mse_loss(q[0], y) + F.mse_loss(q[1], y))
+        self.critic_optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        self.critic_optimizer.step()
+        entropy = None if weights is None else float(attention_entropy(weights))
+        return loss.item(), entropy
+
+    def update_actor(self, obs) -> float:
+        """One gradient step on the actor through the (frozen) critic; returns the loss."""
+        self.critic.requires_grad_(False)  # no weight gradients for the critic in this pass
+        try:
+            action, log_prob = self.actor.sample(obs)
+            q, _ = self.critic(obs, action)
+            loss = (self.params.alpha * log_prob - q.min(dim=0).values).mean()
+            self.actor_optimizer.zero_grad(set_to_none=True)
+            loss.backward()
+            self.actor_optimizer.step()
+        finally:
+            self.critic.requires_grad_(True)
+        return loss.item()
+
+    @torch.no_grad()
+    def update_target(self) -> None:
+        """Polyak averaging: target <- (1 - tau) target + tau online."""
+        torch._foreach_lerp_(self._target_params, self._critic_params, self.params.tau)
+
+    # ------------------------------------------------------------------ persistence
+    def state_dict(self) -> dict:
+        return {
+            "actor": self.actor.state_dict(),
+            "critic": self.critic.state_dict(),
+            "target_critic": self.target_critic.state_dict(),
+            "actor_optimizer": self.actor_optimizer.state_dict(),
+            "critic_optimizer": self.critic_optimizer.state_dict(),
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.actor.load_state_dict(state["actor"])
+        self.critic.load_state_dict(state["critic"])
+        self.target_critic.load_state_dict(state["target_critic"])
+        self.actor_optimizer.load_state_dict(state["actor_optimizer"])
+        self.critic_optimizer.load_state_dict(state["critic_optimizer"])

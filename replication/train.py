@@ -1,0 +1,435 @@
+"""One seeded training run (Algorithm 1): episodes, evaluations, checkpoints and the run's output files.
+
+Outputs in ``out_dir``: ``episodes.csv`` (one row per training episode), ``eval.csv`` (one row per
+evaluation on the fixed held-out env seeds), ``model.pt`` and ``provenance.json``; all written
+atomically at the end. The CSVs hold no wall-clock values, so identical runs give identical bytes.
+A checkpoint every ``checkpoint_every`` episodes holds everything needed to resume byte-identically.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+from collections.abc import Callable, Mapping
+from importlib import metadata
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pandas as pd
+import torch
+from tqdm import tqdm
+
+from replication.atomic import atomic_path, write_text
+from replication.config import config_hash
+from replication.env import MultiUAVEnv
+from replication.model import save_model
+from replication.replay import ReplayBuffer
+from replication.sac import SAC, NonFiniteLoss, SACParams
+from replication.seeding import derive_seed
+
+EPISODE_COLUMNS = [
+    "variant",
+    "seed",
+    "episode",
+    "return",
+    "steps",
+    "outcome",
+    "success",
+    "env_steps_total",
+    "coverage",
+    "critic_loss",
+    "actor_loss",
+    "attention_entropy",
+]
+EVAL_COLUMNS = ["variant", "seed", "episode", "return", "steps", "success_rate", "coverage"]
+CHECKPOINT_FORMAT = 1
+EVAL_PURPOSE = "eval"  # evaluation env seeds depend on this purpose only: the same for every run
+
+
+class CheckpointError(RuntimeError):
+    """A checkpoint is unreadable or belongs to another run."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Schedule:
+    """When to explore, update, evaluate and checkpoint (config ``sac``, ``exploration``, ``train``)."""
+
+    episodes: int
+    warmup_steps: int
+    update_every: int
+    critic_updates: int
+    actor_updates: int
+    buffer_size: int
+    batch_size: int
+    pulse_prob: float
+    noise_std: float
+    action_bias: tuple[float, ...]
+    eval_every: int
+    eval_episodes: int
+    checkpoint_every: int
+
+    @classmethod
+    def from_config(cls, cfg: Mapping) -> Schedule:
+        sac, exploration, train = cfg["sac"], cfg["exploration"], cfg["train"]
+        return cls(
+            episodes=sac["episodes"],
+            warmup_steps=sac["warmup_steps"],
+            update_every=sac["update_every"],
+            critic_updates=sac["critic_updates"],
+            actor_updates=sac["actor_updates"],
+            buffer_size=sac["buffer_size"],
+            batch_size=sac["batch_size"],
+            pulse_prob=exploration["pulse_prob"],
+            noise_std=exploration["noise_std"],
+            action_bias=tuple(exploration["action_bias"]),
+            eval_every=train["eval_every"],
+            eval_episodes=train["eval_episodes"],
+            checkpoint_every=train["checkpoint_every"],
+        )
+
+
+def eval_env_seeds(count: int) -> list[int]:
+    """The fixed, held-out env seeds of every evaluation (never used for a training episode)."""
+    return [derive_seed(0, EVAL_PURPOSE, k) for k in range(count)]
+
+
+def uav_env_factory(cfg: Mapping) -> Callable[[], gym.Env]:
+    """The paper's environment built from the config ``env`` section."""
+    return lambda: MultiUAVEnv(config=cfg["env"])
+
+
+def _outcome(info: Mapping, terminated: bool, truncated: bool) -> str:
+    """The env's own outcome label, or a generic one for envs that give none."""
+    return info.get("outcome") or ("timeout" if truncated and not terminated else "terminated")
+
+
+def _mean_or_nan(values: list[float]) -> float:
+    return float(np.mean(values)) if values else math.nan
+
+
+class Trainer:
+    """Runs Algorithm 1 for one (variant, seed) and owns all of that run's state."""
+
+    def __init__(self, cfg: Mapping, variant: str, seed: int, env_factory: Callable[[], gym.Env] | None = None):
+        self.cfg, self.variant, self.seed = cfg, variant, int(seed)
+        self.hash = config_hash(cfg)
+        self.schedule = Schedule.from_config(cfg)
+        make_env = env_factory or uav_env_factory(cfg)
+        self.env, self.eval_env = make_env(), make_env()
+        n, obs_dim = self.env.observation_space.shape
+        self.n_agents, self.act_dim = n, self.env.action_space.shape[1]
+        if len(self.schedule.action_bias) != self.act_dim:
+            raise ValueError(
+                f"exploration.action_bias: got {list(self.schedule.action_bias)} "
+                f"(length {len(self.schedule.action_bias)}), expected length {self.act_dim} (the action size)"
+            )
+        torch.manual_seed(derive_seed(seed, "torch"))
+        self.agent = SAC(variant, n, obs_dim, self.act_dim, SACParams.from_config(cfg["sac"]))
+        self.buffer = ReplayBuffer(self.schedule.buffer_size, n, obs_dim, self.act_dim)
+        self.rng = np.random.default_rng(derive_seed(seed, "exploration"))
+        self.episode = 0  # episodes completed
+        self.env_steps = 0
+        self.updates = 0
+        self.since_update = 0
+        self.episode_rows: list[dict] = []
+        self.eval_rows: list[dict] = []
+        self.wall_seconds = 0.0
+        self.resumed_from: int | None = None
+
+    # ------------------------------------------------------------------ acting
+    def _exploration_action(self, size: int) -> np.ndarray:
+        bias = np.asarray(self.schedule.action_bias)
+        return self.rng.uniform(-1.0, 1.0, size=(size, self.act_dim)) + bias
+
+    def _train_action(self, obs: np.ndarray) -> np.ndarray:
+        if self.env_steps < self.schedule.warmup_steps:
+            action = self._exploration_action(self.n_agents)
+        else:
+            policy = self.agent.act(torch.from_numpy(obs)).numpy()
+            noisy = policy + self.rng.normal(0.0, self.schedule.noise_std, size=policy.shape)
+            pulse = self.rng.random(self.n_agents) < self.schedule.pulse_prob
+            action = np.where(pulse[:, None], self._exploration_action(self.n_agents), noisy)
+        return np.clip(action, -1.0, 1.0).astype(np.float32)
+
+    # ------------------------------------------------------------------ learning
+    def _update_round(self, losses: dict[str, list[float]]) -> None:
+        s = self.schedule
+        for _ in range(s.critic_updates):
+            batch = self.buffer.sample(self.rng, s.batch_size)
+            critic_loss, entropy = self.agent.update_critic(*batch)
+            self._guard("critic", critic_loss)
+            losses["critic"].append(critic_loss)
+            if entropy is not None:
+                losses["entropy"].append(entropy)
+        for _ in range(s.actor_updates):
+            obs = self.buffer.sample(self.rng, s.batch_size)[0]
+            actor_loss = self.agent.update_actor(obs)
+            self._guard("actor", actor_loss)
+            losses["actor"].append(actor_loss)
+        self.agent.update_target()
+        self.updates += 1
+
+    def _guard(self, which: str, loss: float) -> None:
+        if not math.isfinite(loss):
+            raise NonFiniteLoss(
+                f"non-finite {which} loss ({loss}) in episode {self.episode + 1}, update round {self.updates + 1}; "
+                "the last good checkpoint is kept"
+            )
+
+    def _ready_to_update(self) -> bool:
+        s = self.schedule
+        return (
+            self.env_steps >= s.warmup_steps
+            and self.since_update >= s.update_every
+            and self.buffer.size >= s.batch_size
+        )
+
+    # ------------------------------------------------------------------ episodes
+    def run_episode(self) -> dict:
+        """One training episode; returns its row of episodes.csv."""
+        obs, info = self.env.reset(seed=derive_seed(self.seed, "env", self.episode))
+        losses: dict[str, list[float]] = {"critic": [], "actor": [], "entropy": []}
+        total, steps = 0.0, 0
+        while True:
+            action = self._train_action(obs)
+            next_obs, reward, terminated, truncated, info = self.env.step(action)
+            self.buffer.add(obs, action, reward, next_obs, terminated)
+            obs = next_obs
+            total += float(reward)
+            steps += 1
+            self.env_steps += 1
+            self.since_update += 1
+            if self._ready_to_update():
+                self._update_round(losses)
+                self.since_update = 0
+            if terminated or truncated:
+                break
+        outcome = _outcome(info, terminated, truncated)
+        self.episode += 1
+        return {
+            "variant": self.variant,
+            "seed": self.seed,
+            "episode": self.episode,
+            "return": total,
+            "steps": steps,
+            "outcome": outcome,
+            "success": int(outcome == "success"),
+            "env_steps_total": self.env_steps,
+            "coverage": float(info.get("coverage", math.nan)),
+            "critic_loss": _mean_or_nan(losses["critic"]),
+            "actor_loss": _mean_or_nan(losses["actor"]),
+            "attention_entropy": _mean_or_nan(losses["entropy"]),
+        }
+
+    def evaluate(self) -> dict:
+        """Deterministic-policy episodes on the fixed held-out env seeds; returns a row of eval.csv."""
+        returns, steps, successes, coverage = [], [], [], []
+        for env_seed in eval_env_seeds(self.schedule.eval_episodes):
+            ret, n, info = rollout(self.agent, self.eval_env, env_seed)
+            returns.append(ret)
+            steps.append(n)
+            successes.append(info.get("outcome") == "success")
+            coverage.append(float(info.get("coverage", math.nan)))
+        return {
+            "variant": self.variant,
+            "seed": self.seed,
+            "episode": self.episode,
+            "return": float(np.mean(returns)),
+            "steps": float(np.mean(steps)),
+            "success_rate": float(np.mean(successes)),
+            "coverage": float(np.mean(coverage)),
+        }
+
+    # ------------------------------------------------------------------ checkpoints
+    def checkpoint_state(self, elapsed: float = 0.0) -> dict:
+        """Everything a resumed run needs; ``elapsed`` is this session's wall time so far."""
+        return {
+            "format": CHECKPOINT_FORMAT,
+            "config_hash": self.hash,
+            "variant": self.variant,
+            "seed": self.seed,
+            "episode": self.episode,
+            "env_steps": self.env_steps,
+            "updates": self.updates,
+            "since_update": self.since_update,
+            "agent": self.agent.state_dict(),
+            "buffer": self.buffer.state_dict(),
+            "numpy_rng": json.dumps(self.rng.bit_generator.state),
+            "torch_rng": torch.get_rng_state(),
+            "episode_rows": json.dumps(self.episode_rows),
+            "eval_rows": json.dumps(self.eval_rows),
+            "wall_seconds": self.wall_seconds + elapsed,
+        }
+
+    def save_checkpoint(self, path: Path, elapsed: float = 0.0) -> None:
+        with atomic_path(path) as tmp:
+            torch.save(self.checkpoint_state(elapsed), tmp)
+
+    def load_checkpoint(self, path: Path) -> None:
+        """Restore every piece of run state; refuse a checkpoint of another run."""
+        try:
+            state = torch.load(path, weights_only=True)
+        except Exception as exc:  # corrupt or truncated file
+            raise CheckpointError(
+                f"checkpoint {path} is unreadable ({type(exc).__name__}); delete it to start the run afresh"
+            ) from exc
+        if not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT:
+            raise CheckpointError(f"checkpoint {path} is not a format-{CHECKPOINT_FORMAT} training checkpoint")
+        mine = {"variant": self.variant, "seed": self.seed, "config_hash": self.hash}
+        for key, value in mine.items():
+            if state.get(key) != value:
+                raise CheckpointError(
+                    f"checkpoint {path} belongs to another run: its {key} is {state.get(key)!r}, this run's is "
+                    f"{value!r}; delete it or pass another --checkpoint"
+                )
+        self.agent.load_state_dict(state["agent"])
+        self.buffer.load_state_dict(state["buffer"])
+        self.rng.bit_generator.state = json.loads(state["numpy_rng"])
+        torch.set_rng_state(state["torch_rng"])
+        self.episode, self.env_steps = int(state["episode"]), int(state["env_steps"])
+        self.updates, self.since_update = int(state["updates"]), int(state["since_update"])
+        self.episode_rows = json.loads(state["episode_rows"])
+        self.eval_rows = json.loads(state["eval_rows"])
+        self.wall_seconds = float(state["wall_seconds"])
+        self.resumed_from = self.episode
+
+    # ------------------------------------------------------------------ the whole run
+    def train(self, checkpoint: Path | None = None, progress: bool = True) -> None:
+        """All remaining episodes, with evaluations and checkpoints on schedule."""
+        s = self.schedule
+        bar = tqdm(
+            total=s.episodes,
+            initial=self.episode,
+            desc=f"{self.variant} seed {self.seed}",
+            unit="ep",
+            disable=not progress,
+            file=sys.stderr,
+            mininterval=1.0,
+        )
+        started = time.perf_counter()
+        steps_at_start = self.env_steps
+        while self.episode < s.episodes:
+            self.episode_rows.append(self.run_episode())
+            if self.episode % s.eval_every == 0 or self.episode == s.episodes:
+                self.eval_rows.append(self.evaluate())
+            recent = self.episode_rows[-20:]
+            elapsed = time.perf_counter() - started
+            bar.set_postfix(
+                ret=f"{self.episode_rows[-1]['return']:.1f}",
+                success=f"{np.mean([r['success'] for r in recent]):.2f}",
+                steps_per_s=f"{(self.env_steps - steps_at_start) / max(elapsed, 1e-9):.0f}",
+                refresh=False,
+            )
+            bar.update(1)
+            if checkpoint is not None and self.episode % s.checkpoint_every == 0 and self.episode < s.episodes:
+                self.save_checkpoint(checkpoint, elapsed)
+        bar.close()
+        self.wall_seconds += time.perf_counter() - started
+
+    def write_outputs(self, out_dir: Path) -> None:
+        """episodes.csv, eval.csv, model.pt and provenance.json, each written atomically."""
+        out_dir.mkdir(parents=True, exist_ok=True)
+        write_text(
+            out_dir / "episodes.csv", pd.DataFrame(self.episode_rows, columns=EPISODE_COLUMNS).to_csv(index=False)
+        )
+        write_text(out_dir / "eval.csv", pd.DataFrame(self.eval_rows, columns=EVAL_COLUMNS).to_csv(index=False))
+        save_model(out_dir / "model.pt", self.agent, self.hash)
+        write_text(out_dir / "provenance.json", json.dumps(self.provenance(), indent=1, sort_keys=True) + "\n")
+
+    def provenance(self) -> dict:
+        """Where, when-independent, and how fast: everything about the run that is not a result."""
+        commit, dirty = _git_state()
+        return {
+            "variant": self.variant,
+            "seed": self.seed,
+            "config_hash": self.hash,
+            "git_commit": commit,
+            "git_dirty": dirty,
+            "packages": {p: _version(p) for p in ("torch", "numpy", "gymnasium", "pandas", "replication")},
+            "python": platform.python_version(),
+            "cpu": _cpu_name(),
+            "cpu_capability": torch.backends.cpu.get_cpu_capability(),
+            "torch_threads": torch.get_num_threads(),
+            "wall_seconds": round(self.wall_seconds, 3),
+            "episodes": self.episode,
+            "env_steps": self.env_steps,
+            "update_rounds": self.updates,
+            "seconds_per_env_step": round(self.wall_seconds / max(self.env_steps, 1), 6),
+            "resumed_from_episode": self.resumed_from,
+        }
+
+
+def rollout(agent: SAC, env: gym.Env, env_seed: int, on_step: Callable | None = None) -> tuple[float, int, dict]:
+    """One deterministic-policy episode; ``on_step(t, obs, action, reward, info)`` sees every step."""
+    obs, info = env.reset(seed=env_seed)
+    total, steps = 0.0, 0
+    while True:
+        action = agent.act(torch.from_numpy(obs), deterministic=True).numpy()
+        obs, reward, terminated, truncated, info = env.step(action)
+        total += float(reward)
+        steps += 1
+        if on_step is not None:
+            on_step(steps, obs, action, float(reward), info)
+        if terminated or truncated:
+            return total, steps, info
+
+
+def _version(package: str) -> str | None:
+    try:
+        return metadata.version(package)
+    except metadata.PackageNotFoundError:
+        return None
+
+
+def _cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def _git_state() -> tuple[str | None, bool | None]:
+    root = Path(__file__).resolve().parent.parent
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, check=True
+        ).stdout.strip()
+        status = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"], cwd=root, capture_output=True, text=True
+        ).stdout
+        return commit, bool(status.strip())
+    except (OSError, subprocess.CalledProcessError):
+        return None, None
+
+
+def run(
+    cfg: Mapping,
+    variant: str,
+    seed: int,
+    out_dir: str | Path,
+    checkpoint: str | Path | None = None,
+    env_factory: Callable[[], gym.Env] | None = None,
+    progress: bool = True,
+) -> dict:
+    """Train one run end to end (resuming from ``checkpoint`` if it exists) and write its outputs."""
+    torch.set_num_threads(1)
+    out_dir = Path(out_dir)
+    checkpoint = Path(checkpoint) if checkpoint is not None else None
+    trainer = Trainer(cfg, variant, seed, env_factory)
+    if checkpoint is not None and checkpoint.exists():
+        trainer.load_checkpoint(checkpoint)
+    trainer.train(checkpoint, progress=progress and os.environ.get("REPLICATION_NO_PROGRESS") is None)
+    trainer.write_outputs(out_dir)
+    if checkpoint is not None:
+        checkpoint.unlink(missing_ok=True)
+    return trainer.provenance()
