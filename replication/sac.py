@@ -70,14 +70,18 @@ class SAC:
         """Actions (N, act_dim) for observations (N, obs_dim)."""
         return self.actor.deterministic(obs) if deterministic else self.actor.sample(obs)[0]
 
+    @torch.no_grad()
+    def td_target(self, reward, next_obs, terminated) -> torch.Tensor:
+        """y (B, N) for every agent: the team reward, scaled, plus the discounted soft value unless terminated."""
+        p = self.params
+        next_action, next_log_prob = self.actor.sample(next_obs)
+        target_q, _ = self.target_critic(next_obs, next_action)
+        soft_value = target_q.min(dim=0).values - p.alpha * next_log_prob  # (B, N)
+        return p.reward_scale * reward[:, None] + p.gamma * (1.0 - terminated)[:, None] * soft_value
+
     def update_critic(self, obs, action, reward, next_obs, terminated) -> tuple[float, float | None]:
         """One gradient step on the twin critic; returns (loss, attention entropy or None)."""
-        p = self.params
-        with torch.no_grad():
-            next_action, next_log_prob = self.actor.sample(next_obs)
-            target_q, _ = self.target_critic(next_obs, next_action)
-            soft_value = target_q.min(dim=0).values - p.alpha * next_log_prob  # (B, N)
-            y = p.reward_scale * reward[:, None] + p.gamma * (1.0 - terminated)[:, None] * soft_value
+        y = self.td_target(reward, next_obs, terminated)
         q, weights = self.critic(obs, action, need_weights=True)
         loss = 0.5 * (F.mse_loss(q[0], y) + F.mse_loss(q[1], y))
         self.critic_optimizer.zero_grad(set_to_none=True)

@@ -1,0 +1,6 @@
+# Local runs (snakemake picks this workflow profile up by itself). Cluster keys live in profiles/slurm only.
+cores: 2
+# A killed training job keeps its checkpoint (outside the outputs); rerunning it resumes from there.
+rerun-incomplete: true
+printshellcmds: true
+show-failed-logs: true
