@@ -86,7 +86,9 @@ rule validate_env:
     log:
         f"{RESULTS}/logs/validate_env.log",
     shell:
-        "python -m replication validate-env {params.config} --spec {input.spec} --out {output} > {log} 2>&1"
+        # --allow-resized: reduced runs (tests/smoke.yaml) may shrink sizes and budgets; every other paper value
+        # (world, dynamics, rewards, hyperparameters) must match the spec or the DAG stops here.
+        "python -m replication validate-env {params.config} --spec {input.spec} --allow-resized --out {output} > {log} 2>&1"
 
 
 rule train:

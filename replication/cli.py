@@ -1,6 +1,6 @@
 """``python -m replication <command>``: the entry point of every DAG rule.
 
-Each command lives in the module that owns its idea; that module exposes ``add_parser(subparsers)``,
+Each command lives in a module of ``replication.commands`` that exposes ``add_parser(subparsers)``,
 which registers the subcommand and sets ``func`` to the callable taking the parsed arguments.
 Config problems are reported as one line per problem, before any work starts.
 """
@@ -13,25 +13,38 @@ import sys
 
 from replication.config import ConfigError
 
-COMMAND_MODULES = (
-    "replication.commands.train",
-    "replication.commands.bench",
-)
+# Subcommand -> the module that registers it. Only the module of the command being run is imported, so a
+# training job does not load plotting or recording libraries (and `--help` stays fast).
+COMMANDS = {
+    "validate-env": "replication.commands.validate_env",
+    "train": "replication.commands.train",
+    "bench": "replication.commands.bench",
+    "aggregate": "replication.commands.aggregate",
+    "figure": "replication.commands.figures",
+    "table": "replication.commands.table",
+    "claims": "replication.commands.claims",
+    "record": "replication.commands.record",
+    "episode-figure": "replication.commands.episode_figures",
+    "attention-figure": "replication.commands.episode_figures",
+}
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The full parser, or (``command`` given) one whose only real subparser is that command's."""
     parser = argparse.ArgumentParser(
         prog="python -m replication",
         description="Replication of multi-UAV path planning with SAC and a multi-head attention critic.",
     )
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="<command>")
-    for name in COMMAND_MODULES:
-        importlib.import_module(name).add_parser(subparsers)
+    modules = sorted(set(COMMANDS.values())) if command not in COMMANDS else [COMMANDS[command]]
+    for module in modules:
+        importlib.import_module(module).add_parser(subparsers)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    args = build_parser(argv[0] if argv else None).parse_args(argv)
     try:
         return int(args.func(args) or 0)
     except ConfigError as exc:

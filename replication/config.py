@@ -22,6 +22,15 @@ class ConfigError(ValueError):
     """A configuration file is unreadable or its merged content breaks the schema."""
 
 
+# JSON Schema counts 3.0 as an integer; sizes and counts here must be Python ints (3.0 would crash numpy later).
+_Validator = jsonschema.validators.extend(
+    jsonschema.Draft202012Validator,
+    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine(
+        "integer", lambda _checker, value: isinstance(value, int) and not isinstance(value, bool)
+    ),
+)
+
+
 def schema() -> dict:
     """The Draft 2020-12 JSON schema of the merged configuration (also used by the Snakefile)."""
     return json.loads(resources.files("replication").joinpath("config.schema.json").read_text())
@@ -107,7 +116,7 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
 
 def validate(cfg: Mapping) -> dict:
     """Validate a merged config; raise ConfigError listing every problem, one per line."""
-    validator = jsonschema.Draft202012Validator(schema())
+    validator = _Validator(schema())
     errors = sorted(validator.iter_errors(cfg), key=lambda e: (list(map(str, e.absolute_path)), e.validator))
     problems = [_describe(e) for e in errors]
     if not problems:

@@ -422,7 +422,8 @@ def run(
     progress: bool = True,
 ) -> dict:
     """Train one run end to end (resuming from ``checkpoint`` if it exists) and write its outputs."""
-    torch.set_num_threads(1)
+    torch.set_num_threads(1)  # bits depend on the thread count; parallelism comes from running seeds side by side
+    torch.set_flush_denormal(True)  # denormal floats in late training are slow on x86; flushing is deterministic
     out_dir = Path(out_dir)
     checkpoint = Path(checkpoint) if checkpoint is not None else None
     trainer = Trainer(cfg, variant, seed, env_factory)

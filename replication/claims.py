@@ -1,0 +1,485 @@
+"""The paper's claims (``paper/claims.yaml``) checked against the aggregated runs, each with a verdict.
+
+Each claim reduces every run (seed) to one number (its ``measure``: a window mean, a slope, a change of
+spread, the episodes to a return threshold, or seconds per update from provenance) and compares the two
+variants (or one variant against 0) as a difference of means over seeds with a 95% percentile-bootstrap CI,
+plus the probability of the claimed order for a random pair of runs (ties half). The verdict follows
+:data:`VERDICT_RULE`, written word for word into ``claims.md``.
+
+Windows are given in paper episodes (``paper_episodes``, 300) and scaled to the runs' length, so the same
+file checks paper-scale and smoke runs: see :func:`scale_window`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import io
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from replication import stats
+from replication.aggregate import episode_count, per_run, window_means, with_derived
+from replication.table import format_number
+
+VARIANTS = ("attention", "baseline")
+COMPARISONS = {"attention > baseline": 1, "baseline > attention": -1}
+TRENDS = {"increasing": 1, "decreasing": -1}
+MEASURES = ("mean", "slope", "std_change", "episodes_to_threshold", "seconds_per_update")
+TABLES = ("episodes", "eval", "provenance")
+VERDICTS = ("supported", "not supported", "inconclusive", "not checked")
+MIN_SEEDS = 2  # below this no CI is possible and the verdict is inconclusive
+FEW_SEEDS = 5  # below this the percentile bootstrap under-covers: verdicts are flagged as provisional
+CSV_COLUMNS = [
+    "id",
+    "where",
+    "measure",
+    "table",
+    "metric",
+    "window",
+    "episodes",
+    "direction",
+    "n_seeds_attention",
+    "n_seeds_baseline",
+    "attention",
+    "baseline",
+    "difference",
+    "ci_low",
+    "ci_high",
+    "prob_claimed_order",
+    "prob_ci_low",
+    "prob_ci_high",
+    "verdict",
+    "note",
+]
+
+VERDICT_RULE = (
+    "For each claim every run (seed) is reduced to one number by the claim's measure. The effect is the "
+    "difference of the means over seeds, attention \u2212 baseline (for a claim about one variant: the mean of "
+    "its per-seed statistic), with a 95% percentile-bootstrap CI in which the seeds of each variant are "
+    "resampled independently. **supported**: the CI lies entirely on the claimed side of 0. "
+    "**not supported**: the point estimate is 0 or on the opposite side (marked *contradicted* when the CI "
+    "lies entirely on the opposite side). **inconclusive**: the point estimate is on the claimed side but the "
+    f"CI includes 0, or a variant has fewer than {MIN_SEEDS} seeds. **not checked**: the data the claim needs "
+    "were not given (per-update time needs the run directories' provenance.json, `--runs`). "
+    "P(claimed order) is the probability that a random run of the variant claimed better beats a random run "
+    "of the other (ties count half; for a one-variant claim, the share of seeds whose statistic lies on the "
+    "claimed side of 0), with its bootstrap CI. No correction for multiple comparisons is made."
+)
+
+
+class ClaimsError(ValueError):
+    """The claims file is unreadable or a claim in it is malformed."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Claim:
+    id: str
+    text: str
+    where: str
+    measure: str
+    table: str
+    metric: str
+    window: tuple[int, int]
+    direction: str
+    how: str
+    variant: str | None = None
+    reference_window: tuple[int, int] | None = None
+
+    @property
+    def within(self) -> bool:
+        """A claim about one variant on its own (a trend), not a comparison of the two."""
+        return self.direction in TRENDS
+
+    @property
+    def sign(self) -> int:
+        return COMPARISONS.get(self.direction) or TRENDS[self.direction]
+
+
+@dataclasses.dataclass(frozen=True)
+class ClaimsFile:
+    paper_episodes: int
+    threshold_fraction: float
+    claims: list[Claim]
+
+
+def _window(value, where: str, paper_episodes: int) -> tuple[int, int]:
+    ok = (
+        isinstance(value, list)
+        and len(value) == 2
+        and all(isinstance(v, int) and not isinstance(v, bool) for v in value)
+        and 1 <= value[0] <= value[1] <= paper_episodes
+    )
+    if not ok:
+        raise ClaimsError(f"{where}: got {value!r}, expected [first, last] with 1 <= first <= last <= {paper_episodes}")
+    return int(value[0]), int(value[1])
+
+
+def load_claims(path: str | Path) -> ClaimsFile:
+    """Read and check ``paper/claims.yaml``; every problem names the claim and the field."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ClaimsError(f"{path}: cannot read claims file ({exc.strerror})") from exc
+    except yaml.YAMLError as exc:
+        raise ClaimsError(f"{path}: not valid YAML ({exc})") from exc
+    if not isinstance(data, dict) or not isinstance(data.get("claims"), list) or not data["claims"]:
+        raise ClaimsError(f"{path}: expected a mapping with a non-empty list `claims`")
+    paper_episodes = data.get("paper_episodes")
+    if not isinstance(paper_episodes, int) or paper_episodes < 1:
+        raise ClaimsError(f"{path}: paper_episodes: got {paper_episodes!r}, expected an integer >= 1")
+    fraction = data.get("threshold_fraction", 0.5)
+    if not isinstance(fraction, int | float) or not 0 < fraction <= 1:
+        raise ClaimsError(f"{path}: threshold_fraction: got {fraction!r}, expected a number in (0, 1]")
+    claims, seen = [], set()
+    required = ("id", "text", "where", "measure", "table", "metric", "window", "direction", "how")
+    for k, item in enumerate(data["claims"]):
+        label = f"{path}: claim {k + 1}" + (f" ({item.get('id')})" if isinstance(item, dict) else "")
+        if not isinstance(item, dict):
+            raise ClaimsError(f"{label}: expected a mapping")
+        missing = [f for f in required if f not in item]
+        if missing:
+            raise ClaimsError(f"{label}: missing field(s) {', '.join(missing)}")
+        unknown = sorted(set(item) - set(required) - {"variant", "reference_window"})
+        if unknown:
+            raise ClaimsError(f"{label}: unknown field(s) {', '.join(unknown)}")
+        if item["id"] in seen:
+            raise ClaimsError(f"{label}: duplicate id")
+        seen.add(item["id"])
+        if item["measure"] not in MEASURES:
+            raise ClaimsError(f"{label}: measure: got {item['measure']!r}, expected one of {', '.join(MEASURES)}")
+        if item["table"] not in TABLES:
+            raise ClaimsError(f"{label}: table: got {item['table']!r}, expected one of {', '.join(TABLES)}")
+        if (item["measure"] == "seconds_per_update") != (item["table"] == "provenance"):
+            raise ClaimsError(f"{label}: measure seconds_per_update goes with table provenance, and only it")
+        direction = item["direction"]
+        if direction not in COMPARISONS and direction not in TRENDS:
+            raise ClaimsError(
+                f"{label}: direction: got {direction!r}, expected one of {', '.join([*COMPARISONS, *TRENDS])}"
+            )
+        within = direction in TRENDS
+        if within != (item["measure"] in ("slope", "std_change")):
+            raise ClaimsError(f"{label}: measures slope and std_change (and only they) take increasing/decreasing")
+        if within and item.get("variant") not in VARIANTS:
+            raise ClaimsError(f"{label}: variant: got {item.get('variant')!r}, expected one of {', '.join(VARIANTS)}")
+        if not within and "variant" in item:
+            raise ClaimsError(f"{label}: variant is only for increasing/decreasing claims")
+        if (item["measure"] == "std_change") != ("reference_window" in item):
+            raise ClaimsError(f"{label}: reference_window is required by measure std_change, and only by it")
+        reference = item.get("reference_window")
+        claims.append(
+            Claim(
+                id=str(item["id"]),
+                text=str(item["text"]).strip(),
+                where=str(item["where"]),
+                measure=item["measure"],
+                table=item["table"],
+                metric=str(item["metric"]),
+                window=_window(item["window"], f"{label}: window", paper_episodes),
+                direction=direction,
+                how=" ".join(str(item["how"]).split()),
+                variant=item.get("variant"),
+                reference_window=None
+                if reference is None
+                else _window(reference, f"{label}: reference_window", paper_episodes),
+            )
+        )
+    return ClaimsFile(paper_episodes, float(fraction), claims)
+
+
+def scale_window(window: tuple[int, int], paper_episodes: int, n_episodes: int) -> tuple[int, int]:
+    """Paper episodes [first, last] -> the run's episodes, rounding half up; never empty.
+
+    first' = floor((first - 1) * n / P + 1/2) + 1 and last' = floor(last * n / P + 1/2), so consecutive paper
+    windows stay consecutive and at n = P the window is unchanged.
+    """
+    first = math.floor((window[0] - 1) * n_episodes / paper_episodes + 0.5) + 1
+    last = math.floor(window[1] * n_episodes / paper_episodes + 0.5)
+    first = min(max(first, 1), n_episodes)
+    return first, min(max(last, first), n_episodes)
+
+
+# ---------------------------------------------------------------------------------------------- per-seed values
+@dataclasses.dataclass
+class Data:
+    episodes: pd.DataFrame  # with the derived `collision` column
+    evals: pd.DataFrame
+    provenance: pd.DataFrame | None
+    n_episodes: int
+    stats_cfg: Mapping
+    paper_episodes: int
+    threshold_fraction: float
+
+
+def _frame(data: Data, claim: Claim) -> pd.DataFrame:
+    frame = data.episodes if claim.table == "episodes" else data.evals
+    if claim.metric not in frame.columns:
+        raise ClaimsError(f"claim {claim.id}: metric {claim.metric!r} is not a column of the {claim.table} table")
+    return frame
+
+
+def _windowed(data: Data, claim: Claim, variant: str, first: int, last: int) -> np.ndarray:
+    """``variant``'s metric restricted to episodes [first, last], shape (runs, episodes), runs in seed order."""
+    frame = _frame(data, claim)
+    part = frame[(frame["episode"] >= first) & (frame["episode"] <= last)]
+    return per_run(part, variant, claim.metric)[1]
+
+
+def _threshold(data: Data, claim: Claim, first: int, last: int) -> float:
+    """halfway (threshold_fraction) from the pooled first-bin mean to the best pooled bin mean."""
+    binned = []
+    for variant in VARIANTS:
+        values = _windowed(data, claim, variant, first, last)
+        binned.append(stats.bin_episodes(values, data.stats_cfg["bin_episodes"])[1])
+    pooled = np.concatenate(binned).mean(axis=0)
+    lo, hi = float(pooled[0]), float(pooled.max())
+    return lo + data.threshold_fraction * (hi - lo)
+
+
+def seed_values(data: Data, claim: Claim, variant: str, first: int, last: int) -> tuple[np.ndarray, str]:
+    """The per-seed statistic of ``claim`` for ``variant`` and a note (empty when there is nothing to say)."""
+    if claim.measure == "seconds_per_update":
+        prov = data.provenance[data.provenance["variant"] == variant]
+        prov = prov[prov["update_rounds"] > 0]
+        return (prov["wall_seconds"] / prov["update_rounds"]).to_numpy(dtype=float), ""
+    if claim.measure == "mean":
+        _, values = window_means(_frame(data, claim), variant, claim.metric, first, last)
+        return values, ""
+    values = _windowed(data, claim, variant, first, last)
+    episodes = np.arange(first, first + values.shape[1])
+    if claim.measure == "slope":
+        return stats.slope(values, episodes), ""
+    if claim.measure == "std_change":
+        ref = scale_window(claim.reference_window, data.paper_episodes, data.n_episodes)
+        ref_values = _windowed(data, claim, variant, *ref)
+        return values.std(axis=1) - ref_values.std(axis=1), ""
+    # episodes_to_threshold
+    bin_size = data.stats_cfg["bin_episodes"]
+    threshold = _threshold(data, claim, first, last)
+    ends, binned = stats.bin_episodes(values, bin_size)
+    reached = binned >= threshold
+    censored = last + bin_size
+    out = np.where(reached.any(axis=1), ends[reached.argmax(axis=1)] + first - 1, censored).astype(float)
+    n_censored = int((~reached.any(axis=1)).sum())
+    note = f"threshold {format_number(threshold)}"
+    if n_censored:
+        note += f"; {n_censored} {variant} run(s) never reached it (counted as {censored})"
+    return out, note
+
+
+# ---------------------------------------------------------------------------------------------- verdicts
+def verdict(sign: int, estimate: float, low: float, high: float, n_min: int) -> tuple[str, str]:
+    """The verdict of :data:`VERDICT_RULE` and a note."""
+    if n_min < MIN_SEEDS:
+        return "inconclusive", f"fewer than {MIN_SEEDS} seeds"
+    e, lo, hi = sign * estimate, min(sign * low, sign * high), max(sign * low, sign * high)
+    if lo > 0:
+        return "supported", ""
+    if e <= 0:
+        if hi < 0:
+            return "not supported", "contradicted: the CI lies entirely on the opposite side"
+        if e == 0:
+            return "not supported", "no difference"
+        return "not supported", "the estimate points the opposite way (CI includes 0)"
+    return "inconclusive", "the estimate points the claimed way but the CI includes 0"
+
+
+def _join(*notes: str) -> str:
+    return "; ".join(n for n in notes if n)
+
+
+def check_claim(claim: Claim, data: Data) -> dict:
+    samples, seed = data.stats_cfg["bootstrap_samples"], data.stats_cfg["seed"]
+    first, last = scale_window(claim.window, data.paper_episodes, data.n_episodes)
+    row = {
+        "id": claim.id,
+        "where": claim.where,
+        "measure": claim.measure,
+        "table": claim.table,
+        "metric": claim.metric,
+        "window": f"{claim.window[0]}-{claim.window[1]}",
+        "episodes": f"{first}-{last}",
+        "direction": claim.direction if not claim.within else f"{claim.variant} {claim.direction}",
+    }
+    if claim.measure == "std_change":
+        ref = scale_window(claim.reference_window, data.paper_episodes, data.n_episodes)
+        row["episodes"] += f" vs {ref[0]}-{ref[1]}"
+    empty = dict.fromkeys(CSV_COLUMNS[8:18], math.nan)
+    if claim.table == "provenance" and data.provenance is None:
+        return {
+            **row,
+            **empty,
+            "verdict": "not checked",
+            "note": "needs the run directories' provenance.json: pass --runs",
+        }
+    notes = []
+    try:
+        values = {}
+        for variant in [claim.variant] if claim.within else VARIANTS:
+            values[variant], note = seed_values(data, claim, variant, first, last)
+            notes.append(note)
+    except ValueError as exc:  # too short a window for a slope, a variant missing, ...
+        return {**row, **empty, "verdict": "inconclusive", "note": f"cannot be measured: {exc}"}
+    notes = list(dict.fromkeys(notes))  # one threshold note, not one per variant
+    out = {**row, **empty}
+    for variant, x in values.items():
+        out[f"n_seeds_{variant}"] = len(x)
+        out[variant] = float(x.mean()) if len(x) else math.nan
+    n_min = min(len(x) for x in values.values())
+    if n_min == 0:
+        return {**out, "verdict": "inconclusive", "note": _join(*notes, "no runs")}
+    if claim.within:
+        x = values[claim.variant]
+        zero = np.zeros(1)
+        diff, low, high = stats.mean_ci(x, samples, seed)
+        pair = (x, zero) if claim.sign > 0 else (zero, x)
+    else:
+        a, b = values["attention"], values["baseline"]
+        diff, low, high = stats.mean_difference_ci(a, b, samples, seed)
+        pair = (a, b) if claim.sign > 0 else (b, a)
+    p, p_low, p_high = stats.probability_of_improvement_ci(*pair, samples, seed)
+    label, note = verdict(claim.sign, float(diff), float(low), float(high), n_min)
+    if claim.measure == "seconds_per_update":
+        notes.append("wall clock: depends on the machine and its load")
+    if label != "not checked" and n_min < FEW_SEEDS and n_min >= MIN_SEEDS:
+        notes.append(f"only {n_min} seeds: provisional")
+    out.update(
+        difference=float(diff),
+        ci_low=float(low),
+        ci_high=float(high),
+        prob_claimed_order=float(p),
+        prob_ci_low=float(p_low),
+        prob_ci_high=float(p_high),
+        verdict=label,
+        note=_join(note, *notes),
+    )
+    return out
+
+
+def check(
+    claims_file: ClaimsFile,
+    episodes: pd.DataFrame,
+    evals: pd.DataFrame,
+    stats_cfg: Mapping,
+    provenance: pd.DataFrame | None = None,
+) -> pd.DataFrame:
+    """One row per claim, CSV_COLUMNS, in the order of the claims file."""
+    data = Data(
+        episodes=with_derived(episodes),
+        evals=evals,
+        provenance=provenance,
+        n_episodes=episode_count(episodes),
+        stats_cfg=stats_cfg,
+        paper_episodes=claims_file.paper_episodes,
+        threshold_fraction=claims_file.threshold_fraction,
+    )
+    rows = [check_claim(claim, data) for claim in claims_file.claims]
+    frame = pd.DataFrame(rows, columns=CSV_COLUMNS)
+    for column in ("n_seeds_attention", "n_seeds_baseline"):
+        frame[column] = frame[column].astype("Int64")
+    return frame
+
+
+# ---------------------------------------------------------------------------------------------- outputs
+def to_csv(results: pd.DataFrame) -> str:
+    buf = io.StringIO()
+    results.to_csv(buf, index=False, float_format="%.6g", lineterminator="\n")
+    return buf.getvalue()
+
+
+def _cell(text: str) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def _seeds(row) -> str:
+    parts = [str(row[f"n_seeds_{v}"]) for v in VARIANTS if not pd.isna(row[f"n_seeds_{v}"])]
+    return "/".join(parts) if parts else "\u2014"
+
+
+def to_markdown(
+    claims_file: ClaimsFile,
+    results: pd.DataFrame,
+    stats_cfg: Mapping,
+    n_episodes: int,
+    seeds: Mapping[str, int],
+) -> str:
+    counts = results["verdict"].value_counts()
+    summary = ", ".join(f"{int(counts.get(v, 0))} {v}" for v in VERDICTS if counts.get(v, 0))
+    by_id = {c.id: c for c in claims_file.claims}
+    runs = ", ".join(f"{v}: {n} seeds" for v, n in seeds.items())
+    lines = [
+        "# The paper's claims, checked",
+        "",
+        f"Runs of {n_episodes} training episodes ({runs}); {stats_cfg['bootstrap_samples']} bootstrap resamples, "
+        f"seed {stats_cfg['seed']}. {len(results)} claims: {summary}.",
+        "",
+        "## Verdict rule",
+        "",
+        VERDICT_RULE,
+        "",
+        "## Windows",
+        "",
+        f"Claim windows are written in paper episodes (1\u2013{claims_file.paper_episodes}) and scaled to the "
+        f"runs' {n_episodes} episodes: paper episodes [a, b] become run episodes "
+        f"floor((a \u2212 1)\u00b7n/{claims_file.paper_episodes} + \u00bd) + 1 to "
+        f"floor(b\u00b7n/{claims_file.paper_episodes} + \u00bd). The column *episodes* shows the run episodes used. "
+        f"Convergence (episodes_to_threshold): each run's return in bins of {stats_cfg['bin_episodes']} episodes; "
+        f"the threshold is {format_number(claims_file.threshold_fraction)} of the way from the pooled (all runs of "
+        "both variants) first-bin mean to the best pooled bin mean; a run's value is the last episode of its first "
+        "bin at or above the threshold.",
+        "",
+        "## Results",
+        "",
+        "| id | claim | where | measure (metric) | paper window \u2192 episodes | attention | baseline "
+        "| effect [95% CI] | P(claimed order) [95% CI] | n seeds | verdict |",
+        "|---|---|---|---|---|---:|---:|---:|---:|---:|---|",
+    ]
+    for row in results.to_dict("records"):
+        claim = by_id[row["id"]]
+        if pd.isna(row["difference"]):
+            effect, prob = "\u2014", "\u2014"
+        else:
+            effect = (
+                f"{format_number(row['difference'])} [{format_number(row['ci_low'])}, {format_number(row['ci_high'])}]"
+            )
+            prob = (
+                f"{format_number(row['prob_claimed_order'])} "
+                f"[{format_number(row['prob_ci_low'])}, {format_number(row['prob_ci_high'])}]"
+            )
+        lines.append(
+            "| "
+            + " | ".join(
+                _cell(c)
+                for c in (
+                    row["id"],
+                    f"{claim.text} ({row['direction']})",
+                    row["where"],
+                    f"{row['measure']} ({row['table']}.{row['metric']})",
+                    f"{row['window']} \u2192 {row['episodes']}",
+                    format_number(row["attention"]),
+                    format_number(row["baseline"]),
+                    effect,
+                    prob,
+                    _seeds(row),
+                    f"**{row['verdict']}**",
+                )
+            )
+            + " |"
+        )
+    lines += ["", "## How each claim is measured", ""]
+    for row in results.to_dict("records"):
+        claim = by_id[row["id"]]
+        note = f" Note: {row['note']}." if isinstance(row["note"], str) and row["note"] else ""
+        lines.append(f"- **{claim.id}** ({row['verdict']}): {claim.how}{note}")
+    lines.append("")
+    return "\n".join(lines)
+
+
+def seeds_per_variant(episodes: pd.DataFrame, order: Sequence[str] = VARIANTS) -> dict[str, int]:
+    counts = episodes.groupby("variant")["seed"].nunique()
+    return {v: int(counts[v]) for v in [*order, *sorted(set(counts.index) - set(order))] if v in counts.index}

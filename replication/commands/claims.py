@@ -1,0 +1,50 @@
+"""``claims``: every claim of paper/claims.yaml checked against the runs, with verdict, effect size and CI."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from replication import config
+from replication.commands import add_config_argument
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser("claims", help="check the paper's claims against the runs", description=__doc__)
+    add_config_argument(p)
+    p.add_argument("--episodes", required=True, metavar="PATH", help="episodes.parquet written by aggregate")
+    p.add_argument("--eval", required=True, metavar="PATH", help="eval.parquet written by aggregate")
+    p.add_argument("--claims", required=True, metavar="PATH", help="the claims file (paper/claims.yaml)")
+    p.add_argument("--out-md", required=True, metavar="PATH")
+    p.add_argument("--out-csv", required=True, metavar="PATH")
+    p.add_argument(
+        "--runs",
+        nargs="+",
+        metavar="DIR",
+        help="run directories whose provenance.json gives wall-clock time per update (else those claims are "
+        "'not checked')",
+    )
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    cfg = config.load(args.config)
+    from replication import aggregate, claims
+    from replication.atomic import write_text
+
+    try:
+        claims_file = claims.load_claims(args.claims)
+        episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
+        provenance = aggregate.read_provenance(args.runs) if args.runs else None
+        results = claims.check(claims_file, episodes, evals, cfg["stats"], provenance)
+    except (aggregate.AggregateError, claims.ClaimsError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    markdown = claims.to_markdown(
+        claims_file, results, cfg["stats"], aggregate.episode_count(episodes), claims.seeds_per_variant(episodes)
+    )
+    write_text(args.out_md, markdown)
+    write_text(args.out_csv, claims.to_csv(results))
+    counts = results["verdict"].value_counts()
+    print(f"{len(results)} claims ({', '.join(f'{n} {v}' for v, n in counts.items())}) -> {args.out_md}")
+    return 0

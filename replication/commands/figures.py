@@ -1,0 +1,36 @@
+"""``figure``: Fig. 3 (reward), Fig. 4 (steps) or the success-rate curve from the aggregated episodes table."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from replication import config
+from replication.commands import add_config_argument
+
+KINDS = ("reward", "steps", "success")
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser("figure", help="draw a learning-curve figure (PNG + SVG)", description=__doc__)
+    add_config_argument(p)
+    p.add_argument("--kind", required=True, choices=KINDS, help="reward (Fig. 3), steps (Fig. 4) or success")
+    p.add_argument("--episodes", required=True, metavar="PATH", help="episodes.parquet written by aggregate")
+    p.add_argument("--out-png", required=True, metavar="PATH")
+    p.add_argument("--out-svg", required=True, metavar="PATH")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    cfg = config.load(args.config)
+    from replication import aggregate, figures
+
+    try:
+        episodes = aggregate.load_episodes(args.episodes)
+        fig = figures.render(episodes, args.kind, cfg["stats"], cfg["variants"])
+    except aggregate.AggregateError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    figures.save(fig, args.out_png, args.out_svg)
+    print(f"{args.kind} figure -> {args.out_png}, {args.out_svg}")
+    return 0

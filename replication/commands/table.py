@@ -1,0 +1,36 @@
+"""``table``: Table 1, per variant the end-of-training metrics as mean and 95% CI over seeds (markdown + CSV)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from replication import config
+from replication.commands import add_config_argument
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser("table", help="write the results table (markdown + CSV)", description=__doc__)
+    add_config_argument(p)
+    p.add_argument("--episodes", required=True, metavar="PATH", help="episodes.parquet written by aggregate")
+    p.add_argument("--eval", required=True, metavar="PATH", help="eval.parquet written by aggregate")
+    p.add_argument("--out-md", required=True, metavar="PATH")
+    p.add_argument("--out-csv", required=True, metavar="PATH")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    cfg = config.load(args.config)
+    from replication import aggregate, table
+    from replication.atomic import write_text
+
+    try:
+        episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
+        results = table.compute(episodes, evals, cfg["stats"], cfg["variants"])
+    except aggregate.AggregateError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    write_text(args.out_md, table.to_markdown(results, cfg["stats"], cfg["train"]["eval_episodes"]))
+    write_text(args.out_csv, table.to_csv(results))
+    print(f"table -> {args.out_md}, {args.out_csv}")
+    return 0

@@ -1,0 +1,63 @@
+"""``validate-env``: the env of the config against the paper's values, gymnasium's check_env, random rollouts."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from replication.commands import add_config_argument
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "validate-env",
+        help="check the env and the config against paper/spec.yaml; write env_spec.json",
+        description=__doc__
+        + " Exits 1, writing nothing, when a paper value differs (one line per key) or check_env fails;"
+        " the median env step time is printed, never written.",
+    )
+    add_config_argument(p)
+    p.add_argument("--out", required=True, metavar="JSON", help="where to write the summary, e.g. env_spec.json")
+    p.add_argument("--spec", metavar="YAML", help="the paper's values (default: paper/spec.yaml of the repository)")
+    p.add_argument(
+        "--allow-resized",
+        action="store_true",
+        help="report, instead of failing on, differences in sizes and budgets marked resizable in the spec "
+        "(episodes, max_steps, batch, network, buffer, warm-up, cadences): for reduced runs such as tests/smoke.yaml",
+    )
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from replication import config, validate
+    from replication.atomic import write_text
+    from replication.env import MultiUAVEnv
+
+    cfg = config.load(args.config)
+    spec = validate.load_spec(args.spec or validate.DEFAULT_SPEC)
+    mismatches = validate.compare(spec, cfg, MultiUAVEnv(config=cfg["env"]))
+    resized = [m for m in mismatches if m.resizable] if args.allow_resized else []
+    mismatches = [m for m in mismatches if m not in resized]
+    if mismatches:
+        print(f"error: {len(mismatches)} value(s) differ from the paper:", file=sys.stderr)
+        for mismatch in mismatches:
+            print(f"  {mismatch}", file=sys.stderr)
+        return 1
+    try:
+        summary = validate.report(cfg, spec, resized)
+    except validate.CheckEnvError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    write_text(args.out, json.dumps(summary, sort_keys=True, indent=1) + "\n")
+    step_us = validate.median_step_us(MultiUAVEnv(config=cfg["env"]))
+    for mismatch in resized:
+        print(f"resized (allowed): {mismatch}")
+    rollouts = summary["random_policy"]
+    mix = ", ".join(f"{k} {v}" for k, v in rollouts["outcomes"].items())
+    print(f"config and env match the paper on {len(spec) - len(resized)} of {len(spec)} values; check_env passed")
+    print(f"{len(summary['assumptions'])} assumed env values (not in the spec)")
+    print(f"random policy, {rollouts['episodes']} episodes: {mix}; mean length {rollouts['mean_length']:.1f} steps")
+    print(f"median env step: {step_us:.1f} µs")
+    print(f"wrote {args.out}")
+    return 0

@@ -1,0 +1,148 @@
+"""Learning-curve figures: Fig. 3 (episode return), Fig. 4 (steps per episode) and a success-rate curve.
+
+Each curve is one variant: every run's training episodes averaged in bins of ``stats.bin_episodes``
+episodes, then the mean over runs (seeds) with a 95% percentile-bootstrap band (seeded by ``stats.seed``).
+The paper's scheme: blue solid line "with attention", red dashed line "without attention".
+
+The figures are byte-deterministic: drawn on the Agg canvas (no pyplot, no global figure state) with a
+fixed size, DPI and font (DejaVu Sans, shipped with matplotlib); SVG text as paths with a fixed hash salt
+and no date; PNG without the Software tag.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from replication import stats
+from replication.aggregate import episode_count, per_run, variants_in
+from replication.atomic import atomic_path
+
+DPI = 150
+SIZE = (7.0, 4.6)  # inches
+RC = {
+    "font.family": "sans-serif",
+    "font.sans-serif": ["DejaVu Sans"],
+    "font.size": 10,
+    "svg.fonttype": "path",
+    "svg.hashsalt": "replication-figures",
+    "path.simplify": False,
+    "axes.unicode_minus": True,
+    "savefig.dpi": DPI,
+    "figure.dpi": DPI,
+}
+
+
+@dataclasses.dataclass(frozen=True)
+class Kind:
+    column: str  # column of the episodes table
+    ylabel: str
+    title: str
+
+
+KINDS: dict[str, Kind] = {
+    "reward": Kind("return", "Episode return (team reward)", "Fig. 3: cumulative reward per training episode"),
+    "steps": Kind("steps", "Steps per episode", "Fig. 4: steps per training episode"),
+    "success": Kind("success", "Success rate (share of episodes)", "Mission success rate over training"),
+}
+
+STYLES: dict[str, dict] = {
+    "attention": {"color": "#1f4fbf", "linestyle": "-", "label": "with attention"},
+    "baseline": {"color": "#d62728", "linestyle": "--", "label": "without attention (baseline)"},
+}
+OTHER_COLORS = ("#2ca02c", "#9467bd", "#8c564b", "#7f7f7f")
+
+
+@dataclasses.dataclass(frozen=True)
+class Curve:
+    """One variant's binned curve: bin end episodes, mean over runs and its CI, and the run count."""
+
+    variant: str
+    ends: np.ndarray
+    mean: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+    n_runs: int
+
+
+def curves(episodes: pd.DataFrame, kind: str, stats_cfg: Mapping, order: Sequence[str] = ()) -> list[Curve]:
+    """The binned mean curve with its 95% bootstrap band of every variant in ``episodes``."""
+    column = KINDS[kind].column
+    out = []
+    for variant in variants_in(episodes, order):
+        _, values = per_run(episodes, variant, column)
+        ends, binned = stats.bin_episodes(values, stats_cfg["bin_episodes"])
+        mean, low, high = stats.mean_ci(binned, stats_cfg["bootstrap_samples"], stats_cfg["seed"])
+        out.append(Curve(variant, ends, mean, low, high, values.shape[0]))
+    return out
+
+
+def _seeds_phrase(found: list[Curve]) -> str:
+    counts = {c.n_runs for c in found}
+    if len(counts) == 1:
+        n = counts.pop()
+        return f"{n} seed{'s' if n != 1 else ''} per variant"
+    return ", ".join(f"{c.variant}: {c.n_runs} seeds" for c in found)
+
+
+def render(episodes: pd.DataFrame, kind: str, stats_cfg: Mapping, order: Sequence[str] = ()) -> Figure:
+    """The figure of ``kind`` (reward, steps or success) for every variant in ``episodes``."""
+    if kind not in KINDS:
+        raise ValueError(f"unknown figure kind {kind!r}; expected one of {', '.join(KINDS)}")
+    spec = KINDS[kind]
+    n_episodes = episode_count(episodes)
+    found = curves(episodes, kind, stats_cfg, order)
+    with matplotlib.rc_context(RC):
+        fig = Figure(figsize=SIZE, dpi=DPI)
+        FigureCanvasAgg(fig)
+        ax = fig.add_subplot()
+        for k, curve in enumerate(found):
+            style = STYLES.get(curve.variant) or {
+                "color": OTHER_COLORS[k % len(OTHER_COLORS)],
+                "linestyle": ":",
+                "label": curve.variant,
+            }
+            ax.fill_between(curve.ends, curve.low, curve.high, color=style["color"], alpha=0.18, linewidth=0)
+            ax.plot(
+                curve.ends,
+                curve.mean,
+                color=style["color"],
+                linestyle=style["linestyle"],
+                linewidth=1.8,
+                marker="o",
+                markersize=3,
+                label=f"{style['label']} (n={curve.n_runs})",
+            )
+        ax.set_xlabel(f"Training episode (end of each {stats_cfg['bin_episodes']}-episode bin)")
+        ax.set_ylabel(spec.ylabel)
+        ax.set_xlim(0, n_episodes)
+        if kind == "success":
+            ax.set_ylim(-0.02, 1.02)
+        ax.grid(True, linewidth=0.5, alpha=0.4)
+        ax.legend(loc="best", frameon=False)
+        fig.suptitle(spec.title, fontsize=12)
+        ax.set_title(
+            f"{n_episodes} episodes, {_seeds_phrase(found)}, mean \u00b1 95% bootstrap CI "
+            f"({stats_cfg['bootstrap_samples']} resamples)",
+            fontsize=9,
+        )
+        fig.tight_layout()
+    return fig
+
+
+def save(fig: Figure, png: str | Path | None, svg: str | Path | None) -> None:
+    """Write the figure atomically as PNG and/or SVG with no timestamps or version tags."""
+    with matplotlib.rc_context(RC):
+        if png is not None:
+            with atomic_path(png) as tmp:
+                fig.savefig(tmp, format="png", dpi=DPI, metadata={"Software": None})
+        if svg is not None:
+            with atomic_path(svg) as tmp:
+                fig.savefig(tmp, format="svg", metadata={"Date": None})

@@ -1,0 +1,273 @@
+"""Check the environment built from a config against what the paper states (``paper/spec.yaml``).
+
+``compare(spec, cfg, env)`` lists every paper value that the merged config, or (for ``env.*`` keys) the live
+env's ``EnvParams``/``RewardParams``, does not carry. ``report(cfg, spec)`` runs gymnasium's ``check_env`` on
+the env of the config, rolls random-policy episodes and returns a deterministic summary: no timestamps, no
+timings. The median step time is measured separately (``median_step_us``) and only printed, never written.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import time
+import warnings
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from gymnasium.utils.env_checker import check_env
+from gymnasium.utils.passive_env_checker import env_render_passive_checker
+
+from replication.config import ConfigError, config_hash
+from replication.env import OUTCOMES, EnvParams, MultiUAVEnv
+
+DEFAULT_SPEC = Path(__file__).resolve().parent.parent / "paper" / "spec.yaml"
+RANDOM_EPISODES = 100
+ACTION_SEED = 0  # seed of the numpy Generator drawing the random policy's actions
+_KEY = re.compile(r"^(?P<path>[A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*)(?:\[(?P<index>\d+)\])?$")
+
+
+class CheckEnvError(RuntimeError):
+    """gymnasium's ``check_env`` rejected the environment."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Mismatch:
+    """A paper value that the config (or the env built from it) does not carry."""
+
+    key: str
+    section: str
+    paper: Any
+    where: str  # "config" or "env"
+    actual: Any
+    missing: bool = False
+    resizable: bool = False  # a size or budget that reduced runs may shrink (spec ``resizable: true``)
+
+    def __str__(self) -> str:
+        if self.missing:
+            return f"{self.key}: paper {self.section} says {_show(self.paper)}, {self.where} has no such key"
+        return f"{self.key}: paper {self.section} says {_show(self.paper)}, {self.where} has {_show(self.actual)}"
+
+
+def _show(value: Any) -> str:
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_show(v) for v in value) + "]"
+    return str(value)
+
+
+# ---------------------------------------------------------------------- the spec
+def load_spec(path: str | Path = DEFAULT_SPEC) -> dict[str, dict[str, Any]]:
+    """Read ``paper/spec.yaml``: {config key: {"value": ..., "section": "§x", ...}}; ConfigError if malformed."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ConfigError(f"cannot read paper spec {path}: {exc.strerror}") from exc
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"paper spec {path} is not valid YAML: {exc}") from exc
+    if not isinstance(data, dict) or not data:
+        raise ConfigError(f"paper spec {path}: expected a non-empty mapping of config keys")
+    problems = []
+    for key, entry in data.items():
+        if not isinstance(key, str) or not _KEY.match(key):
+            problems.append(f"{key!r}: expected a dotted config key, optionally with one [index]")
+        elif not isinstance(entry, dict) or "value" not in entry or not isinstance(entry.get("section"), str):
+            problems.append(f"{key}: got {entry!r}, expected a mapping with 'value' and 'section' (a string)")
+        elif not isinstance(entry.get("resizable", False), bool):
+            problems.append(f"{key}.resizable: got {entry['resizable']!r}, expected true or false")
+    if problems:
+        raise ConfigError(f"invalid paper spec {path}:\n  " + "\n  ".join(problems))
+    return data
+
+
+def lookup(tree: Mapping, key: str) -> Any:
+    """The value at a spec key such as ``env.reward.divisor`` or ``exploration.action_bias[0]``; KeyError if absent."""
+    match = _KEY.match(key)
+    if match is None:
+        raise KeyError(key)
+    node: Any = tree
+    for part in match["path"].split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            raise KeyError(key)
+        node = node[part]
+    if match["index"] is not None:
+        index = int(match["index"])
+        if not isinstance(node, list | tuple) or index >= len(node):
+            raise KeyError(key)
+        node = node[index]
+    return node
+
+
+def same_value(paper: Any, actual: Any) -> bool:
+    """Equal as the paper means it: numbers with ``math.isclose``, lists element by element, the rest with ==."""
+    if isinstance(paper, bool) or isinstance(actual, bool):
+        return type(paper) is type(actual) and paper == actual
+    if isinstance(paper, int | float) and isinstance(actual, int | float):
+        return math.isclose(paper, actual)
+    if isinstance(paper, list | tuple) and isinstance(actual, list | tuple):
+        return len(paper) == len(actual) and all(same_value(p, a) for p, a in zip(paper, actual, strict=True))
+    return paper == actual
+
+
+def _env_value(params: EnvParams, key: str) -> Any:
+    """The live env's value of an ``env.*`` spec key (a field of EnvParams or of its RewardParams)."""
+    parts = key.split(".")[1:]
+    node: Any = params
+    for part in parts:
+        if not dataclasses.is_dataclass(node) or part not in {f.name for f in dataclasses.fields(node)}:
+            raise KeyError(key)
+        node = getattr(node, part)
+    return node
+
+
+def compare(spec: Mapping[str, Mapping], cfg: Mapping, env: MultiUAVEnv | None = None) -> list[Mismatch]:
+    """Every spec value against the config and, for ``env.*`` keys, against ``env.params``."""
+    mismatches = []
+    for key, entry in spec.items():
+        paper, section, resizable = entry["value"], entry["section"], entry.get("resizable", False)
+        try:
+            actual = lookup(cfg, key)
+        except KeyError:
+            mismatches.append(Mismatch(key, section, paper, "config", None, missing=True))
+            continue
+        if env is not None and key.startswith("env."):
+            try:
+                live = _env_value(env.params, key)
+            except KeyError:
+                mismatches.append(Mismatch(key, section, paper, "env", None, missing=True))
+                continue
+            if not same_value(actual, live):  # the env does not carry its own config: never excusable
+                mismatches.append(Mismatch(key, section, paper, "env", live))
+                continue
+        if not same_value(paper, actual):
+            mismatches.append(Mismatch(key, section, paper, "config", actual, resizable=resizable))
+    return mismatches
+
+
+def _leaves(tree: Mapping, prefix: str) -> dict[str, Any]:
+    out = {}
+    for name, value in tree.items():
+        key = f"{prefix}.{name}"
+        if isinstance(value, Mapping):
+            out.update(_leaves(value, key))
+        else:
+            out[key] = value
+    return out
+
+
+def assumptions(cfg: Mapping, spec: Mapping) -> dict[str, Any]:
+    """The config's env values whose source is not the paper: env keys absent from the spec."""
+    return {k: v for k, v in sorted(_leaves(cfg["env"], "env").items()) if k not in spec}
+
+
+# ---------------------------------------------------------------------- the env
+def run_check_env(env_cfg: Mapping) -> list[str]:
+    """gymnasium's ``check_env`` on the env of ``env_cfg``, plus its render check on an ``rgb_array`` env.
+
+    Returns check_env's warnings (sorted, deduplicated); raises CheckEnvError if a check fails.
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            check_env(MultiUAVEnv(config=env_cfg), skip_render_check=True)
+            render_env = MultiUAVEnv(config=env_cfg, render_mode="rgb_array")
+            render_env.reset(seed=0)
+            env_render_passive_checker(render_env)
+        except Exception as exc:  # the checkers signal failures with assorted exception types
+            raise CheckEnvError(f"gymnasium check_env failed: {type(exc).__name__}: {exc}") from exc
+    return sorted({str(w.message) for w in caught})
+
+
+def random_rollouts(env: MultiUAVEnv, episodes: int = RANDOM_EPISODES, action_seed: int = ACTION_SEED) -> dict:
+    """Uniform random actions (one seeded Generator) on env seeds 0..episodes-1: outcome mix and lengths."""
+    rng = np.random.default_rng(action_seed)
+    counts = dict.fromkeys(OUTCOMES[1:], 0)
+    lengths, returns = [], []
+    shape = env.action_space.shape
+    for env_seed in range(episodes):
+        env.reset(seed=env_seed)
+        total, steps = 0.0, 0
+        while True:
+            action = rng.uniform(-1.0, 1.0, size=shape).astype(np.float32)
+            _, reward, terminated, truncated, info = env.step(action)
+            total += reward
+            steps += 1
+            if terminated or truncated:
+                break
+        counts[info["outcome"]] += 1
+        lengths.append(steps)
+        returns.append(total)
+    return {
+        "episodes": episodes,
+        "env_seeds": [0, episodes - 1],
+        "action_seed": action_seed,
+        "outcomes": counts,
+        "outcome_share": {k: round(v / episodes, 6) for k, v in counts.items()},
+        "mean_length": round(float(np.mean(lengths)), 6),
+        "mean_return": round(float(np.mean(returns)), 6),
+    }
+
+
+def median_step_us(env: MultiUAVEnv, steps: int = 3000, seed: int = 0, warmup: int = 300) -> float:
+    """Median wall time of one ``env.step`` in µs under uniform random actions (resets and warm-up not timed)."""
+    rng = np.random.default_rng(seed)
+    actions = rng.uniform(-1.0, 1.0, size=(warmup + steps, *env.action_space.shape)).astype(np.float32)
+    times = np.empty(warmup + steps)
+    episode = 0
+    env.reset(seed=seed)
+    for t in range(warmup + steps):
+        start = time.perf_counter_ns()
+        _, _, terminated, truncated, _ = env.step(actions[t])
+        times[t] = time.perf_counter_ns() - start
+        if terminated or truncated:
+            episode += 1
+            env.reset(seed=seed + episode)
+    return float(np.median(times[warmup:])) / 1000.0
+
+
+def _space(space) -> dict:
+    return {
+        "shape": list(space.shape),
+        "dtype": str(space.dtype),
+        "low": float(np.min(space.low)),
+        "high": float(np.max(space.high)),
+    }
+
+
+def _plain(value: Any) -> Any:
+    return list(value) if isinstance(value, tuple) else value
+
+
+def report(
+    cfg: Mapping, spec: Mapping[str, Mapping], resized: Sequence[Mismatch] = (), episodes: int = RANDOM_EPISODES
+) -> dict:
+    """The deterministic summary of a config whose paper values all match but the ``resized`` ones.
+
+    Check ``compare`` first. Runs ``check_env`` (CheckEnvError if it fails) and the random-policy episodes;
+    holds no timings.
+    """
+    env = MultiUAVEnv(config=cfg["env"])
+    paper_values = {}
+    for key, entry in sorted(spec.items()):
+        row = {"section": entry["section"], "paper": entry["value"], "config": _plain(lookup(cfg, key))}
+        if key.startswith("env."):
+            row["env"] = _plain(_env_value(env.params, key))
+        paper_values[key] = row
+    return {
+        "config_hash": config_hash(cfg),
+        "check_env": {"passed": True, "warnings": run_check_env(cfg["env"])},
+        "spaces": {
+            "observation": _space(env.observation_space),
+            "action": _space(env.action_space),
+            "n_agents": env.params.n_uavs,
+            "obs_dim": env.params.obs_dim,
+        },
+        "paper_values": paper_values,
+        "resized": [str(m) for m in resized],
+        "assumptions": assumptions(cfg, spec),
+        "random_policy": random_rollouts(env, episodes),
+    }
