@@ -9,7 +9,8 @@
 #               std_change             std of `metric` over `window` minus its std over `reference_window`
 #               episodes_to_threshold  first episode at which the run's binned `metric` (bins of
 #                                      stats.bin_episodes) reaches a threshold common to all runs (below)
-#               seconds_per_update     provenance.json wall_seconds / update_rounds (needs --runs)
+#               run_total              the run's value of `metric` in the provenance table (needs --runs):
+#                                      train_gflop = update_rounds x FLOPs of one update round
 #   table     episodes (episodes.parquet, plus the derived column `collision` = any collision),
 #             eval (eval.parquet: rows whose evaluation episode lies in the window) or provenance
 #   metric    a column of that table
@@ -29,7 +30,7 @@
 #                  entirely on the opposite side)
 #   inconclusive   the point estimate is on the claimed side but the CI includes 0, or a variant has
 #                  fewer than 2 seeds
-#   not checked    the data the claim needs were not given (seconds_per_update without --runs)
+#   not checked    the data the claim needs were not given (run_total without --runs)
 paper_episodes: 300
 threshold_fraction: 0.5   # episodes_to_threshold: threshold = lo + 0.5 (hi - lo), see claims.md
 
@@ -147,19 +148,20 @@ claims:
       pooled first-bin mean to the best pooled bin mean); fewer is faster, so the claim is that the baseline
       needs more episodes. A run that never reaches it counts as n + bin episodes (censored).
 
-  - id: compute_per_update
+  - id: compute
     text: The attention critic costs more computation than the baseline.
     where: "§4.3, §5"
-    measure: seconds_per_update
+    measure: run_total
     table: provenance
-    metric: wall_seconds
+    metric: train_gflop
     window: [1, 300]
     direction: attention > baseline
     how: >-
-      Training wall-clock seconds per update round (provenance.json wall_seconds / update_rounds). Wall
-      clock depends on the machine and its load; `python -m replication bench` measures the update cost in
-      isolation. The paper's absolute figure (about 25 minutes on one desktop CPU) is hardware-bound and not
-      checked.
+      Floating-point work of the whole run's SAC updates: update rounds (provenance.json) times the FLOPs of
+      one update round, counted with torch's FlopCounterMode at the run's sizes. Counted, not timed, so the
+      verdict is deterministic; wall-clock times per run are in paper/REPLICATION.md (from the DAG's
+      benchmark files) and `python -m replication bench` times one update. The paper's absolute figure
+      (about 25 minutes on one desktop CPU) is hardware-bound and not checked.
 
   - id: reward_trend_attention
     text: After the exploration phase the attention critic's reward trends upward.

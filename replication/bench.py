@@ -79,6 +79,25 @@ def _update_fn(agent: SAC, batch: tuple[torch.Tensor, ...]) -> Callable[[], None
     return update
 
 
+def random_batch(batch: int, n: int, obs_dim: int, act_dim: int) -> tuple[torch.Tensor, ...]:
+    """A replay batch of the right shapes (the values do not matter for timing or FLOP counts)."""
+    return (
+        torch.rand(batch, n, obs_dim) * 2 - 1,
+        torch.rand(batch, n, act_dim) * 2 - 1,
+        torch.randn(batch),
+        torch.rand(batch, n, obs_dim) * 2 - 1,
+        torch.zeros(batch),
+    )
+
+
+def update_gflop(variant: str, n: int, obs_dim: int, act_dim: int, params: SACParams) -> float:
+    """GFLOP of one update round (critic step, actor step, Polyak) at these sizes; deterministic."""
+    agent = SAC(variant, n, obs_dim, act_dim, params)
+    with FlopCounterMode(display=False) as flops:
+        _update_fn(agent, random_batch(params.batch_size, n, obs_dim, act_dim))()
+    return flops.get_total_flops() / 1e9
+
+
 def measure(repeats: int = 30, params: SACParams | None = None, env_params: EnvParams | None = None) -> dict:
     """All benchmark numbers at paper sizes, as a flat dict (see the module docstring)."""
     torch.set_num_threads(1)
@@ -103,14 +122,7 @@ def measure(repeats: int = 30, params: SACParams | None = None, env_params: EnvP
     update_ms, floor_ms, gflop, throughput = {}, {}, {}, {}
     for variant in ("attention", "baseline"):
         agent = SAC(variant, n, obs_dim, act_dim, params)
-        b = params.batch_size
-        batch = (
-            torch.rand(b, n, obs_dim) * 2 - 1,
-            torch.rand(b, n, act_dim) * 2 - 1,
-            torch.randn(b),
-            torch.rand(b, n, obs_dim) * 2 - 1,
-            torch.zeros(b),
-        )
+        batch = random_batch(params.batch_size, n, obs_dim, act_dim)
         update = _update_fn(agent, batch)
         if variant == "attention":
             obs = batch[0][0]

@@ -1,7 +1,7 @@
 """The paper's claims (``paper/claims.yaml``) checked against the aggregated runs, each with a verdict.
 
 Each claim reduces every run (seed) to one number (its ``measure``: a window mean, a slope, a change of
-spread, the episodes to a return threshold, or seconds per update from provenance) and compares the two
+spread, the episodes to a return threshold, or a per-run total such as the training FLOPs) and compares the two
 variants (or one variant against 0) as a difference of means over seeds with a 95% percentile-bootstrap CI,
 plus the probability of the claimed order for a random pair of runs (ties half). The verdict follows
 :data:`VERDICT_RULE`, written word for word into ``claims.md``.
@@ -29,7 +29,7 @@ from replication.table import format_number
 VARIANTS = ("attention", "baseline")
 COMPARISONS = {"attention > baseline": 1, "baseline > attention": -1}
 TRENDS = {"increasing": 1, "decreasing": -1}
-MEASURES = ("mean", "slope", "std_change", "episodes_to_threshold", "seconds_per_update")
+MEASURES = ("mean", "slope", "std_change", "episodes_to_threshold", "run_total")
 TABLES = ("episodes", "eval", "provenance")
 VERDICTS = ("supported", "not supported", "inconclusive", "not checked")
 MIN_SEEDS = 2  # below this no CI is possible and the verdict is inconclusive
@@ -65,7 +65,7 @@ VERDICT_RULE = (
     "**not supported**: the point estimate is 0 or on the opposite side (marked *contradicted* when the CI "
     "lies entirely on the opposite side). **inconclusive**: the point estimate is on the claimed side but the "
     f"CI includes 0, or a variant has fewer than {MIN_SEEDS} seeds. **not checked**: the data the claim needs "
-    "were not given (per-update time needs the run directories' provenance.json, `--runs`). "
+    "were not given (training compute needs the run directories' provenance.json, `--runs`). "
     "P(claimed order) is the probability that a random run of the variant claimed better beats a random run "
     "of the other (ties count half; for a one-variant claim, the share of seeds whose statistic lies on the "
     "claimed side of 0), with its bootstrap CI. No correction for multiple comparisons is made."
@@ -155,8 +155,8 @@ def load_claims(path: str | Path) -> ClaimsFile:
             raise ClaimsError(f"{label}: measure: got {item['measure']!r}, expected one of {', '.join(MEASURES)}")
         if item["table"] not in TABLES:
             raise ClaimsError(f"{label}: table: got {item['table']!r}, expected one of {', '.join(TABLES)}")
-        if (item["measure"] == "seconds_per_update") != (item["table"] == "provenance"):
-            raise ClaimsError(f"{label}: measure seconds_per_update goes with table provenance, and only it")
+        if (item["measure"] == "run_total") != (item["table"] == "provenance"):
+            raise ClaimsError(f"{label}: measure run_total goes with table provenance, and only it")
         direction = item["direction"]
         if direction not in COMPARISONS and direction not in TRENDS:
             raise ClaimsError(
@@ -243,10 +243,11 @@ def _threshold(data: Data, claim: Claim, first: int, last: int) -> float:
 
 def seed_values(data: Data, claim: Claim, variant: str, first: int, last: int) -> tuple[np.ndarray, str]:
     """The per-seed statistic of ``claim`` for ``variant`` and a note (empty when there is nothing to say)."""
-    if claim.measure == "seconds_per_update":
+    if claim.measure == "run_total":
         prov = data.provenance[data.provenance["variant"] == variant]
-        prov = prov[prov["update_rounds"] > 0]
-        return (prov["wall_seconds"] / prov["update_rounds"]).to_numpy(dtype=float), ""
+        if claim.metric not in prov.columns:
+            raise ClaimsError(f"claim {claim.id}: metric {claim.metric!r} is not a column of the provenance table")
+        return prov[claim.metric].to_numpy(dtype=float), ""
     if claim.measure == "mean":
         _, values = window_means(_frame(data, claim), variant, claim.metric, first, last)
         return values, ""
@@ -344,8 +345,6 @@ def check_claim(claim: Claim, data: Data) -> dict:
         pair = (a, b) if claim.sign > 0 else (b, a)
     p, p_low, p_high = stats.probability_of_improvement_ci(*pair, samples, seed)
     label, note = verdict(claim.sign, float(diff), float(low), float(high), n_min)
-    if claim.measure == "seconds_per_update":
-        notes.append("wall clock: depends on the machine and its load")
     if label != "not checked" and n_min < FEW_SEEDS and n_min >= MIN_SEEDS:
         notes.append(f"only {n_min} seeds: provisional")
     out.update(

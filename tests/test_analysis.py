@@ -252,16 +252,17 @@ def test_claims_give_a_verdict_for_every_claim(smoke_runs, tables, tmp_path):
     assert episodes["reward_late"] == "5-12" and episodes["reward_early"] == "1-4"
     md2, csv2 = _claims_cli(tables, tmp_path, "again", ["--runs", *run_dirs(smoke_runs)])
     assert csv2.read_bytes().splitlines()[0] == csv.read_bytes().splitlines()[0]
-    # everything but the wall-clock claim is deterministic
-    drop = frame["measure"] != "seconds_per_update"
-    assert pd.read_csv(csv2)[drop].equals(frame[drop])
+    # every claim is deterministic, the training-compute one included (FLOPs are counted, not timed)
+    assert csv2.read_bytes() == csv.read_bytes() and md2.read_bytes() == md.read_bytes()
+    compute = frame.set_index("id").loc["compute"]
+    assert compute["verdict"] == "supported" and compute["attention"] > compute["baseline"] > 0
 
 
 def test_claims_without_runs_mark_the_provenance_claim_not_checked(tables, tmp_path):
     _, csv = _claims_cli(tables, tmp_path, "no_runs")
     frame = pd.read_csv(csv).set_index("id")
-    assert frame.loc["compute_per_update", "verdict"] == "not checked"
-    assert (frame.drop(index="compute_per_update")["verdict"] != "not checked").all()
+    assert frame.loc["compute", "verdict"] == "not checked"
+    assert (frame.drop(index="compute")["verdict"] != "not checked").all()
 
 
 def test_window_scaling():
@@ -303,6 +304,6 @@ def test_every_claim_has_a_paraphrase_a_section_and_a_direction():
     ids = {c.id for c in parsed.claims}
     for needed in ("reward_late", "reward_early", "steps_all", "success_rate", "reward_overall", "coverage"):
         assert needed in ids
-    assert {"convergence", "compute_per_update"} <= ids
+    assert {"convergence", "compute"} <= ids
     for claim in parsed.claims:
         assert claim.text and claim.where and claim.how

@@ -21,10 +21,23 @@ def add_parser(subparsers) -> None:
         "--runs",
         nargs="+",
         metavar="DIR",
-        help="run directories whose provenance.json gives wall-clock time per update (else those claims are "
-        "'not checked')",
+        help="run directories whose provenance.json gives each run's update rounds, for the training-compute "
+        "claim (else it is 'not checked')",
     )
     p.set_defaults(func=run)
+
+
+def with_train_gflop(provenance, cfg):
+    """Add ``train_gflop``: each run's update rounds times the FLOPs of one update round at the config's sizes."""
+    from replication.bench import update_gflop
+    from replication.env import MultiUAVEnv
+    from replication.sac import SACParams
+
+    env = MultiUAVEnv(config=cfg["env"])
+    (n, obs_dim), act_dim = env.observation_space.shape, env.action_space.shape[1]
+    params = SACParams.from_config(cfg["sac"])
+    per_update = {v: update_gflop(v, n, obs_dim, act_dim, params) for v in provenance["variant"].unique()}
+    return provenance.assign(train_gflop=provenance["update_rounds"] * provenance["variant"].map(per_update))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -35,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         claims_file = claims.load_claims(args.claims)
         episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
-        provenance = aggregate.read_provenance(args.runs) if args.runs else None
+        provenance = with_train_gflop(aggregate.read_provenance(args.runs), cfg) if args.runs else None
         results = claims.check(claims_file, episodes, evals, cfg["stats"], provenance)
     except (aggregate.AggregateError, claims.ClaimsError) as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -1,0 +1,152 @@
+"""The real snakemake DAG: the smoke config end to end, twice, byte for byte; bad configs stop it at start."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+SMOKE_FIGURES = "results/smoke/figures"
+DETERMINISTIC = [
+    "fig3_reward.png",
+    "fig3_reward.svg",
+    "fig4_steps.png",
+    "fig4_steps.svg",
+    "success_rate.png",
+    "success_rate.svg",
+    "fig1_episode.png",
+    "fig1_episode.svg",
+    "attention_weights.png",
+    "attention_weights.svg",
+    "table1_results.md",
+    "table1_results.csv",
+    "claims.md",
+    "claims.csv",
+]
+
+
+def copy_repo(dest: Path) -> Path:
+    """The tracked and untracked-but-not-ignored files of the repository, as a fresh checkout would have them."""
+    listed = subprocess.run(
+        ["git", "ls-files", "--cached", "--others", "--exclude-standard"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split()
+    for name in listed:
+        if (ROOT / name).is_file():
+            (dest / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(ROOT / name, dest / name)
+    return dest
+
+
+def snakemake(repo: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    cmd = [sys.executable, "-m", "snakemake", *args]
+    env = {**os.environ, "PYTHONPATH": str(repo)}  # the copy's package, not the installed one
+    result = subprocess.run(cmd, cwd=repo, capture_output=True, text=True, env=env)
+    if check and result.returncode != 0:
+        pytest.fail(f"snakemake {' '.join(args)} failed:\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}")
+    return result
+
+
+@pytest.fixture(scope="module")
+def smoke_dag(tmp_path_factory):
+    """Run the smoke DAG from scratch in a copy of the repository; return the copy."""
+    repo = copy_repo(tmp_path_factory.mktemp("repo"))
+    snakemake(repo, "-j2", "--configfile", "tests/smoke.yaml")
+    return repo
+
+
+@pytest.mark.slow
+def test_smoke_dag_writes_every_output_and_only_under_results_smoke(smoke_dag):
+    smoke = smoke_dag / "results" / "smoke"
+    assert not any((smoke_dag / "figures").glob("*")), "the smoke DAG must not touch the committed figures/"
+    spec = json.loads((smoke / "env_spec.json").read_text())
+    assert spec["check_env"]["passed"] and any(r.startswith("sac.episodes:") for r in spec["resized"])
+    cfg = yaml.safe_load((smoke_dag / "tests" / "smoke.yaml").read_text())
+    for variant in ("attention", "baseline"):
+        for seed in cfg["seeds"]:
+            run = smoke / "runs" / variant / f"seed{seed}"
+            for name in ("episodes.csv", "eval.csv", "provenance.json", "model.pt"):
+                assert (run / name).stat().st_size > 0
+            assert (smoke / "benchmarks" / "train" / f"{variant}_seed{seed}.tsv").exists()
+            assert (smoke / "logs" / "train" / f"{variant}_seed{seed}.log").exists()
+    episodes = pd.read_parquet(smoke / "episodes.parquet")
+    assert len(episodes) == 2 * len(cfg["seeds"]) * cfg["sac"]["episodes"]
+    assert not episodes.duplicated(["variant", "seed", "episode"]).any()
+    table = pd.read_csv(smoke / "figures" / "table1_results.csv")
+    assert list(table.columns) == ["variant", "metric", "mean", "ci_low", "ci_high", "n_seeds"]
+    assert set(table["n_seeds"]) == {len(cfg["seeds"])}
+    claims = pd.read_csv(smoke / "figures" / "claims.csv")
+    assert len(claims) == len(yaml.safe_load((smoke_dag / "paper" / "claims.yaml").read_text())["claims"])
+    for name in DETERMINISTIC:
+        path = smoke / "figures" / name
+        assert path.stat().st_size > 1000 or path.suffix in (".md", ".csv"), name
+    for variant in ("attention", "baseline"):
+        assert (smoke / "recordings" / f"{variant}_seed0.rrd").stat().st_size > 0
+    assert not list(smoke.rglob("*.tmp")), "no temporary files may be left behind"
+
+
+@pytest.mark.slow
+def test_smoke_dag_from_scratch_again_gives_identical_bytes(smoke_dag, tmp_path):
+    first = {name: (smoke_dag / SMOKE_FIGURES / name).read_bytes() for name in DETERMINISTIC}
+    first["episodes.parquet"] = (smoke_dag / "results/smoke/episodes.parquet").read_bytes()
+    repo = copy_repo(tmp_path)
+    snakemake(repo, "-j2", "--configfile", "tests/smoke.yaml")
+    for name in DETERMINISTIC:
+        assert (repo / SMOKE_FIGURES / name).read_bytes() == first[name], f"{name} differs between two runs"
+    assert (repo / "results/smoke/episodes.parquet").read_bytes() == first["episodes.parquet"]
+    # Nothing left to do, and re-running the cheap rules reproduces the same files.
+    assert "Nothing to be done" in snakemake(repo, "-n", "--configfile", "tests/smoke.yaml").stdout
+    snakemake(repo, "-j2", "--configfile", "tests/smoke.yaml", "--forcerun", "aggregate")
+    for name in DETERMINISTIC:
+        assert (repo / SMOKE_FIGURES / name).read_bytes() == first[name], f"{name} differs after --forcerun"
+
+
+@pytest.mark.slow
+def test_report_embeds_the_figures(smoke_dag):
+    snakemake(smoke_dag, "--configfile", "tests/smoke.yaml", "--report", "results/smoke/report.html")
+    html = (smoke_dag / "results/smoke/report.html").read_text(errors="replace")
+    for name in ("fig3_reward.png", "fig4_steps.png", "table1_results.md", "claims.md"):
+        assert name in html
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("variants: [attention, transformer]", "variants.1: got 'transformer', expected one of"),
+        ("seeds: []", "seeds: got [], expected at least 1 item(s)"),
+        ("sac: {episodes: 0}", "sac.episodes: got 0, expected a value >= 1"),
+        ("sac: {batch_size: many}", "sac.batch_size: got 'many', expected a value of type integer"),
+    ],
+)
+def test_bad_config_stops_the_dag_before_any_job(tmp_path, override, message):
+    repo = copy_repo(tmp_path)
+    (repo / "bad.yaml").write_text(override + "\n")
+    result = snakemake(repo, "-j2", "--configfile", "tests/smoke.yaml", "bad.yaml", check=False)
+    assert result.returncode != 0
+    assert message in result.stdout + result.stderr
+    assert not (repo / "results").exists(), "no job may run on a bad config"
+
+
+def test_paper_dag_plans_two_training_runs_per_seed(tmp_path):
+    repo = copy_repo(tmp_path)
+    plan = snakemake(repo, "-n", "-j2").stdout
+    n_seeds = len(yaml.safe_load((repo / "config.yaml").read_text())["seeds"])
+    counts = dict(line.split() for line in plan.splitlines() if line.startswith(("train ", "validate_env ")))
+    assert int(counts["train"]) == 2 * n_seeds
+    assert int(counts["validate_env"]) == 1
+
+
+def test_cluster_profile_dry_runs(tmp_path):
+    pytest.importorskip("snakemake_executor_plugin_slurm")
+    repo = copy_repo(tmp_path)
+    result = snakemake(repo, "--workflow-profile", "profiles/slurm", "--dry-run")
+    assert "train" in result.stdout
