@@ -146,6 +146,14 @@ class MultiUAVEnv(gym.Env):
         self.observation_space = spaces.Box(-1.0, 1.0, shape=(n, p.obs_dim), dtype=np.float32)
         self._diagonal = math.hypot(p.world_width, p.world_height)
         self._scale_rel = np.array([1.0 / p.world_width, 1.0 / p.world_height])
+        self._action_scale = np.array([p.max_speed_change, p.max_turn_rate])
+        # The constants of step() as 0-d float64 arrays: numpy combines an array with a 0-d array about twice
+        # as fast as with a Python float, with the same bits.
+        self._k = RewardParams(
+            **{f.name: np.array(float(getattr(p.reward, f.name))) for f in dataclasses.fields(p.reward)}
+        )
+        self._speed_min, self._speed_max = np.array(float(p.speed_min)), np.array(float(p.speed_max))
+        self._pi, self._two_pi = np.array(math.pi), np.array(2 * math.pi)
         speed_range = p.speed_max - p.speed_min
         self._own_scale = np.array([1.0 / p.world_width, 1.0 / p.world_height, 1.0 / speed_range])
         self._own_shift = np.array([0.0, 0.0, -p.speed_min / speed_range])
@@ -230,20 +238,20 @@ class MultiUAVEnv(gym.Env):
         expected = self.action_space.shape
         if a.shape != expected:
             raise ValueError(f"action: got shape {a.shape}, expected {expected} ([speed_change, turn_rate] per UAV)")
-        if not math.isfinite(a.sum()):  # NaN and inf survive the sum
+        if not math.isfinite(a.sum()) and not np.isfinite(a).all():  # the sum is the fast check; it can overflow
             raise ValueError(f"action: got non-finite values {a.tolist()}, expected finite values in [-1, 1]")
-        return np.minimum(np.maximum(a, -1.0), 1.0)
+        return np.minimum(np.maximum(a, -1.0), 1.0) * self._action_scale  # (px/step, rad/step) per UAV
 
     def step(self, action):
         if self._outcome != "running":
             raise RuntimeError(f"step() called after the episode ended ({self._outcome}); call reset()")
         a = self._check_action(action)
-        p, r = self.params, self.params.reward
+        p, r = self.params, self._k
         m = p.n_obstacles
         speed, heading, pos = self._speed, self._heading, self._pos
-        np.minimum(np.maximum(speed + a[:, 0] * p.max_speed_change, p.speed_min), p.speed_max, out=speed)
-        np.mod(heading + a[:, 1] * p.max_turn_rate + math.pi, 2 * math.pi, out=heading)
-        heading -= math.pi
+        np.minimum(np.maximum(speed + a[:, 0], self._speed_min), self._speed_max, out=speed)
+        np.mod(heading + a[:, 1] + self._pi, self._two_pi, out=heading)
+        heading -= self._pi
         cos_h, sin_h = np.cos(heading), np.sin(heading)
         pos[:, 0] += speed * cos_h
         pos[:, 1] += speed * sin_h
@@ -272,16 +280,16 @@ class MultiUAVEnv(gym.Env):
 
         terms = np.empty((len(rewards.TERM_NAMES), p.n_uavs))
         terms[0] = rewards.alignment_reward(heading, delta[:, 0], target_dist, r.alignment_coef)
-        terms[1] = rewards.speed_reward(speed, r.v_opt, p.speed_max, r.speed_coef)
-        terms[2] = rewards.movement_reward(speed, p.speed_max, r.movement_coef)
-        terms[3] = rewards.progress_reward(prev_dist, target_dist, p.speed_max, r.progress_coef)
+        terms[1] = rewards.speed_reward(speed, r.v_opt, self._speed_max, r.speed_coef)
+        terms[2] = rewards.movement_reward(speed, self._speed_max, r.movement_coef)
+        terms[3] = rewards.progress_reward(prev_dist, target_dist, self._speed_max, r.progress_coef)
         terms[4] = rewards.completion_reward(reached, r.completion_bonus)
         terms[5] = rewards.distance_penalty(target_dist, self._diagonal, r.distance_coef)
         terms[6] = rewards.task_completion_reward(self._outcome == "success", r.task_completion_bonus)
         terms[7] = rewards.formation_reward(nearest_uav, r.formation_distance, r.formation_coef)
         terms[8] = rewards.collision_penalty(hit_obstacle | hit_uav, r.collision_penalty)
         terms[9] = rewards.boundary_penalty(wall_gap, r.boundary_coef, r.boundary_decay)
-        reward = float(terms.sum()) / r.divisor
+        reward = float(terms.sum()) / p.reward.divisor
         terminated = self._outcome in ("success", "collision_obstacle", "collision_uav")
         truncated = self._outcome == "timeout"
         obs = self._observation(delta, gap, cos_h, sin_h)

@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from replication.atomic import atomic_path
 from replication.env import OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS
+from replication.figures import save
 from replication.model import ModelError
 from replication.record import (
     NEAR_GAP_PX,
@@ -37,11 +37,7 @@ from replication.record import (
 )
 from replication.train import eval_env_seeds
 
-PNG_DPI = 150
-SVG_HASH_SALT = "replication-episode-figures"
-_RC = {
-    "svg.hashsalt": SVG_HASH_SALT,
-    "svg.fonttype": "path",
+_RC = {  # while drawing; saving uses replication.figures.save (fixed SVG hash salt, no metadata)
     "font.size": 9,
     "axes.titlesize": 9,
     "legend.fontsize": 8,
@@ -51,19 +47,6 @@ _RC = {
 
 def _rgb(color) -> tuple[float, float, float]:
     return tuple(c / 255.0 for c in color[:3])
-
-
-def _save(fig, out_png: str | Path | None, out_svg: str | Path | None) -> None:
-    """Atomic, byte-deterministic PNG and SVG (no software or date metadata)."""
-    from matplotlib import rc_context
-
-    with rc_context(_RC):  # svg.hashsalt and friends are read when the file is drawn
-        if out_png is not None:
-            with atomic_path(out_png) as tmp:
-                fig.savefig(tmp, format="png", dpi=PNG_DPI, metadata={"Software": None})
-        if out_svg is not None:
-            with atomic_path(out_svg) as tmp:
-                fig.savefig(tmp, format="svg", metadata={"Date": None})
 
 
 def _episode(cfg: Mapping, run_dir, episode: int, variant: str | None, needs_attention: bool = False):
@@ -89,7 +72,7 @@ def episode_figure(
 ) -> dict:
     """Fig. 1: the world of one evaluation episode with the trained policy's UAV trajectories."""
     run, trace = _episode(cfg, run_dir, episode, variant)
-    _save(draw_episode(run, trace), out_png, out_svg)
+    save(draw_episode(run, trace), out_png, out_svg)
     return {"env_seed": trace.env_seed, "steps": trace.steps, "outcome": trace.outcome}
 
 
@@ -175,7 +158,7 @@ def attention_figure(
     """How each UAV's attention over the others changes along one evaluation episode, per head."""
     run, trace = _episode(cfg, run_dir, episode, None, needs_attention=True)
     fig = draw_attention(run, trace)
-    _save(fig, out_png, out_svg)
+    save(fig, out_png, out_svg)
     heads = run.agent.params.attention_heads
     return {"env_seed": trace.env_seed, "steps": trace.steps, "outcome": trace.outcome, "heads": heads}
 

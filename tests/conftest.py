@@ -1,4 +1,4 @@
-"""Shared fixtures. ``smoke_runs``: real smoke-trained runs for the analysis tests (aggregate onwards)."""
+"""Shared fixtures: real smoke-trained runs (``smoke_runs`` 2 variants x 2 seeds, ``runs`` seed 0 only)."""
 
 from pathlib import Path
 
@@ -26,12 +26,18 @@ def smoke_runs(tmp_path_factory, smoke_cfg):
     seed-0 runs, so a run already trained there (same config, same seed, same bytes) is reused.
     Returns ``{(variant, seed): run_dir}``.
     """
-    base = tmp_path_factory.getbasetemp() / "smoke_runs"
-    out = {}
-    for variant in SMOKE_RUN_VARIANTS:
-        for seed in SMOKE_RUN_SEEDS:
-            run_dir = base / variant / f"seed{seed}"
-            if not (run_dir / "provenance.json").exists():  # each file atomic, this one last: present = complete
-                train.run(smoke_cfg, variant, seed, run_dir, progress=False)
-            out[variant, seed] = run_dir
-    return out
+    return {(v, s): _trained(tmp_path_factory, smoke_cfg, v, s) for v in SMOKE_RUN_VARIANTS for s in SMOKE_RUN_SEEDS}
+
+
+@pytest.fixture(scope="session")
+def runs(tmp_path_factory, smoke_cfg):
+    """One smoke-trained seed-0 run per variant, ``{variant: run_dir}``, for the recording and figure tests."""
+    return {v: _trained(tmp_path_factory, smoke_cfg, v, 0) for v in SMOKE_RUN_VARIANTS}
+
+
+def _trained(tmp_path_factory, cfg, variant: str, seed: int) -> Path:
+    """``<basetemp>/smoke_runs/<variant>/seed<seed>``, trained on first use in this session."""
+    run_dir = tmp_path_factory.getbasetemp() / "smoke_runs" / variant / f"seed{seed}"
+    if not (run_dir / "provenance.json").exists():  # each file atomic, this one last: present = complete
+        train.run(cfg, variant, seed, run_dir, progress=False)
+    return run_dir

@@ -19,20 +19,6 @@ def cfg():
     return config.load(SMOKE)
 
 
-@pytest.fixture(scope="session")
-def runs(tmp_path_factory):
-    """One smoke-trained run per variant, shared by the test modules of this session (trained once)."""
-    cfg = config.load(SMOKE)
-    base = tmp_path_factory.getbasetemp() / "smoke_runs"
-    out = {}
-    for variant in ("attention", "baseline"):
-        run_dir = base / variant / "seed0"
-        if not (run_dir / "provenance.json").exists():  # each file atomic, this one last: present = complete
-            train.run(cfg, variant, 0, run_dir, progress=False)
-        out[variant] = run_dir
-    return out
-
-
 def run_command(argv):
     """``python -m replication ...`` in this process."""
     return cli.main(argv)

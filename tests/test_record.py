@@ -22,20 +22,6 @@ def cfg():
     return config.load(SMOKE)
 
 
-@pytest.fixture(scope="session")
-def runs(tmp_path_factory):
-    """One smoke-trained run per variant, shared by the test modules of this session (trained once)."""
-    cfg = config.load(SMOKE)
-    base = tmp_path_factory.getbasetemp() / "smoke_runs"
-    out = {}
-    for variant in ("attention", "baseline"):
-        run_dir = base / variant / "seed0"
-        if not (run_dir / "provenance.json").exists():  # each file atomic, this one last: present = complete
-            train.run(cfg, variant, 0, run_dir, progress=False)
-        out[variant] = run_dir
-    return out
-
-
 @pytest.fixture(scope="module")
 def recordings(cfg, runs, tmp_path_factory):
     out_dir = tmp_path_factory.mktemp("recordings")
