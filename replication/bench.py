@@ -14,13 +14,13 @@ import time
 from collections import Counter
 from collections.abc import Callable
 
-import numpy as np
 import torch
 from torch.utils._python_dispatch import TorchDispatchMode
 from torch.utils.flop_counter import FlopCounterMode
 
 from replication.env import EnvParams, MultiUAVEnv
 from replication.sac import SAC, SACParams
+from replication.validate import median_step_us
 
 MATMULS = {"mm", "bmm", "addmm", "baddbmm"}
 
@@ -107,18 +107,7 @@ def measure(repeats: int = 30, params: SACParams | None = None, env_params: EnvP
     n, obs_dim = env.observation_space.shape
     act_dim = env.action_space.shape[1]
 
-    rng = np.random.default_rng(0)
-    env.reset(seed=0)
-    step_times = []
-    for _ in range(3000):
-        action = rng.uniform(-1, 1, size=(n, act_dim)).astype(np.float32)
-        start = time.perf_counter()
-        _, _, terminated, truncated, _ = env.step(action)
-        step_times.append(time.perf_counter() - start)
-        if terminated or truncated:
-            env.reset(seed=int(rng.integers(1 << 31)))
-
-    result: dict = {"env_step_us": statistics.median(step_times) * 1e6}
+    result: dict = {"env_step_us": median_step_us(env)}
     update_ms, floor_ms, gflop, throughput = {}, {}, {}, {}
     for variant in ("attention", "baseline"):
         agent = SAC(variant, n, obs_dim, act_dim, params)

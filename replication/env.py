@@ -154,6 +154,10 @@ class MultiUAVEnv(gym.Env):
         )
         self._speed_min, self._speed_max = np.array(float(p.speed_min)), np.array(float(p.speed_max))
         self._pi, self._two_pi = np.array(math.pi), np.array(2 * math.pi)
+        self._target_radius, self._uav_diameter = np.array(float(p.target_radius)), np.array(2.0 * p.uav_radius)
+        self._diagonal_k = np.array(self._diagonal)
+        self._minus_one, self._one = np.array(-1.0), np.array(1.0)
+        self._action_shape = self.action_space.shape
         speed_range = p.speed_max - p.speed_min
         self._own_scale = np.array([1.0 / p.world_width, 1.0 / p.world_height, 1.0 / speed_range])
         self._own_shift = np.array([0.0, 0.0, -p.speed_min / speed_range])
@@ -235,12 +239,12 @@ class MultiUAVEnv(gym.Env):
     # ------------------------------------------------------------------ step
     def _check_action(self, action) -> np.ndarray:
         a = np.asarray(action, dtype=np.float64)
-        expected = self.action_space.shape
+        expected = self._action_shape
         if a.shape != expected:
             raise ValueError(f"action: got shape {a.shape}, expected {expected} ([speed_change, turn_rate] per UAV)")
         if not math.isfinite(a.sum()) and not np.isfinite(a).all():  # the sum is the fast check; it can overflow
             raise ValueError(f"action: got non-finite values {a.tolist()}, expected finite values in [-1, 1]")
-        return np.minimum(np.maximum(a, -1.0), 1.0) * self._action_scale  # (px/step, rad/step) per UAV
+        return np.minimum(np.maximum(a, self._minus_one), self._one) * self._action_scale  # px/step, rad/step
 
     def step(self, action):
         if self._outcome != "running":
@@ -266,7 +270,7 @@ class MultiUAVEnv(gym.Env):
         nearest_uav_gap = gap[:, 1 + m :].min(axis=1)
         hit_obstacle = nearest_obstacle_gap < 0
         hit_uav = nearest_uav_gap < 0
-        reached = target_dist < p.target_radius
+        reached = target_dist < self._target_radius
         if np.count_nonzero(hit_obstacle):
             self._outcome = "collision_obstacle"
         elif np.count_nonzero(hit_uav):
@@ -276,15 +280,15 @@ class MultiUAVEnv(gym.Env):
         elif self._steps >= p.max_steps:
             self._outcome = "timeout"
         wall_gap = np.minimum(pos - self._low, self._high - pos).min(axis=1)
-        nearest_uav = nearest_uav_gap + 2 * p.uav_radius  # centre distance; inf for a lone UAV
+        nearest_uav = nearest_uav_gap + self._uav_diameter  # centre distance; inf for a lone UAV
 
         terms = np.empty((len(rewards.TERM_NAMES), p.n_uavs))
-        terms[0] = rewards.alignment_reward(heading, delta[:, 0], target_dist, r.alignment_coef)
+        terms[0] = rewards.alignment_reward(cos_h, sin_h, delta[:, 0], target_dist, r.alignment_coef)
         terms[1] = rewards.speed_reward(speed, r.v_opt, self._speed_max, r.speed_coef)
         terms[2] = rewards.movement_reward(speed, self._speed_max, r.movement_coef)
         terms[3] = rewards.progress_reward(prev_dist, target_dist, self._speed_max, r.progress_coef)
         terms[4] = rewards.completion_reward(reached, r.completion_bonus)
-        terms[5] = rewards.distance_penalty(target_dist, self._diagonal, r.distance_coef)
+        terms[5] = rewards.distance_penalty(target_dist, self._diagonal_k, r.distance_coef)
         terms[6] = rewards.task_completion_reward(self._outcome == "success", r.task_completion_bonus)
         terms[7] = rewards.formation_reward(nearest_uav, r.formation_distance, r.formation_coef)
         terms[8] = rewards.collision_penalty(hit_obstacle | hit_uav, r.collision_penalty)

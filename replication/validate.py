@@ -212,21 +212,27 @@ def random_rollouts(env: MultiUAVEnv, episodes: int = RANDOM_EPISODES, action_se
     }
 
 
-def median_step_us(env: MultiUAVEnv, steps: int = 3000, seed: int = 0, warmup: int = 300) -> float:
-    """Median wall time of one ``env.step`` in µs under uniform random actions (resets and warm-up not timed)."""
+def median_step_us(env: MultiUAVEnv, steps: int = 2000, rounds: int = 5, seed: int = 0) -> float:
+    """Median wall time of one ``env.step`` in µs under uniform random actions, best of ``rounds`` rounds.
+
+    Resets are not timed; the best round's median damps the noise of a shared machine.
+    """
     rng = np.random.default_rng(seed)
-    actions = rng.uniform(-1.0, 1.0, size=(warmup + steps, *env.action_space.shape)).astype(np.float32)
-    times = np.empty(warmup + steps)
-    episode = 0
-    env.reset(seed=seed)
-    for t in range(warmup + steps):
-        start = time.perf_counter_ns()
-        _, _, terminated, truncated, _ = env.step(actions[t])
-        times[t] = time.perf_counter_ns() - start
-        if terminated or truncated:
-            episode += 1
-            env.reset(seed=seed + episode)
-    return float(np.median(times[warmup:])) / 1000.0
+    actions = rng.uniform(-1.0, 1.0, size=(steps, *env.action_space.shape)).astype(np.float32)
+    medians = []
+    for _ in range(rounds):
+        times = np.empty(steps)
+        episode = 0
+        env.reset(seed=seed)
+        for t in range(steps):
+            start = time.perf_counter_ns()
+            _, _, terminated, truncated, _ = env.step(actions[t])
+            times[t] = time.perf_counter_ns() - start
+            if terminated or truncated:
+                episode += 1
+                env.reset(seed=seed + episode)
+        medians.append(float(np.median(times)) / 1000.0)
+    return min(medians)
 
 
 def _space(space) -> dict:

@@ -194,8 +194,9 @@ def test_alignment_reward():
     dist = np.array([5.0, 5.0, 5.0, 5.0])
     heading = np.array([0.0, math.pi / 2, math.pi, math.atan2(4, 3)])
     # cos phi = 0.6, 0.8, -0.6, 1 -> 3 * 0.36, 3 * 0.64, 0, 3
-    np.testing.assert_allclose(rewards.alignment_reward(heading, to_target, dist, 3.0), [1.08, 1.92, 0.0, 3.0])
-    assert rewards.alignment_reward(np.zeros(1), np.zeros((1, 2)), np.zeros(1), 3.0)[0] == 0.0  # at the target
+    aligned = rewards.alignment_reward(np.cos(heading), np.sin(heading), to_target, dist, 3.0)
+    np.testing.assert_allclose(aligned, [1.08, 1.92, 0.0, 3.0])
+    assert rewards.alignment_reward(np.ones(1), np.zeros(1), np.zeros((1, 2)), np.zeros(1), 3.0)[0] == 0.0  # at target
 
 
 def test_speed_reward():
