@@ -67,7 +67,9 @@ def smoke_dag(tmp_path_factory):
 @pytest.mark.slow
 def test_smoke_dag_writes_every_output_and_only_under_results_smoke(smoke_dag):
     smoke = smoke_dag / "results" / "smoke"
-    assert not any((smoke_dag / "figures").glob("*")), "the smoke DAG must not touch the committed figures/"
+    committed = {p.name: p.read_bytes() for p in (ROOT / "figures").glob("*")}  # what the copy started with
+    after = {p.name: p.read_bytes() for p in (smoke_dag / "figures").glob("*")}
+    assert after == committed, "the smoke DAG must not touch the committed figures/"
     spec = json.loads((smoke / "env_spec.json").read_text())
     assert spec["check_env"]["passed"] and any(r.startswith("sac.episodes:") for r in spec["resized"])
     cfg = yaml.safe_load((smoke_dag / "tests" / "smoke.yaml").read_text())
