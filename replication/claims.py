@@ -20,10 +20,10 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import yaml
 
 from replication import stats
 from replication.aggregate import episode_count, per_run, window_means, with_derived
+from replication.config import read_yaml
 from replication.table import format_number
 
 VARIANTS = ("attention", "baseline")
@@ -122,12 +122,7 @@ def _window(value, where: str, paper_episodes: int) -> tuple[int, int]:
 def load_claims(path: str | Path) -> ClaimsFile:
     """Read and check ``paper/claims.yaml``; every problem names the claim and the field."""
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ClaimsError(f"{path}: cannot read claims file ({exc.strerror})") from exc
-    except yaml.YAMLError as exc:
-        raise ClaimsError(f"{path}: not valid YAML ({exc})") from exc
+    data = read_yaml(path, "claims file", ClaimsError)
     if not isinstance(data, dict) or not isinstance(data.get("claims"), list) or not data["claims"]:
         raise ClaimsError(f"{path}: expected a mapping with a non-empty list `claims`")
     paper_episodes = data.get("paper_episodes")

@@ -52,13 +52,18 @@ def deep_merge(base: Mapping, override: Mapping) -> dict:
     return merged
 
 
-def _read_yaml(path: Path) -> dict:
+def read_yaml(path: str | Path, what: str, error: type[Exception] = ConfigError):
+    """``yaml.safe_load`` of a file; an unreadable file or bad YAML raises ``error`` naming ``what`` and the path."""
     try:
-        data = yaml.safe_load(Path(path).read_text())
+        return yaml.safe_load(Path(path).read_text())
     except OSError as exc:
-        raise ConfigError(f"cannot read config file {path}: {exc.strerror}") from exc
+        raise error(f"cannot read {what} {path}: {exc.strerror}") from exc
     except yaml.YAMLError as exc:
-        raise ConfigError(f"config file {path} is not valid YAML: {exc}") from exc
+        raise error(f"{what} {path} is not valid YAML: {exc}") from exc
+
+
+def _read_yaml(path: Path) -> dict:
+    data = read_yaml(path, "config file")
     if data is None:
         return {}
     if not isinstance(data, dict):

@@ -18,11 +18,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 from gymnasium.utils.env_checker import check_env
 from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
-from replication.config import ConfigError, config_hash
+from replication.config import ConfigError, config_hash, read_yaml
 from replication.env import OUTCOMES, EnvParams, MultiUAVEnv
 
 DEFAULT_SPEC = Path(__file__).resolve().parent.parent / "paper" / "spec.yaml"
@@ -63,12 +62,7 @@ def _show(value: Any) -> str:
 def load_spec(path: str | Path = DEFAULT_SPEC) -> dict[str, dict[str, Any]]:
     """Read ``paper/spec.yaml``: {config key: {"value": ..., "section": "§x", ...}}; ConfigError if malformed."""
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ConfigError(f"cannot read paper spec {path}: {exc.strerror}") from exc
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"paper spec {path} is not valid YAML: {exc}") from exc
+    data = read_yaml(path, "paper spec")
     if not isinstance(data, dict) or not data:
         raise ConfigError(f"paper spec {path}: expected a non-empty mapping of config keys")
     problems = []
