@@ -41,7 +41,6 @@ class BaselineCritic(nn.Module):
 
     def __init__(self, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int]):
         super().__init__()
-        self.n_agents = n_agents
         self.register_buffer("order", cyclic_order(n_agents), persistent=False)
         sizes = [n_agents * (obs_dim + act_dim), *hidden_sizes]
         self.hidden = nn.ModuleList(TwinLinear(a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True))
@@ -70,7 +69,7 @@ class AttentionCritic(nn.Module):
         embed, merged = hidden_sizes
         if embed % heads:
             raise ValueError(f"sac.hidden_sizes[0]: got {embed}, expected a multiple of sac.attention_heads={heads}")
-        self.n_agents, self.heads, self.head_dim = n_agents, heads, embed // heads
+        self.heads, self.head_dim = heads, embed // heads
         self.encoder = TwinLinear(obs_dim + act_dim, embed)
         self.query, self.key, self.value = (TwinLinear(embed, embed) for _ in range(3))
         # The merge layer W_1 [e_i, x_i] is kept as two matmuls, W_1e e_i + W_1x x_i: no concatenation.
