@@ -92,7 +92,11 @@ def test_smoke_dag_writes_every_output_and_only_under_results_smoke(smoke_dag):
         path = smoke / "figures" / name
         assert path.stat().st_size > 1000 or path.suffix in (".md", ".csv"), name
     for variant in ("attention", "baseline"):
-        assert (smoke / "recordings" / f"{variant}_seed0.rrd").stat().st_size > 0
+        recording = smoke / "recordings" / f"{variant}_seed0.rrd"
+        verify = subprocess.run(
+            [sys.executable, "-m", "rerun_cli", "rrd", "verify", str(recording)], capture_output=True, text=True
+        )
+        assert verify.returncode == 0, verify.stderr  # `rerun rrd verify FILE`
     assert not list(smoke.rglob("*.tmp")), "no temporary files may be left behind"
 
 
