@@ -144,7 +144,7 @@ class MultiUAVEnv(gym.Env):
         n = p.n_uavs
         self.action_space = spaces.Box(-1.0, 1.0, shape=(n, 2), dtype=np.float32)
         self.observation_space = spaces.Box(-1.0, 1.0, shape=(n, p.obs_dim), dtype=np.float32)
-        self._diagonal = math.hypot(p.world_width, p.world_height)
+        self._diagonal = np.array(math.hypot(p.world_width, p.world_height))  # 0-d, see the constants below
         self._scale_rel = np.array([1.0 / p.world_width, 1.0 / p.world_height])
         self._action_scale = np.array([p.max_speed_change, p.max_turn_rate])
         # The constants of step() as 0-d float64 arrays: numpy combines an array with a 0-d array about twice
@@ -155,7 +155,6 @@ class MultiUAVEnv(gym.Env):
         self._speed_min, self._speed_max = np.array(float(p.speed_min)), np.array(float(p.speed_max))
         self._pi, self._two_pi = np.array(math.pi), np.array(2 * math.pi)
         self._target_radius, self._uav_diameter = np.array(float(p.target_radius)), np.array(2.0 * p.uav_radius)
-        self._diagonal_k = np.array(self._diagonal)
         self._minus_one, self._one = np.array(-1.0), np.array(1.0)
         self._action_shape = self.action_space.shape
         speed_range = p.speed_max - p.speed_min
@@ -288,7 +287,7 @@ class MultiUAVEnv(gym.Env):
         terms[2] = rewards.movement_reward(speed, self._speed_max, r.movement_coef)
         terms[3] = rewards.progress_reward(prev_dist, target_dist, self._speed_max, r.progress_coef)
         terms[4] = rewards.completion_reward(reached, r.completion_bonus)
-        terms[5] = rewards.distance_penalty(target_dist, self._diagonal_k, r.distance_coef)
+        terms[5] = rewards.distance_penalty(target_dist, self._diagonal, r.distance_coef)
         terms[6] = rewards.task_completion_reward(self._outcome == "success", r.task_completion_bonus)
         terms[7] = rewards.formation_reward(nearest_uav, r.formation_distance, r.formation_coef)
         terms[8] = rewards.collision_penalty(hit_obstacle | hit_uav, r.collision_penalty)

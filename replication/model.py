@@ -41,9 +41,12 @@ def load_model(
     except Exception as exc:  # torch raises several types for corrupt files
         raise ModelError(f"model file {path} is unreadable ({type(exc).__name__}: {exc})") from exc
     shape = payload["shape"]
-    expected = {"variant": (variant, payload["variant"]), "n_agents": (n_agents, shape["n_agents"])}
-    expected["obs_dim"] = (obs_dim, shape["obs_dim"])
-    for key, (want, got) in expected.items():
+    checks = {
+        "variant": (variant, payload["variant"]),
+        "n_agents": (n_agents, shape["n_agents"]),
+        "obs_dim": (obs_dim, shape["obs_dim"]),
+    }
+    for key, (want, got) in checks.items():
         if want is not None and want != got:
             raise ModelError(f"model file {path}: {key} is {got!r}, expected {want!r}")
     params = SACParams(hidden_sizes=tuple(payload["hidden_sizes"]), attention_heads=payload["attention_heads"])

@@ -11,8 +11,3 @@ def derive_seed(seed: int, purpose: str, *extra: int) -> int:
     """A 32-bit seed for ``purpose`` (e.g. "env", "torch", "exploration") of run ``seed``."""
     words = [int(seed), zlib.crc32(purpose.encode()), *map(int, extra)]
     return int(np.random.SeedSequence(words).generate_state(1)[0])
-
-
-def generator(seed: int, purpose: str) -> np.random.Generator:
-    """A numpy Generator for one purpose of one run."""
-    return np.random.default_rng(derive_seed(seed, purpose))
