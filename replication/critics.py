@@ -50,7 +50,7 @@ class BaselineCritic(nn.Module):
         batch, n = obs.shape[:2]
         x = torch.cat((obs, act), dim=-1)[:, self.order].reshape(1, batch * n, -1).expand(N_TWINS, -1, -1)
         for layer in self.hidden:
-            x = F.relu(layer(x))
+            x = F.relu(layer(x), inplace=True)
         return self.out(x).view(N_TWINS, batch, n), None
 
 
@@ -84,24 +84,23 @@ class AttentionCritic(nn.Module):
     ) -> tuple[torch.Tensor, torch.Tensor | None]:
         batch, n = obs.shape[:2]
         joint = torch.cat((obs, act), dim=-1).reshape(1, batch * n, -1).expand(N_TWINS, -1, -1)
-        e = F.relu(self.encoder(joint))  # (2, B*N, E)
-        split = (N_TWINS, batch, n, self.heads, self.head_dim)
-        q, k, v = (
-            t.view(split).transpose(2, 3).contiguous()  # (2, B, heads, N, d_h)
-            for t in (self.query(e), self.key(e), F.relu(self.value(e)))
-        )
-        if n > 1:  # PyTorch's fused attention kernel
+        e = F.relu(self.encoder(joint), inplace=True)  # (2, B*N, E)
+        # Twins and batch share one leading dimension, heads a strided view: (2B, heads, N, d_h). In this
+        # 4-d, strided form SDPA takes its fused CPU kernel, with no copies in or out.
+        split = (N_TWINS * batch, n, self.heads, self.head_dim)
+        q, k, v = (t.view(split).transpose(1, 2) for t in (self.query(e), self.key(e), F.relu(self.value(e), inplace=True)))
+        if n > 1:
             attended = F.scaled_dot_product_attention(q, k, v, attn_mask=~self.self_mask[:n, :n])
         else:  # a lone agent has no one to attend to
             attended = torch.zeros_like(q)
-        attended = attended.transpose(2, 3).reshape(N_TWINS, batch * n, -1)  # heads concatenated
-        x = F.relu(torch.baddbmm(self.merge_own(e), attended, self.merge_attended))
-        weights = self._weights(q, k) if need_weights else None
+        attended = attended.transpose(1, 2).reshape(N_TWINS, batch * n, -1)  # heads concatenated
+        x = F.relu(torch.baddbmm(self.merge_own(e), attended, self.merge_attended), inplace=True)
+        weights = self._weights(q, k).view(N_TWINS, batch, self.heads, n, n) if need_weights else None
         return self.out(x).view(N_TWINS, batch, n), weights
 
     @torch.no_grad()
     def _weights(self, q: torch.Tensor, k: torch.Tensor) -> torch.Tensor:
-        """The attention map softmax_j(q_i . k_j / sqrt(d_h)), j != i: (2, B, heads, N, N)."""
+        """The attention map softmax_j(q_i . k_j / sqrt(d_h)), j != i: (..., heads, N, N)."""
         n = q.shape[-2]
         if n == 1:
             return torch.zeros(q.shape[:-1] + (1,))
