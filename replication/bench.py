@@ -40,16 +40,23 @@ class _MatmulRecorder(TorchDispatchMode):
         return func(*args, **(kwargs or {}))
 
 
-def _best_of(fn: Callable[[], object], repeats: int, warmup: int = 3) -> float:
-    """Median seconds of ``fn`` over ``repeats`` calls after a warm-up."""
+def _best_of(fn: Callable[[], object], repeats: int, rounds: int = 5, warmup: int = 3) -> float:
+    """Seconds per call of ``fn``: the median of ``repeats`` calls, best of ``rounds`` such rounds.
+
+    The median shrugs off single slow calls; the best round shrugs off a burst of load from other
+    processes on a shared machine, which otherwise moves the result by 10-30%.
+    """
     for _ in range(warmup):
         fn()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    medians = []
+    for _ in range(rounds):
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            fn()
+            times.append(time.perf_counter() - start)
+        medians.append(statistics.median(times))
+    return min(medians)
 
 
 def _matmul_flops(name: str, shapes: tuple) -> int:

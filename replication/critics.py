@@ -88,7 +88,8 @@ class AttentionCritic(nn.Module):
         # Twins and batch share one leading dimension, heads a strided view: (2B, heads, N, d_h). In this
         # 4-d, strided form SDPA takes its fused CPU kernel, with no copies in or out.
         split = (N_TWINS * batch, n, self.heads, self.head_dim)
-        q, k, v = (t.view(split).transpose(1, 2) for t in (self.query(e), self.key(e), F.relu(self.value(e), inplace=True)))
+        query, key, value = self.query(e), self.key(e), F.relu(self.value(e), inplace=True)
+        q, k, v = (t.view(split).transpose(1, 2) for t in (query, key, value))
         if n > 1:
             attended = F.scaled_dot_product_attention(q, k, v, attn_mask=~self.self_mask[:n, :n])
         else:  # a lone agent has no one to attend to

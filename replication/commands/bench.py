@@ -8,7 +8,9 @@ import argparse
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser("bench", help="benchmark env step, action and update cost", description=__doc__)
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a report")
-    p.add_argument("--repeats", type=int, default=30, help="timed repetitions per measurement (default 30)")
+    p.add_argument(
+        "--repeats", type=int, default=30, help="timed calls per round; each result is the best of 5 round medians"
+    )
     p.set_defaults(func=run)
 
 
