@@ -5,6 +5,7 @@ import math
 import gymnasium as gym
 import pytest
 import torch
+from torch.utils._python_dispatch import TorchDispatchMode
 
 from replication import config, train
 from replication.actor import Actor
@@ -88,6 +89,32 @@ def test_attention_output_matches_an_explicit_softmax_attention():
                 merged = torch.relu(merged + critic.merge_attended[t].T @ torch.cat(heads))
                 expected = critic.out.weight[t].T @ merged + critic.out.bias[t, 0]
                 torch.testing.assert_close(q[t, b, i], expected[0], rtol=1e-4, atol=1e-5)
+
+
+class _OpNames(TorchDispatchMode):
+    """Collects the names of the aten ops dispatched inside the block."""
+
+    def __init__(self):
+        super().__init__()
+        self.names: set[str] = set()
+
+    def __torch_dispatch__(self, func, types, args=(), kwargs=None):
+        self.names.add(func.__name__.split(".")[0])
+        return func(*args, **(kwargs or {}))
+
+
+def test_attention_runs_on_the_fused_sdpa_kernel_forward_and_backward():
+    """The 4-d strided call takes SDPA's fused CPU kernel; a change that falls back to its unfused math
+    path (about 2 ms slower per update at paper sizes) would still give right answers, so check it here."""
+    critic = make_critic("attention")
+    act = torch.rand(B, N, ACT, requires_grad=True)
+    ops = _OpNames()
+    with ops:
+        q, _ = critic(torch.randn(B, N, OBS), act)
+        q.sum().backward()
+    assert {"_scaled_dot_product_flash_attention_for_cpu", "_scaled_dot_product_flash_attention_for_cpu_backward"} <= (
+        ops.names
+    )
 
 
 @pytest.mark.parametrize("variant", ["attention", "baseline"])
