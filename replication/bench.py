@@ -3,7 +3,9 @@
 The floor of an update is its FLOPs (``torch.utils.flop_counter.FlopCounterMode``) divided by the
 matmul throughput of this core at the update's own shapes: every mm/bmm/addmm/baddbmm the update
 dispatches is recorded, replayed alone in this process and timed, and the best FLOP/s among them is
-the throughput. Efficiency = floor / measured update time.
+the throughput. Efficiency = floor / measured update time. The report also gives the time the update's
+products take replayed one by one, each shape at its own rate: the update can't beat that either, and
+what it spends beyond it is the non-matmul work (attention kernel, optimiser, element-wise ops, autograd).
 """
 
 from __future__ import annotations
@@ -66,15 +68,17 @@ def _matmul_flops(name: str, shapes: tuple) -> int:
     return 2 * batch * a[-2] * a[-1] * b[-1]
 
 
-def _matmul_throughput(calls: Counter, repeats: int) -> float:
-    """Best FLOP/s among the update's own matrix-product shapes, each replayed alone on fresh tensors."""
-    best = 0.0
-    for name, shapes in calls:
+def _matmul_replay(calls: Counter, repeats: int) -> tuple[float, float]:
+    """Each of the update's matrix-product shapes replayed alone on fresh tensors: the best FLOP/s among
+    them (the floor's rate) and the seconds all the update's products take at their own shapes' rates."""
+    best, seconds_all = 0.0, 0.0
+    for (name, shapes), count in calls.items():
         args = [torch.randn(s) if isinstance(s, tuple) else s for s in shapes]
         op = getattr(torch, name)
         seconds = _best_of(lambda op=op, args=args: op(*args), repeats)
         best = max(best, _matmul_flops(name, shapes) / seconds)
-    return best
+        seconds_all += count * seconds
+    return best, seconds_all
 
 
 def _update_fn(agent: SAC, batch: tuple[torch.Tensor, ...]) -> Callable[[], None]:
@@ -115,7 +119,7 @@ def measure(repeats: int = 30, params: SACParams | None = None, env_params: EnvP
     act_dim = env.action_space.shape[1]
 
     result: dict = {"env_step_us": median_step_us(env)}
-    update_ms, floor_ms, gflop, throughput = {}, {}, {}, {}
+    update_ms, floor_ms, matmul_ms, gflop, throughput = {}, {}, {}, {}, {}
     for variant in ("attention", "baseline"):
         agent = SAC(variant, n, obs_dim, act_dim, params)
         batch = random_batch(params.batch_size, n, obs_dim, act_dim)
@@ -130,10 +134,12 @@ def measure(repeats: int = 30, params: SACParams | None = None, env_params: EnvP
         with recorder:
             update()
         gflop[variant] = flops.get_total_flops() / 1e9
-        throughput[variant] = _matmul_throughput(recorder.calls, repeats)
+        throughput[variant], matmul_seconds = _matmul_replay(recorder.calls, repeats)
         floor_ms[variant] = flops.get_total_flops() / throughput[variant] * 1e3
+        matmul_ms[variant] = matmul_seconds * 1e3
     result["update_ms"] = update_ms
     result["floor_ms"] = floor_ms
+    result["matmul_replay_ms"] = matmul_ms
     result["gflop_per_update"] = gflop
     result["matmul_gflops_per_s"] = {v: throughput[v] / 1e9 for v in throughput}
     result["efficiency"] = {v: floor_ms[v] / update_ms[v] for v in update_ms}
@@ -150,7 +156,7 @@ def report(result: dict) -> str:
         lines.append(
             f"{v:<10} update {result['update_ms'][v]:7.2f} ms   floor {result['floor_ms'][v]:6.2f} ms   "
             f"{result['gflop_per_update'][v]:.2f} GFLOP at {result['matmul_gflops_per_s'][v]:.0f} GFLOP/s   "
-            f"efficiency {result['efficiency'][v]:.2f}"
+            f"efficiency {result['efficiency'][v]:.2f}   matmuls replayed {result['matmul_replay_ms'][v]:6.2f} ms"
         )
     return "\n".join(lines)
 

@@ -13,7 +13,11 @@ SMALL = SACParams(batch_size=8, hidden_sizes=(16, 16), attention_heads=2)
 
 
 def test_json_has_exactly_the_contract_keys_and_consistent_numbers():
-    result = json.loads(bench.as_json(bench.measure(repeats=2, params=SMALL)))
+    measured = bench.measure(repeats=2, params=SMALL)
+    # The floor runs every FLOP at the best shape's rate, the replay each product at its own shape's rate.
+    assert measured["floor_ms"]["baseline"] <= measured["matmul_replay_ms"]["baseline"]
+    assert "matmuls replayed" in bench.report(measured)
+    result = json.loads(bench.as_json(measured))
     assert tuple(sorted(result)) == tuple(sorted(bench.JSON_KEYS))
     assert result["env_step_us"] > 0 and result["act_us"] > 0
     for variant in ("attention", "baseline"):
