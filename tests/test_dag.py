@@ -142,13 +142,23 @@ def test_bad_config_stops_the_dag_before_any_job(tmp_path, override, message):
     assert not (repo / "results").exists(), "no job may run on a bad config"
 
 
-def test_paper_dag_plans_two_training_runs_per_seed(tmp_path):
+@pytest.mark.parametrize("extra", [[], ["paper/ten_seeds.yaml"]], ids=["paper", "ten_seeds"])
+def test_paper_dag_plans_two_training_runs_per_seed(tmp_path, extra):
     repo = copy_repo(tmp_path)
-    plan = snakemake(repo, "-n", "-j2").stdout
-    n_seeds = len(yaml.safe_load((repo / "config.yaml").read_text())["seeds"])
+    plan = snakemake(repo, "-n", "-j2", *(["--configfile", *extra] if extra else [])).stdout
+    merged = {}
+    for name in ["config.yaml", *extra]:
+        merged.update(yaml.safe_load((repo / name).read_text()))
     counts = dict(line.split() for line in plan.splitlines() if line.startswith(("train ", "validate_env ")))
-    assert int(counts["train"]) == 2 * n_seeds
+    assert int(counts["train"]) == 2 * len(merged["seeds"])
     assert int(counts["validate_env"]) == 1
+    outputs = [
+        o.strip()
+        for line in plan.splitlines()
+        if line.strip().startswith("output:")
+        for o in line.split(":", 1)[1].split(",")
+    ]
+    assert outputs and all(o.startswith((merged["results"] + "/", merged["figures"] + "/")) for o in outputs)
 
 
 def test_cluster_profile_dry_runs(tmp_path):
