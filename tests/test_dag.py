@@ -47,6 +47,11 @@ def copy_repo(dest: Path) -> Path:
     return dest
 
 
+def tree_bytes(root: Path) -> dict[str, bytes]:
+    """Every file under root (subfolders included), by relative path, with its bytes."""
+    return {str(p.relative_to(root)): p.read_bytes() for p in root.rglob("*") if p.is_file()}
+
+
 def snakemake(repo: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
     cmd = [sys.executable, "-m", "snakemake", *args]
     env = {**os.environ, "PYTHONPATH": str(repo)}  # the copy's package, not the installed one
@@ -67,8 +72,8 @@ def smoke_dag(tmp_path_factory):
 @pytest.mark.slow
 def test_smoke_dag_writes_every_output_and_only_under_results_smoke(smoke_dag):
     smoke = smoke_dag / "results" / "smoke"
-    committed = {p.name: p.read_bytes() for p in (ROOT / "figures").glob("*")}  # what the copy started with
-    after = {p.name: p.read_bytes() for p in (smoke_dag / "figures").glob("*")}
+    committed = tree_bytes(ROOT / "figures")  # what the copy started with
+    after = tree_bytes(smoke_dag / "figures")
     assert after == committed, "the smoke DAG must not touch the committed figures/"
     spec = json.loads((smoke / "env_spec.json").read_text())
     assert spec["check_env"]["passed"] and any(r.startswith("sac.episodes:") for r in spec["resized"])
