@@ -128,10 +128,8 @@ def measure(repeats: int = 30, params: SACParams | None = None, env_params: EnvP
             obs = batch[0][0]
             result["act_us"] = _best_of(lambda obs=obs, agent=agent: agent.act(obs), 200) * 1e6
         update_ms[variant] = _best_of(update, repeats) * 1e3
-        with FlopCounterMode(display=False) as flops:
-            update()
         recorder = _MatmulRecorder()
-        with recorder:
+        with FlopCounterMode(display=False) as flops, recorder:  # one pass counts FLOPs and records shapes
             update()
         gflop[variant] = flops.get_total_flops() / 1e9
         throughput[variant], matmul_seconds = _matmul_replay(recorder.calls, repeats)
