@@ -5,6 +5,7 @@
 # A list index in a key ("exploration.action_bias[0]") names one element of a list-valued config key.
 # `resizable: true` marks a size or budget (episodes, steps, batch, network, buffer, cadence) that a reduced run such
 # as tests/smoke.yaml shrinks on purpose; `validate-env --allow-resized` reports those differences instead of failing.
+# `subset: true` marks a list of which a config may run a part (a screening of one critic changes no paper value).
 
 # §3.1: the world and the UAVs
 env.world_width: {value: 800, section: "§3.1", note: "world width in px"}
@@ -44,7 +45,7 @@ exploration.noise_std: {value: 0.3, section: "§4.1", note: "exploration noise"}
 
 # §1 and §4: the two compared critics
 sac.attention_heads: {value: 2, section: "§1", note: "two-head attention in the critic"}
-variants: {value: [attention, baseline], section: "§4", note: "critic with multi-head attention vs double Q-network"}
+variants: {value: [attention, baseline], section: "§4", note: "critic with multi-head attention vs double Q-network", subset: true}
 
 # §4.2: evaluation and plotting cadence
 train.eval_every: {value: 20, section: "§4.2", note: "evaluated every 20 episodes", resizable: true}

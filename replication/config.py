@@ -114,14 +114,20 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
             f"[env.speed_min, env.speed_max] = [{env['speed_min']}, {env['speed_max']}]"
         )
     unknown_record = sorted(set(cfg.get("record", {}).get("seeds", [])) - set(cfg.get("seeds", [])))
-    if unknown_record:
+    if unknown_record and "seeds" in cfg:
         problems.append(f"record.seeds: got {unknown_record!r}, expected seeds listed in seeds {cfg['seeds']!r}")
     return problems
 
 
-def validate(cfg: Mapping) -> dict:
-    """Validate a merged config; raise ConfigError listing every problem, one per line."""
-    validator = _Validator(schema())
+def validate(cfg: Mapping, sections: Iterable[str] | None = None) -> dict:
+    """Validate a merged config; raise ConfigError listing every problem, one per line.
+
+    With ``sections``, only those top-level keys are required (a job's config slice, see ``SECTIONS``).
+    """
+    rules = schema()
+    if sections is not None:
+        rules["required"] = sorted(set(sections))
+    validator = _Validator(rules)
     errors = sorted(validator.iter_errors(cfg), key=lambda e: (list(map(str, e.absolute_path)), e.validator))
     problems = [_describe(e) for e in errors]
     if not problems:
@@ -131,18 +137,49 @@ def validate(cfg: Mapping) -> dict:
     return dict(cfg)
 
 
-def load(paths: Iterable[str | Path]) -> dict:
-    """Read, merge (later files win, key by key) and validate config files."""
+def load(paths: Iterable[str | Path], command: str | None = None) -> dict:
+    """Read, merge (later files win, key by key) and validate config files.
+
+    With ``command`` (a key of ``SECTIONS``), only that command's sections are required and only they are
+    returned: reading any other section is a KeyError, so a job can never depend on a value its DAG rule's
+    rerun trigger does not cover.
+    """
     paths = list(paths)
     if not paths:
         raise ConfigError("no config file given: pass --config config.yaml")
     merged: dict = {}
     for path in paths:
         merged = deep_merge(merged, _read_yaml(Path(path)))
-    return validate(merged)
+    if command is None:
+        return validate(merged)
+    sections = SECTIONS[command]
+    return {k: v for k, v in validate(merged, sections).items() if k in sections}
 
 
-def config_hash(cfg: Mapping[str, Any], sections: Iterable[str] = ("env", "sac", "exploration", "train")) -> str:
-    """Short SHA-256 of the sections that determine a training run's bytes."""
+# What shapes a training run's bytes: the run's hash, its folder name and its env validation depend on these.
+RUN_SECTIONS = ("env", "sac", "exploration", "train")
+
+# The top-level config sections each command reads; the DAG gives each job a file with exactly these
+# sections and reruns the job when (and only when) one of them changes.
+SECTIONS: dict[str, tuple[str, ...]] = {
+    "validate-env": RUN_SECTIONS,
+    "train": RUN_SECTIONS,
+    "figure": ("stats", "variants"),
+    "table": ("stats", "train", "variants"),
+    "claims": ("env", "sac", "stats"),
+    "record": ("env", "record"),
+    "episode-figure": ("env",),
+    "attention-figure": ("env",),
+}
+
+
+def config_hash(cfg: Mapping[str, Any], sections: Iterable[str] = RUN_SECTIONS) -> str:
+    """Short SHA-256 of ``sections`` of a config (by default those that determine a training run's bytes)."""
     payload = json.dumps({k: cfg[k] for k in sections}, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(payload.encode()).hexdigest()[:16]
+
+
+def config_slice(cfg: Mapping[str, Any], sections: Iterable[str]) -> str:
+    """The YAML text of ``sections`` of a config: a job's config file, the same bytes for the same values."""
+    header = "# Written by the DAG: the config sections one job reads (see replication.config.SECTIONS).\n"
+    return header + yaml.safe_dump({k: cfg[k] for k in sections}, sort_keys=True, default_flow_style=None)

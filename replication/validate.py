@@ -71,11 +71,20 @@ def load_spec(path: str | Path = DEFAULT_SPEC) -> dict[str, dict[str, Any]]:
             problems.append(f"{key!r}: expected a dotted config key, optionally with one [index]")
         elif not isinstance(entry, dict) or "value" not in entry or not isinstance(entry.get("section"), str):
             problems.append(f"{key}: got {entry!r}, expected a mapping with 'value' and 'section' (a string)")
-        elif not isinstance(entry.get("resizable", False), bool):
-            problems.append(f"{key}.resizable: got {entry['resizable']!r}, expected true or false")
+        else:
+            problems += [
+                f"{key}.{flag}: got {entry[flag]!r}, expected true or false"
+                for flag in ("resizable", "subset")
+                if not isinstance(entry.get(flag, False), bool)
+            ]
     if problems:
         raise ConfigError(f"invalid paper spec {path}:\n  " + "\n  ".join(problems))
     return data
+
+
+def within(spec: Mapping[str, Mapping], cfg: Mapping) -> dict[str, Mapping]:
+    """The spec entries whose top-level section ``cfg`` holds: a job's config slice is checked on its own keys."""
+    return {k: v for k, v in spec.items() if _KEY.match(k)["path"].split(".")[0] in cfg}
 
 
 def lookup(tree: Mapping, key: str) -> Any:
@@ -105,6 +114,11 @@ def same_value(paper: Any, actual: Any) -> bool:
     if isinstance(paper, list | tuple) and isinstance(actual, list | tuple):
         return len(paper) == len(actual) and all(same_value(p, a) for p, a in zip(paper, actual, strict=True))
     return paper == actual
+
+
+def _part_of(actual: Any, paper: Any) -> bool:
+    """A non-empty list whose items all appear in the paper's list (a ``subset: true`` spec entry)."""
+    return isinstance(actual, list | tuple) and bool(actual) and all(a in paper for a in actual)
 
 
 def _env_value(params: EnvParams, key: str) -> Any:
@@ -137,6 +151,8 @@ def compare(spec: Mapping[str, Mapping], cfg: Mapping, env: MultiUAVEnv | None =
             if not same_value(actual, live):  # the env does not carry its own config: never excusable
                 mismatches.append(Mismatch(key, section, paper, "env", live))
                 continue
+        if entry.get("subset") and _part_of(actual, paper):
+            continue
         if not same_value(paper, actual):
             mismatches.append(Mismatch(key, section, paper, "config", actual, resizable=resizable))
     return mismatches

@@ -2,6 +2,8 @@
 # it runs every rule of the DAG in seconds. Only sizes change; the env and every paper constant stay as they are.
 results: results/smoke
 figures: results/smoke/figures
+runs: results/smoke/runs
+allow_resized: true   # the sizes below are smaller than the paper's; every other paper value must still match
 seeds: [0, 1]
 env:
   max_steps: 40

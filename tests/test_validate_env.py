@@ -52,7 +52,9 @@ def test_validate_env_on_config_yaml_writes_deterministic_json(tmp_path):
     assert summary["check_env"] == {"passed": True, "warnings": []}
     assert summary["spaces"]["observation"]["shape"] == [3, 31]
     assert summary["spaces"]["action"] == {"shape": [3, 2], "dtype": "float32", "low": -1.0, "high": 1.0}
-    assert set(summary["paper_values"]) == set(SPEC)
+    # validate-env checks the run sections (what shapes a run); the DAG checks the rest before any job starts
+    assert set(summary["paper_values"]) == set(validate.within(SPEC, dict.fromkeys(config.RUN_SECTIONS)))
+    assert "variants" not in summary["paper_values"] and "env.world_width" in summary["paper_values"]
     assert summary["paper_values"]["env.world_width"] == {"section": "§3.1", "paper": 800, "config": 800, "env": 800}
     assert summary["resized"] == []
     assert "env.target_radius" in summary["assumptions"] and "env.world_width" not in summary["assumptions"]

@@ -41,7 +41,7 @@ def with_train_gflop(provenance, cfg):
 
 
 def run(args: argparse.Namespace) -> int:
-    cfg = config.load(args.config)
+    cfg = config.load(args.config, command="claims")
     from replication import aggregate, claims
     from replication.atomic import write_text
 

@@ -46,7 +46,7 @@ def _run(make, args: argparse.Namespace, **kwargs) -> int:
     from replication.model import ModelError
     from replication.record import RecordError
 
-    cfg = config.load(args.config)
+    cfg = config.load(args.config, command=args.command)
     try:
         info = make(cfg, args.run, args.out_png, args.out_svg, episode=args.episode, **kwargs)
     except (ModelError, RecordError) as exc:

@@ -32,7 +32,7 @@ def run(args: argparse.Namespace) -> int:
     from replication import record  # heavy imports after argument parsing
     from replication.model import ModelError
 
-    cfg = config.load(args.config)
+    cfg = config.load(args.config, command="record")
     try:
         summary = record.record(cfg, args.run, args.out, episodes=args.episodes, variant=args.variant)
     except (ModelError, record.RecordError) as exc:

@@ -27,7 +27,7 @@ def add_parser(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from replication import train  # heavy imports after argument parsing
 
-    cfg = config.load(args.config)
+    cfg = config.load(args.config, command="train")
     try:
         provenance = train.run(
             cfg, args.variant, args.seed, args.out, checkpoint=args.checkpoint, progress=not args.no_progress

@@ -34,8 +34,8 @@ def run(args: argparse.Namespace) -> int:
     from replication.atomic import write_text
     from replication.env import MultiUAVEnv
 
-    cfg = config.load(args.config)
-    spec = validate.load_spec(args.spec or validate.DEFAULT_SPEC)
+    cfg = config.load(args.config, command="validate-env")
+    spec = validate.within(validate.load_spec(args.spec or validate.DEFAULT_SPEC), cfg)
     mismatches = validate.compare(spec, cfg, MultiUAVEnv(config=cfg["env"]))
     resized = [m for m in mismatches if m.resizable] if args.allow_resized else []
     mismatches = [m for m in mismatches if m not in resized]
