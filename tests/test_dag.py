@@ -1,17 +1,16 @@
 """The real snakemake DAG: the smoke config end to end, twice, byte for byte; bad configs stop it at start."""
 
 import json
-import os
-import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import pandas as pd
 import pytest
 import yaml
+from conftest import ROOT, copy_repo, snakemake, tree_bytes
 
-ROOT = Path(__file__).resolve().parent.parent
+from replication import config
+
 SMOKE_FIGURES = "results/smoke/figures"
 DETERMINISTIC = [
     "fig3_reward.png",
@@ -31,60 +30,26 @@ DETERMINISTIC = [
 ]
 
 
-def copy_repo(dest: Path) -> Path:
-    """The tracked and untracked-but-not-ignored files of the repository, as a fresh checkout would have them."""
-    listed = subprocess.run(
-        ["git", "ls-files", "--cached", "--others", "--exclude-standard"],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout.split()
-    for name in listed:
-        if (ROOT / name).is_file():
-            (dest / name).parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy2(ROOT / name, dest / name)
-    return dest
-
-
-def tree_bytes(root: Path) -> dict[str, bytes]:
-    """Every file under root (subfolders included), by relative path, with its bytes."""
-    return {str(p.relative_to(root)): p.read_bytes() for p in root.rglob("*") if p.is_file()}
-
-
-def snakemake(repo: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    cmd = [sys.executable, "-m", "snakemake", *args]
-    env = {**os.environ, "PYTHONPATH": str(repo)}  # the copy's package, not the installed one
-    result = subprocess.run(cmd, cwd=repo, capture_output=True, text=True, env=env)
-    if check and result.returncode != 0:
-        pytest.fail(f"snakemake {' '.join(args)} failed:\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}")
-    return result
-
-
-@pytest.fixture(scope="module")
-def smoke_dag(tmp_path_factory):
-    """Run the smoke DAG from scratch in a copy of the repository; return the copy."""
-    repo = copy_repo(tmp_path_factory.mktemp("repo"))
-    snakemake(repo, "-j2", "--configfile", "tests/smoke.yaml")
-    return repo
-
-
 @pytest.mark.slow
 def test_smoke_dag_writes_every_output_and_only_under_results_smoke(smoke_dag):
     smoke = smoke_dag / "results" / "smoke"
     committed = tree_bytes(ROOT / "figures")  # what the copy started with
     after = tree_bytes(smoke_dag / "figures")
     assert after == committed, "the smoke DAG must not touch the committed figures/"
-    spec = json.loads((smoke / "env_spec.json").read_text())
-    assert spec["check_env"]["passed"] and any(r.startswith("sac.episodes:") for r in spec["resized"])
     cfg = yaml.safe_load((smoke_dag / "tests" / "smoke.yaml").read_text())
+    (run_folder,) = (smoke / "runs").iterdir()  # one run configuration: runs/<hash>/
+    merged = config.load([smoke_dag / "config.yaml", smoke_dag / "tests" / "smoke.yaml"])
+    assert run_folder.name == config.config_hash(merged)
+    assert config.load([run_folder / "config.yaml"], command="train") == {k: merged[k] for k in config.RUN_SECTIONS}
+    spec = json.loads((run_folder / "env_spec.json").read_text())
+    assert spec["check_env"]["passed"] and any(r.startswith("sac.episodes:") for r in spec["resized"])
     for variant in ("attention", "baseline"):
         for seed in cfg["seeds"]:
-            run = smoke / "runs" / variant / f"seed{seed}"
+            run = run_folder / variant / f"seed{seed}"
             for name in ("episodes.csv", "eval.csv", "provenance.json", "model.pt"):
                 assert (run / name).stat().st_size > 0
-            assert (smoke / "benchmarks" / "train" / f"{variant}_seed{seed}.tsv").exists()
-            assert (smoke / "logs" / "train" / f"{variant}_seed{seed}.log").exists()
+            assert (run_folder / "benchmarks" / "train" / f"{variant}_seed{seed}.tsv").exists()
+            assert (run_folder / "logs" / "train" / f"{variant}_seed{seed}.log").exists()
     episodes = pd.read_parquet(smoke / "episodes.parquet")
     assert len(episodes) == 2 * len(cfg["seeds"]) * cfg["sac"]["episodes"]
     assert not episodes.duplicated(["variant", "seed", "episode"]).any()
@@ -163,7 +128,8 @@ def test_paper_dag_plans_two_training_runs_per_seed(tmp_path, extra):
         if line.strip().startswith("output:")
         for o in line.split(":", 1)[1].split(",")
     ]
-    assert outputs and all(o.startswith((merged["results"] + "/", merged["figures"] + "/")) for o in outputs)
+    folders = (merged["results"] + "/", merged["figures"] + "/", merged["runs"] + "/")
+    assert outputs and all(o.startswith(folders) for o in outputs)
 
 
 def test_cluster_profile_dry_runs(tmp_path):

@@ -1,0 +1,85 @@
+# Analysis stage, per scenario: the runs aggregated into tidy tables, the learning curves (Figs. 3-4 and the
+# success rate), the results table and the claims verdicts. Rules find their scenario from their output
+# folder ({results} or {figures}); each reads its config from <results>/config/<command>.yaml.
+
+
+rule config_slice:
+    output:
+        "{results}/config/{command}.yaml",
+    params:
+        # The rerun trigger: the file is rewritten (and its readers rerun) exactly when these sections change.
+        sections_hash=lambda w: rc.config_hash(BY_RESULTS[w.results].cfg, rc.SECTIONS[w.command]),
+    log:
+        "{results}/logs/config/{command}.log",
+    run:
+        write_config(output[0], log[0], BY_RESULTS[wildcards.results].cfg, rc.SECTIONS[wildcards.command])
+
+
+rule aggregate:
+    input:
+        episodes=lambda w: run_files(BY_RESULTS[w.results], "episodes.csv"),
+        evals=lambda w: run_files(BY_RESULTS[w.results], "eval.csv"),
+    output:
+        episodes="{results}/episodes.parquet",
+        eval="{results}/eval.parquet",
+    params:
+        runs=lambda w, input: [os.path.dirname(f) for f in input.episodes],
+    log:
+        "{results}/logs/aggregate.log",
+    shell:
+        "python -m replication aggregate --runs {params.runs} --episodes-out {output.episodes}"
+        " --eval-out {output.eval} > {log} 2>&1"
+
+
+rule curve:
+    input:
+        config=sliced_config("figure"),
+        episodes=lambda w: f"{BY_FIGURES[w.figures].results}/episodes.parquet",
+    output:
+        png=report("{figures}/{curve}.png", caption="report/curve.rst", category=REPORT_FIGURES, subcategory="{figures}"),
+        svg="{figures}/{curve}.svg",
+    params:
+        kind=lambda w: CURVES[w.curve],
+        sections_hash=sections_hash("figure"),
+    log:
+        f"{LOGS}/{{figures}}/{{curve}}.log",
+    shell:
+        "python -m replication figure --config {input.config} --kind {params.kind} --episodes {input.episodes}"
+        " --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+
+
+rule table:
+    input:
+        config=sliced_config("table"),
+        episodes=lambda w: f"{BY_FIGURES[w.figures].results}/episodes.parquet",
+        eval=lambda w: f"{BY_FIGURES[w.figures].results}/eval.parquet",
+    output:
+        md=report("{figures}/table1_results.md", caption="report/table1_results.rst", category="Results", subcategory="{figures}"),
+        csv="{figures}/table1_results.csv",
+    params:
+        sections_hash=sections_hash("table"),
+    log:
+        f"{LOGS}/{{figures}}/table.log",
+    shell:
+        "python -m replication table --config {input.config} --episodes {input.episodes} --eval {input.eval}"
+        " --out-md {output.md} --out-csv {output.csv} > {log} 2>&1"
+
+
+rule claims:
+    input:
+        config=sliced_config("claims"),
+        episodes=lambda w: f"{BY_FIGURES[w.figures].results}/episodes.parquet",
+        eval=lambda w: f"{BY_FIGURES[w.figures].results}/eval.parquet",
+        claims="paper/claims.yaml",
+        provenance=lambda w: run_files(BY_FIGURES[w.figures], "provenance.json"),
+    output:
+        md=report("{figures}/claims.md", caption="report/claims.rst", category="Results", subcategory="{figures}"),
+        csv="{figures}/claims.csv",
+    params:
+        runs=lambda w, input: [os.path.dirname(f) for f in input.provenance],
+        sections_hash=sections_hash("claims"),
+    log:
+        f"{LOGS}/{{figures}}/claims.log",
+    shell:
+        "python -m replication claims --config {input.config} --episodes {input.episodes} --eval {input.eval}"
+        " --claims {input.claims} --runs {params.runs} --out-md {output.md} --out-csv {output.csv} > {log} 2>&1"

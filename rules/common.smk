@@ -1,0 +1,167 @@
+# Configuration, scenarios and paths shared by every stage.
+#
+# A *scenario* is one merged configuration with its own `results` and `figures` folders: the main one
+# (config.yaml and every --configfile) plus one per name in `scenarios` (paper/scenarios/NAME.yaml merged
+# over the main one). Rules find their scenario from the folder of their output; training runs live
+# under `runs/<hash>/`, named by the hash of the sections that shape their bytes, so scenarios and
+# overlays that share those sections share the runs.
+#
+# Rerun triggers: a job reads its config from a file holding exactly the sections it reads
+# (`replication.config.SECTIONS`): `runs/<hash>/config.yaml` for validation and training, and
+# `<results>/config/<command>.yaml` for the rest. Each such file is rewritten only when its sections
+# change, so a change reruns exactly the jobs that read it, in one invocation. No input is ancient().
+
+import hashlib
+import json
+import os
+import re
+from dataclasses import dataclass
+
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
+
+import replication.config as rc
+import replication.validate as rv
+from replication.atomic import write_text
+
+SPEC = "paper/spec.yaml"
+SCENARIO_DIR = "paper/scenarios"
+CURVES = {"fig3_reward": "reward", "fig4_steps": "steps", "success_rate": "success"}  # file stem -> --kind
+EPISODE_FIGURES = {"fig1_episode": "episode-figure", "attention_weights": "attention-figure"}  # stem -> command
+SLICED = [c for c in rc.SECTIONS if rc.SECTIONS[c] != rc.RUN_SECTIONS]  # commands fed a <results>/config/ file
+REPORT_FIGURES = "Figures"
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One merged configuration of this invocation and where its outputs go."""
+
+    name: str  # "main" for config.yaml + --configfile overlays
+    cfg: dict
+    results: str
+    figures: str
+    run_hash: str  # names its runs' folder: rc.config_hash of the run sections
+
+
+def _fail_on_paper_mismatches(scenario_name: str, cfg: dict) -> None:
+    """Stop before any job when a paper value differs (resizable sizes pass where allow_resized is set)."""
+    mismatches = [
+        m for m in rv.compare(rv.load_spec(SPEC), cfg) if not (cfg["allow_resized"] and m.resizable)
+    ]
+    if mismatches:
+        lines = "\n  ".join(str(m) for m in mismatches)
+        raise WorkflowError(f"scenario {scenario_name}: {len(mismatches)} value(s) differ from the paper:\n  {lines}")
+
+
+def _scenario(name: str, cfg: dict) -> Scenario:
+    _fail_on_paper_mismatches(name, cfg)
+    return Scenario(name, cfg, cfg["results"], cfg["figures"], rc.config_hash(cfg))
+
+
+def _overlay_scenario(name: str, main: dict) -> Scenario:
+    """paper/scenarios/NAME.yaml over the main config; its folders default to <results>/NAME, <figures>/NAME."""
+    path = f"{SCENARIO_DIR}/{name}.yaml"
+    overlay = rc.read_yaml(path, "scenario file") or {}
+    shared = sorted({"runs", "scenarios", "allow_resized"} & set(overlay))
+    if shared:
+        raise WorkflowError(f"{path}: sets {', '.join(shared)}; a scenario shares these with the main config")
+    folders = {"results": f"{main['results']}/{name}", "figures": f"{main['figures']}/{name}", "scenarios": []}
+    try:
+        cfg = rc.validate(rc.deep_merge(rc.deep_merge(main, folders), overlay))
+    except rc.ConfigError as exc:
+        raise WorkflowError(f"{path}: {exc}")
+    return _scenario(name, cfg)
+
+
+def _unique(scenarios: list[Scenario], folder: str) -> dict[str, Scenario]:
+    by_folder = {}
+    for s in scenarios:
+        other = by_folder.setdefault(getattr(s, folder), s)
+        if other is not s:
+            raise WorkflowError(f"scenarios {other.name} and {s.name} both write to {folder} {getattr(s, folder)}")
+    return by_folder
+
+
+try:  # one line per problem, naming the key, the value and what was expected; then snakemake's own check
+    rc.validate(config)
+except rc.ConfigError as exc:
+    raise WorkflowError(str(exc))
+validate(config, str(rc.schema_path()))
+
+# config.yaml first, then every --configfile, in order: the same merge snakemake did.
+CONFIG_FILES = ["config.yaml", *[str(f) for f in workflow.overwrite_configfiles]]
+if rc.load(CONFIG_FILES) != config:
+    raise WorkflowError(
+        "--config KEY=VALUE overrides cannot reach the jobs: put them in a YAML file and pass --configfile FILE"
+    )
+
+RUNS = config["runs"]
+MAIN = _scenario("main", config)
+NAMED = [_overlay_scenario(name, config) for name in config["scenarios"]]
+SCENARIOS = [MAIN, *NAMED]
+BY_RESULTS = _unique(SCENARIOS, "results")
+BY_FIGURES = _unique(SCENARIOS, "figures")
+RUN_CONFIGS = {s.run_hash: s.cfg for s in SCENARIOS}
+VARIANTS = sorted({v for s in SCENARIOS for v in s.cfg["variants"]})
+RUN = f"{RUNS}/{{hash}}/{{variant}}/seed{{seed}}"  # one training run's folder
+RUN_SPEC_HASH = hashlib.sha256(
+    json.dumps(rv.within(rv.load_spec(SPEC), dict.fromkeys(rc.RUN_SECTIONS)), sort_keys=True).encode()
+).hexdigest()[:16]
+LOGS = f"{MAIN.results}/logs"  # logs of the rules that write into a figures folder (committed: no logs there)
+
+
+wildcard_constraints:
+    results="|".join(map(re.escape, BY_RESULTS)),
+    figures="|".join(map(re.escape, BY_FIGURES)),
+    hash=r"[0-9a-f]{16}",
+    variant="|".join(VARIANTS),
+    seed=r"\d+",
+    curve="|".join(CURVES),
+    stem="|".join(EPISODE_FIGURES),
+    command="|".join(SLICED),
+
+
+def run_files(s: Scenario, name: str) -> list[str]:
+    """``name`` (episodes.csv, ...) of every (variant, seed) run of a scenario."""
+    return expand(f"{RUNS}/{s.run_hash}/{{variant}}/seed{{seed}}/{name}", variant=s.cfg["variants"], seed=s.cfg["seeds"])
+
+
+def sample_seed(s: Scenario) -> int:
+    """The training seed drawn in Fig. 1 and the attention figure."""
+    return (s.cfg["record"]["seeds"] or s.cfg["seeds"])[0]
+
+
+def targets(s: Scenario) -> list[str]:
+    """Every final output of a scenario."""
+    cfg, results, figures = s.cfg, s.results, s.figures
+    files = expand(f"{figures}/{{curve}}.{{ext}}", curve=CURVES, ext=["png", "svg"])
+    files += expand(f"{figures}/{{name}}.{{ext}}", name=["table1_results", "claims"], ext=["md", "csv"])
+    files += expand(
+        f"{results}/recordings/{{variant}}_seed{{seed}}.rrd", variant=cfg["variants"], seed=cfg["record"]["seeds"]
+    )
+    if "attention" in cfg["variants"]:
+        files += expand(f"{figures}/{{stem}}.{{ext}}", stem=EPISODE_FIGURES, ext=["png", "svg"])
+    return [f"{RUNS}/{s.run_hash}/env_spec.json", *files]
+
+
+def write_config(path: str, log: str, cfg: dict, sections) -> None:
+    """Write a job's config file (``sections`` of ``cfg``) and a log line saying what it holds."""
+    write_text(path, rc.config_slice(cfg, sections))
+    write_text(log, f"{path}: sections {', '.join(sections)}\n")
+
+
+def scenario_of(wildcards) -> Scenario:
+    """The scenario a job belongs to, from the results or figures folder of its output."""
+    if "results" in wildcards.keys():
+        return BY_RESULTS[wildcards.results]
+    return BY_FIGURES[wildcards.figures]
+
+
+def sliced_config(command: str):
+    """Input function: the <results>/config/<command>.yaml file of the job's scenario."""
+    return lambda w: f"{scenario_of(w).results}/config/{command}.yaml"
+
+
+def sections_hash(command: str):
+    """Param function: the hash of the config sections ``command`` reads (the job's rerun trigger)."""
+    return lambda w: rc.config_hash(scenario_of(w).cfg, rc.SECTIONS[command])

@@ -1,0 +1,35 @@
+# Episodes stage, per scenario: rerun recordings of the trained policies' evaluation episodes, Fig. 1 and the
+# attention figure of the sample run (the first of record.seeds).
+
+
+rule record:
+    input:
+        config=sliced_config("record"),
+        model=lambda w: f"{RUNS}/{BY_RESULTS[w.results].run_hash}/{w.variant}/seed{w.seed}/model.pt",
+    output:
+        "{results}/recordings/{variant}_seed{seed}.rrd",
+    params:
+        run=lambda w, input: os.path.dirname(input.model),
+        sections_hash=sections_hash("record"),
+    log:
+        "{results}/logs/record/{variant}_seed{seed}.log",
+    shell:
+        "python -m replication record --config {input.config} --run {params.run} --out {output} > {log} 2>&1"
+
+
+rule episode_figure:
+    input:
+        config=lambda w: f"{BY_FIGURES[w.figures].results}/config/{EPISODE_FIGURES[w.stem]}.yaml",
+        model=lambda w: f"{RUNS}/{BY_FIGURES[w.figures].run_hash}/attention/seed{sample_seed(BY_FIGURES[w.figures])}/model.pt",
+    output:
+        png=report("{figures}/{stem}.png", caption="report/episode_figure.rst", category=REPORT_FIGURES, subcategory="{figures}"),
+        svg="{figures}/{stem}.svg",
+    params:
+        command=lambda w: EPISODE_FIGURES[w.stem],
+        run=lambda w, input: os.path.dirname(input.model),
+        sections_hash=lambda w: rc.config_hash(BY_FIGURES[w.figures].cfg, rc.SECTIONS[EPISODE_FIGURES[w.stem]]),
+    log:
+        f"{LOGS}/{{figures}}/{{stem}}.log",
+    shell:
+        "python -m replication {params.command} --config {input.config} --run {params.run}"
+        " --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"

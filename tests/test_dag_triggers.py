@@ -1,0 +1,148 @@
+"""Rerun triggers of the real smoke DAG: a config change reruns exactly the jobs that read it, in one invocation;
+runs are shared by every overlay and scenario whose run sections are equal."""
+
+import shutil
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+from conftest import snakemake
+
+from replication import config
+
+SMOKE = ("--configfile", "tests/smoke.yaml")
+AFTER_RUNS = {"aggregate", "curve", "table", "claims", "record", "episode_figure"}  # everything fed by the runs
+RETRAIN = {"run_config", "validate_env", "train", *AFTER_RUNS}
+
+
+def planned(repo: Path, *configfiles: str, target: str | None = None) -> dict[str, int]:
+    """{rule: job count} of a dry run on the smoke config plus ``configfiles`` (``all`` left out)."""
+    args = ["-n", *([target] if target else []), *SMOKE, *configfiles]  # --configfile takes every word after it
+    out = snakemake(repo, *args).stdout
+    if "Nothing to be done" in out:
+        return {}
+    table = out.split("Job stats:", 1)[1].split("total", 1)[0]
+    counts = dict(line.split() for line in table.splitlines()[3:] if line.strip())
+    return {rule: int(n) for rule, n in counts.items() if rule != "all"}
+
+
+def overlay(repo: Path, name: str, text: str) -> str:
+    (repo / name).write_text(text)
+    return name
+
+
+@pytest.fixture
+def done_dag(smoke_dag, tmp_path):
+    """A private copy of the completed smoke DAG (outputs, checkpoints and snakemake's metadata), free to change."""
+    repo = tmp_path / "repo"
+    shutil.copytree(smoke_dag, repo, symlinks=True)
+    return repo
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("section", "text", "expected", "slices"),
+    [
+        ("env", "env: {reward: {v_opt: 21}}", RETRAIN, 4),  # claims, record and both episode figures read env
+        ("sac", "sac: {batch_size: 16}", RETRAIN, 1),  # claims reads sac (training FLOPs)
+        ("exploration", "exploration: {action_bias: [0.5, 0.1]}", RETRAIN, 0),
+        ("train", "train: {eval_episodes: 3}", RETRAIN, 1),  # the table reads train.eval_episodes
+        ("seeds", "seeds: [0]\nrecord: {seeds: [0]}", {"aggregate", "curve", "table", "claims"}, 0),
+        ("stats", "stats: {bootstrap_samples: 100}", {"curve", "table", "claims"}, 3),
+        ("record", "record: {episodes: 1}", {"record"}, 1),
+    ],
+)
+def test_a_one_key_overlay_plans_exactly_the_rules_that_read_it(smoke_dag, section, text, expected, slices):
+    plan = planned(smoke_dag, overlay(smoke_dag, f"{section}_overlay.yaml", text))
+    assert set(plan) - {"config_slice"} == expected
+    assert plan.get("config_slice", 0) == slices
+    if "train" in expected:
+        assert plan["train"] == 4, "a changed run section retrains every run, in the same invocation"
+
+
+@pytest.mark.slow
+def test_a_stats_change_rewrites_the_table_and_retrains_nothing(done_dag):
+    smoke = done_dag / "results" / "smoke"
+    runs = {p: p.stat().st_mtime_ns for p in (smoke / "runs").rglob("episodes.csv")}
+    table = (smoke / "figures" / "table1_results.md").read_bytes()
+    changed = overlay(done_dag, "stats.yaml", "stats: {bootstrap_samples: 150}")
+    result = snakemake(done_dag, "-j2", *SMOKE, changed)
+    log = result.stdout + result.stderr
+    assert "rule train:" not in log and "localrule table:" in log
+    assert {p: p.stat().st_mtime_ns for p in runs} == runs
+    assert (smoke / "figures" / "table1_results.md").read_bytes() != table
+    assert planned(done_dag, changed) == {}, "one invocation brings every output up to date"
+
+
+@pytest.mark.slow
+def test_a_sac_change_retrains_every_run_in_one_invocation_beside_the_old_ones(done_dag):
+    smoke = done_dag / "results" / "smoke"
+    (old,) = (smoke / "runs").iterdir()
+    before = {p: p.read_bytes() for p in old.rglob("*.csv")}
+    changed = overlay(done_dag, "sac.yaml", "sac: {batch_size: 16}")
+    snakemake(done_dag, "-j2", *SMOKE, changed)
+    merged = config.load([done_dag / "config.yaml", done_dag / "tests" / "smoke.yaml", done_dag / changed])
+    new = smoke / "runs" / config.config_hash(merged)
+    assert len(list(new.glob("*/seed*/episodes.csv"))) == 4
+    assert {p: p.read_bytes() for p in old.rglob("*.csv")} == before, "a run of another config is never touched"
+    episodes = pd.read_parquet(smoke / "episodes.parquet")
+    new_rows = pd.read_csv(new / "baseline" / "seed0" / "episodes.csv")
+    assert episodes.query("variant == 'baseline' and seed == 0")["return"].tolist() == new_rows["return"].tolist()
+    assert planned(done_dag, changed) == {}
+
+
+@pytest.mark.slow
+def test_an_overlay_that_adds_seeds_trains_only_the_new_ones(smoke_dag):
+    more = overlay(
+        smoke_dag,
+        "more_seeds.yaml",
+        "results: results/smoke/three\nfigures: results/smoke/three/figures\nseeds: [0, 1, 2]\n",
+    )
+    plan = planned(smoke_dag, more)
+    assert plan["train"] == 2, "seeds 0 and 1 are shared with the smoke runs; only seed 2 trains (both variants)"
+    assert "validate_env" not in plan and "run_config" not in plan
+
+
+@pytest.mark.slow
+def test_scenarios_run_beside_the_main_config_and_share_its_runs(done_dag):
+    scenarios = done_dag / "paper" / "scenarios"
+    scenarios.mkdir(exist_ok=True)
+    (scenarios / "tight_stats.yaml").write_text("stats: {bootstrap_samples: 100}\n")
+    (scenarios / "cruise.yaml").write_text("env: {reward: {v_opt: 22}}\n")
+    listing = overlay(done_dag, "with_scenarios.yaml", "scenarios: [tight_stats, cruise]\n")
+    plan = planned(done_dag, listing, target="scenarios")
+    assert plan["train"] == 4, "only cruise changes a run section; tight_stats reuses the smoke runs"
+    assert plan["aggregate"] == 2 and plan["table"] == 2 and plan["curve"] == 6
+    out = snakemake(done_dag, "-n", "scenarios", *SMOKE, listing).stdout
+    assert "results/smoke/figures/tight_stats/table1_results.md" in out
+    assert "results/smoke/figures/cruise/claims.md" in out
+
+
+@pytest.mark.parametrize(
+    ("scenario", "message"),
+    [
+        ("sac: {gamma: 0.9}", "sac.gamma: paper §4.1 says 0.98, config has 0.9"),
+        ("runs: elsewhere", "sets runs; a scenario shares these with the main config"),
+        ("sac: {episodes: many}", "sac.episodes: got 'many', expected a value of type integer"),
+    ],
+)
+def test_a_scenario_that_changes_a_paper_value_stops_the_dag_before_any_job(tmp_path, scenario, message):
+    from conftest import copy_repo
+
+    repo = copy_repo(tmp_path)
+    (repo / "paper" / "scenarios").mkdir(exist_ok=True)
+    (repo / "paper" / "scenarios" / "bad.yaml").write_text(scenario + "\n")
+    listing = overlay(repo, "with_bad.yaml", "scenarios: [bad]\n")
+    result = snakemake(repo, "-j2", *SMOKE, listing, check=False)
+    assert result.returncode != 0 and message in result.stdout + result.stderr
+    assert not (repo / "results").exists()
+
+
+def test_every_command_declares_the_sections_it_reads():
+    cfg = config.load(["config.yaml"])
+    for command, sections in config.SECTIONS.items():
+        assert set(sections) <= set(cfg), command
+        sliced = yaml.safe_load(config.config_slice(cfg, sections))
+        assert sliced == {k: cfg[k] for k in sections}, f"{command}: the slice must round-trip exactly"
+        assert config.config_hash(sliced, sections) == config.config_hash(cfg, sections)
