@@ -8,4 +8,4 @@ import gymnasium as gym
 ENV_ID = "replication/MultiUAV-v0"
 
 if ENV_ID not in gym.registry:
-    gym.register(id=ENV_ID, entry_point="replication.env:MultiUAVEnv")
+    gym.register(id=ENV_ID, entry_point="replication.world.env:MultiUAVEnv")

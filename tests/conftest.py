@@ -4,7 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from replication import config, train
+from replication import config
+from replication.learn import train
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE_CONFIGS = [str(ROOT / "config.yaml"), str(ROOT / "tests" / "smoke.yaml")]

@@ -11,12 +11,12 @@ import pandas as pd
 import pytest
 import yaml
 
-from replication import aggregate, claims, table
+from replication.analysis import aggregate, claims, table
 from replication.commands import aggregate as aggregate_cmd
 from replication.commands import claims as claims_cmd
 from replication.commands import figures as figures_cmd
 from replication.commands import table as table_cmd
-from replication.train import EPISODE_COLUMNS, EVAL_COLUMNS
+from replication.learn.train import EPISODE_COLUMNS, EVAL_COLUMNS
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE = ["--config", str(ROOT / "config.yaml"), "--config", str(ROOT / "tests" / "smoke.yaml")]

@@ -6,8 +6,8 @@ import pytest
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
-from replication import bench
-from replication.sac import SAC, SACParams
+from replication.checks import bench
+from replication.learn.sac import SAC, SACParams
 
 SMALL = SACParams(batch_size=8, hidden_sizes=(16, 16), attention_heads=2)
 

@@ -13,8 +13,8 @@ import yaml
 from gymnasium.utils.env_checker import check_env
 
 import replication
-from replication import rewards
-from replication.env import OUTCOMES, TARGET_COLOR, UAV_COLORS, EnvParams, MultiUAVEnv, RewardParams
+from replication.world import rewards
+from replication.world.env import OUTCOMES, TARGET_COLOR, UAV_COLORS, EnvParams, MultiUAVEnv, RewardParams
 
 ROOT = Path(__file__).resolve().parent.parent
 SLOW = np.array([-1.0, 0.0])  # speed change -5 (floored at 5 px/step), no turn

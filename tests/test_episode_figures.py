@@ -6,9 +6,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from replication import cli, config, episode_figures, record, train
-from replication.env import UAV_COLORS
-from replication.model import ModelError
+from replication import cli, config
+from replication.episodes import figures as episode_figures
+from replication.episodes import recording as record
+from replication.learn import train
+from replication.learn.model import ModelError
+from replication.world.env import UAV_COLORS
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE = [str(ROOT / "config.yaml"), str(ROOT / "tests" / "smoke.yaml")]

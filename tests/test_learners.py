@@ -7,11 +7,12 @@ import pytest
 import torch
 from torch.utils._python_dispatch import TorchDispatchMode
 
-from replication import config, train
-from replication.actor import Actor
-from replication.critics import AttentionCritic, BaselineCritic, attention_entropy
-from replication.sac import SAC, SACParams
-from replication.wrappers import AgentAxis
+from replication import config
+from replication.learn import train
+from replication.learn.actor import Actor
+from replication.learn.critics import AttentionCritic, BaselineCritic, attention_entropy
+from replication.learn.sac import SAC, SACParams
+from replication.world.wrappers import AgentAxis
 
 N, OBS, ACT, B = 3, 7, 2, 5
 SMALL = SACParams(batch_size=B, hidden_sizes=(16, 16), attention_heads=2)

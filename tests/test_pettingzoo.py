@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from pettingzoo.test import parallel_api_test
 
-from replication import rewards
-from replication.env import EnvParams, MultiUAVEnv
-from replication.parallel_env import MultiUAVParallelEnv, parallel_env
+from replication.world import rewards
+from replication.world.env import EnvParams, MultiUAVEnv
+from replication.world.parallel_env import MultiUAVParallelEnv, parallel_env
 
 
 def test_parallel_api_test_passes_without_warnings():

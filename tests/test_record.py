@@ -9,8 +9,11 @@ import numpy as np
 import pytest
 import torch
 
-from replication import cli, config, record, rewards, train
-from replication.model import ModelError, load_model
+from replication import cli, config
+from replication.episodes import recording as record
+from replication.learn import train
+from replication.learn.model import ModelError, load_model
+from replication.world import rewards
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE = [str(ROOT / "config.yaml"), str(ROOT / "tests" / "smoke.yaml")]

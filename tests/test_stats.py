@@ -1,9 +1,9 @@
-"""``replication.stats``: bootstrap CIs, IQM, probability of improvement and binning on known arrays."""
+"""``replication.analysis.stats``: bootstrap CIs, IQM, probability of improvement and binning on known arrays."""
 
 import numpy as np
 import pytest
 
-from replication import stats
+from replication.analysis import stats
 
 
 def test_bootstrap_ci_covers_the_mean_and_is_deterministic_under_a_seed():

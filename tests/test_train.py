@@ -13,9 +13,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from replication import config, train
-from replication.env import MultiUAVEnv
-from replication.sac import NonFiniteLoss
+from replication import config
+from replication.learn import train
+from replication.learn.sac import NonFiniteLoss
+from replication.world.env import MultiUAVEnv
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE = [str(ROOT / "config.yaml"), str(ROOT / "tests" / "smoke.yaml")]

@@ -12,8 +12,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from replication import config, validate
-from replication.env import EnvParams, MultiUAVEnv
+from replication import config
+from replication.checks import validate_env as validate
+from replication.world.env import EnvParams, MultiUAVEnv
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = validate.load_spec(ROOT / "paper" / "spec.yaml")

@@ -17,7 +17,7 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from replication import aggregate
+    from replication.analysis import aggregate
 
     try:
         episodes, evals = aggregate.aggregate(args.runs)

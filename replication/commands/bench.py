@@ -15,7 +15,7 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from replication import bench
+    from replication.checks import bench
 
     result = bench.measure(repeats=args.repeats)
     print(bench.as_json(result) if args.json else bench.report(result))

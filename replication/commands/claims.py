@@ -29,9 +29,9 @@ def add_parser(subparsers) -> None:
 
 def with_train_gflop(provenance, cfg):
     """Add ``train_gflop``: each run's update rounds times the FLOPs of one update round at the config's sizes."""
-    from replication.bench import update_gflop
-    from replication.env import MultiUAVEnv
-    from replication.sac import SACParams
+    from replication.checks.bench import update_gflop
+    from replication.learn.sac import SACParams
+    from replication.world.env import MultiUAVEnv
 
     env = MultiUAVEnv(config=cfg["env"])
     (n, obs_dim), act_dim = env.observation_space.shape, env.action_space.shape[1]
@@ -42,8 +42,8 @@ def with_train_gflop(provenance, cfg):
 
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config)
-    from replication import aggregate, claims
-    from replication.atomic import write_text
+    from replication.analysis import aggregate, claims
+    from replication.outputs import write_text
 
     try:
         claims_file = claims.load_claims(args.claims)

@@ -43,8 +43,8 @@ def add_parser(subparsers) -> None:
 
 
 def _run(make, args: argparse.Namespace, **kwargs) -> int:
-    from replication.model import ModelError
-    from replication.record import RecordError
+    from replication.episodes.recording import RecordError
+    from replication.learn.model import ModelError
 
     cfg = config.load(args.config)
     try:
@@ -58,12 +58,12 @@ def _run(make, args: argparse.Namespace, **kwargs) -> int:
 
 
 def run_episode_figure(args: argparse.Namespace) -> int:
-    from replication import episode_figures
+    from replication.episodes import figures as episode_figures
 
     return _run(episode_figures.episode_figure, args, variant=args.variant)
 
 
 def run_attention_figure(args: argparse.Namespace) -> int:
-    from replication import episode_figures
+    from replication.episodes import figures as episode_figures
 
     return _run(episode_figures.attention_figure, args)

@@ -23,7 +23,8 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config)
-    from replication import aggregate, figures
+    from replication.analysis import aggregate
+    from replication.analysis import curves as figures
 
     try:
         episodes = aggregate.load_episodes(args.episodes)

@@ -30,7 +30,7 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from replication import record  # heavy imports after argument parsing
-    from replication.model import ModelError
+    from replication.learn.model import ModelError
 
     cfg = config.load(args.config)
     try:

@@ -21,8 +21,8 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config)
-    from replication import aggregate, table
-    from replication.atomic import write_text
+    from replication.analysis import aggregate, table
+    from replication.outputs import write_text
 
     try:
         episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)

@@ -30,9 +30,10 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from replication import config, validate
-    from replication.atomic import write_text
-    from replication.env import MultiUAVEnv
+    from replication import config
+    from replication.checks import validate_env as validate
+    from replication.outputs import write_text
+    from replication.world.env import MultiUAVEnv
 
     cfg = config.load(args.config)
     spec = validate.load_spec(args.spec or validate.DEFAULT_SPEC)

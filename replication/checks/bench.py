@@ -20,9 +20,9 @@ import torch
 from torch.utils._python_dispatch import TorchDispatchMode
 from torch.utils.flop_counter import FlopCounterMode
 
-from replication.env import EnvParams, MultiUAVEnv
-from replication.sac import SAC, SACParams
-from replication.validate import median_step_us
+from replication.checks.validate_env import median_step_us
+from replication.learn.sac import SAC, SACParams
+from replication.world.env import EnvParams, MultiUAVEnv
 
 MATMULS = {"mm", "bmm", "addmm", "baddbmm"}
 

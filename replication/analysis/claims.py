@@ -21,10 +21,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from replication import stats
-from replication.aggregate import episode_count, per_run, window_means, with_derived
+from replication.analysis import stats
+from replication.analysis.aggregate import episode_count, per_run, window_means, with_derived
+from replication.analysis.table import format_number
 from replication.config import read_yaml
-from replication.table import format_number
 
 VARIANTS = ("attention", "baseline")
 COMPARISONS = {"attention > baseline": 1, "baseline > attention": -1}

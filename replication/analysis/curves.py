@@ -21,9 +21,9 @@ import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from replication import stats
-from replication.aggregate import episode_count, per_run, variants_in
-from replication.atomic import atomic_path
+from replication.analysis import stats
+from replication.analysis.aggregate import episode_count, per_run, variants_in
+from replication.outputs import atomic_path
 
 DPI = 150
 SIZE = (7.0, 4.6)  # inches

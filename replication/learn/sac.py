@@ -16,8 +16,8 @@ from collections.abc import Mapping
 import torch
 from torch.nn import functional as F
 
-from replication.actor import Actor
-from replication.critics import attention_entropy, make_critic
+from replication.learn.actor import Actor
+from replication.learn.critics import attention_entropy, make_critic
 
 
 @dataclasses.dataclass(frozen=True)

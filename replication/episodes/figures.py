@@ -2,7 +2,7 @@
 attention critic's weights along the episode.
 
 Both roll the deterministic policy on a fixed held-out env seed (``train.eval_env_seeds``, the first by
-default), with the same code as the ``record`` command (``replication.record``), and write byte-identical
+default), with the same code as the ``record`` command (``replication.episodes.recording``), and write byte-identical
 PNG and SVG files for identical inputs: Agg canvas (a bare ``Figure``, no pyplot state), no software or
 date metadata, a fixed SVG hash salt.
 
@@ -22,10 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from replication.env import OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS
-from replication.figures import save
-from replication.model import ModelError
-from replication.record import (
+from replication.analysis.curves import save
+from replication.episodes.recording import (
     NEAR_GAP_PX,
     EpisodeTrace,
     LoadedRun,
@@ -35,7 +33,9 @@ from replication.record import (
     load_run,
     trace_episode,
 )
-from replication.train import eval_env_seeds
+from replication.learn.model import ModelError
+from replication.learn.train import eval_env_seeds
+from replication.world.env import OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS
 
 _RC = {  # while drawing; saving uses replication.figures.save (fixed SVG hash salt, no metadata)
     "font.size": 9,

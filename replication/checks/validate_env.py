@@ -22,9 +22,9 @@ from gymnasium.utils.env_checker import check_env
 from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
 from replication.config import ConfigError, config_hash, read_yaml
-from replication.env import OUTCOMES, EnvParams, MultiUAVEnv
+from replication.world.env import OUTCOMES, EnvParams, MultiUAVEnv
 
-DEFAULT_SPEC = Path(__file__).resolve().parent.parent / "paper" / "spec.yaml"
+DEFAULT_SPEC = Path(__file__).resolve().parents[2] / "paper" / "spec.yaml"
 RANDOM_EPISODES = 100
 ACTION_SEED = 0  # seed of the numpy Generator drawing the random policy's actions
 _KEY = re.compile(r"^(?P<path>[A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*)(?:\[(?P<index>\d+)\])?$")

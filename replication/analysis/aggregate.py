@@ -1,6 +1,6 @@
 """Aggregation: the run directories' ``episodes.csv`` and ``eval.csv`` checked and joined into two tidy tables.
 
-Each run directory (one (variant, seed) training run, see ``replication.train``) is validated before
+Each run directory (one (variant, seed) training run, see ``replication.learn.train``) is validated before
 anything is written: both files present, exactly the contract's columns, every value of the right type and
 range, one (variant, seed) per directory, episodes numbered 1..n without gaps, ``success`` agreeing with
 ``outcome`` and ``env_steps_total`` with the running sum of ``steps``. The first problem found is raised as
@@ -22,8 +22,8 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from replication.atomic import atomic_path
-from replication.train import EPISODE_COLUMNS, EVAL_COLUMNS
+from replication.learn.train import EPISODE_COLUMNS, EVAL_COLUMNS
+from replication.outputs import atomic_path
 
 OUTCOMES = ("success", "collision_obstacle", "collision_uav", "timeout")
 KEYS = ["variant", "seed", "episode"]

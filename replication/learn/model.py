@@ -6,8 +6,8 @@ from pathlib import Path
 
 import torch
 
-from replication.atomic import atomic_path
-from replication.sac import SAC, SACParams
+from replication.learn.sac import SAC, SACParams
+from replication.outputs import atomic_path
 
 
 class ModelError(ValueError):

@@ -33,7 +33,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from replication.env import EnvParams, MultiUAVEnv
+from replication.world.env import EnvParams, MultiUAVEnv
 
 
 class MultiUAVParallelEnv(ParallelEnv):

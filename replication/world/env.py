@@ -11,7 +11,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from replication import rewards
+from replication.world import rewards
 
 OUTCOMES = ("running", "success", "collision_obstacle", "collision_uav", "timeout")
 UAV_COLORS = ((220, 40, 40), (235, 190, 20), (40, 90, 220))  # red, yellow, blue as in the paper's Fig. 1
@@ -102,7 +102,7 @@ class MultiUAVEnv(gym.Env):
 
     ## Rewards
     One scalar team reward: the sum over UAVs and terms, divided by ``divisor`` (15). The terms
-    (``replication.rewards``, each documented with its formula): alignment, speed, movement, progress,
+    (``replication.world.rewards``, each documented with its formula): alignment, speed, movement, progress,
     completion (+200 per UAV at the target), distance, task_completion, formation, collision (-150 per
     UAV that collides), boundary. ``info["reward_terms"]`` holds each term per UAV, before the divisor.
 

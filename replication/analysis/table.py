@@ -22,8 +22,8 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from replication import stats
-from replication.aggregate import AggregateError, episode_count, variants_in, window_means, with_derived
+from replication.analysis import stats
+from replication.analysis.aggregate import AggregateError, episode_count, variants_in, window_means, with_derived
 
 CSV_COLUMNS = ["variant", "metric", "mean", "ci_low", "ci_high", "n_seeds"]
 LAST_WINDOW = 100  # paper scale: the last 100 of 300 episodes

@@ -26,13 +26,13 @@ import pandas as pd
 import torch
 from tqdm import tqdm
 
-from replication.atomic import atomic_path, write_text
 from replication.config import config_hash
-from replication.env import MultiUAVEnv
-from replication.model import save_model
-from replication.replay import ReplayBuffer
-from replication.sac import SAC, NonFiniteLoss, SACParams
-from replication.seeding import derive_seed
+from replication.learn.model import save_model
+from replication.learn.replay import ReplayBuffer
+from replication.learn.sac import SAC, NonFiniteLoss, SACParams
+from replication.learn.seeding import derive_seed
+from replication.outputs import atomic_path, write_text
+from replication.world.env import MultiUAVEnv
 
 EPISODE_COLUMNS = [
     "variant",
@@ -399,7 +399,7 @@ def _cpu_name() -> str:
 
 
 def _git_state() -> tuple[str | None, bool | None]:
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]  # the repository of an editable install
     try:
         commit = subprocess.run(
             ["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, check=True

@@ -46,13 +46,13 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from replication import rewards
-from replication.atomic import atomic_path
 from replication.config import config_hash
-from replication.env import OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS, EnvParams, MultiUAVEnv
-from replication.model import ModelError, load_model
-from replication.sac import SAC
-from replication.train import eval_env_seeds, rollout, uav_env_factory
+from replication.learn.model import ModelError, load_model
+from replication.learn.sac import SAC
+from replication.learn.train import eval_env_seeds, rollout, uav_env_factory
+from replication.outputs import atomic_path
+from replication.world import rewards
+from replication.world.env import OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS, EnvParams, MultiUAVEnv
 
 APPLICATION_ID = "replication_multi_uav"
 HEADING_STEPS = 2.0  # heading arrow length = this many steps of travel at the current speed (px)
