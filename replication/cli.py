@@ -2,7 +2,8 @@
 
 Each command lives in a module of ``replication.commands`` that exposes ``add_parser(subparsers)``,
 which registers the subcommand and sets ``func`` to the callable taking the parsed arguments.
-Config problems are reported as one line per problem, before any work starts.
+Every user-facing failure is a :class:`~replication.errors.ReplicationError`, caught here and only here:
+printed as ``error: <message>`` (config problems one line per problem, before any work starts), exit status 2.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ import argparse
 import importlib
 import sys
 
-from replication.config import ConfigError
+from replication.errors import ReplicationError
 
 # Subcommand -> the module that registers it. Only the module of the command being run is imported, so a
 # training job does not load plotting or recording libraries (and `--help` stays fast).
@@ -27,6 +28,7 @@ COMMANDS = {
     "episode-figure": "replication.commands.episode_figures",
     "attention-figure": "replication.commands.episode_figures",
 }
+ERROR_STATUS = 2
 
 
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
@@ -47,9 +49,9 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser(argv[0] if argv else None).parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except ConfigError as exc:
+    except ReplicationError as exc:
         print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return ERROR_STATUS
 
 
 if __name__ == "__main__":

@@ -17,9 +17,9 @@ from typing import Any
 import jsonschema
 import yaml
 
+from replication.errors import ConfigError
 
-class ConfigError(ValueError):
-    """A configuration file is unreadable or its merged content breaks the schema."""
+__all__ = ["ConfigError", "config_hash", "load", "schema", "schema_path", "validate"]
 
 
 # JSON Schema counts 3.0 as an integer; sizes and counts here must be Python ints (3.0 would crash numpy later).

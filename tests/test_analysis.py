@@ -1,7 +1,7 @@
 """aggregate, figure, table and claims on real smoke-trained runs (2 variants x 2 seeds, see conftest.smoke_runs)."""
 
-import argparse
 import hashlib
+import importlib
 import shutil
 import struct
 from pathlib import Path
@@ -11,12 +11,14 @@ import pandas as pd
 import pytest
 import yaml
 
+from replication import cli
 from replication.analysis import aggregate, claims, table
 from replication.commands import aggregate as aggregate_cmd
 from replication.commands import claims as claims_cmd
 from replication.commands import figures as figures_cmd
 from replication.commands import table as table_cmd
-from replication.learn.train import EPISODE_COLUMNS, EVAL_COLUMNS
+from replication.contracts import EPISODE_COLUMNS, EVAL_COLUMNS
+from replication.errors import RunFileError
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE = ["--config", str(ROOT / "config.yaml"), "--config", str(ROOT / "tests" / "smoke.yaml")]
@@ -24,10 +26,9 @@ CLAIMS = ROOT / "paper" / "claims.yaml"
 
 
 def run_command(module, argv):
-    parser = argparse.ArgumentParser()
-    module.add_parser(parser.add_subparsers(dest="command", required=True))
-    args = parser.parse_args(argv)
-    return args.func(args)
+    """``python -m replication ...`` in this process, through ``cli.main`` (which turns errors into status 2)."""
+    assert importlib.import_module(cli.COMMANDS[argv[0]]) is module
+    return cli.main(argv)
 
 
 def digest(path: Path) -> str:
@@ -121,7 +122,7 @@ def test_missing_or_malformed_run_file_is_a_clear_error_and_writes_nothing(smoke
     dirs = sorted(str(p) for p in (tmp_path / "runs").glob("*/seed*"))
     argv = ["aggregate", "--runs", *dirs, "--episodes-out", str(out / "e.parquet")]
     argv += ["--eval-out", str(out / "v.parquet")]
-    assert run_command(aggregate_cmd, argv) == 1
+    assert run_command(aggregate_cmd, argv) == 2
     err = capsys.readouterr().err
     assert str(broken) in err
     for fragment in expected:
@@ -131,7 +132,7 @@ def test_missing_or_malformed_run_file_is_a_clear_error_and_writes_nothing(smoke
 
 def test_the_same_run_given_twice_is_refused(smoke_runs):
     first = next(iter(smoke_runs.values()))
-    with pytest.raises(aggregate.AggregateError, match="already read"):
+    with pytest.raises(RunFileError, match="already read"):
         aggregate.aggregate([first, first])
 
 
@@ -166,7 +167,7 @@ def test_figures_rerendered_are_byte_identical_and_non_trivial(tables, tmp_path,
 def test_figure_of_a_missing_table_is_an_error(tmp_path, capsys):
     argv = ["figure", *SMOKE, "--kind", "reward", "--episodes", str(tmp_path / "none.parquet")]
     argv += ["--out-png", str(tmp_path / "f.png"), "--out-svg", str(tmp_path / "f.svg")]
-    assert run_command(figures_cmd, argv) == 1
+    assert run_command(figures_cmd, argv) == 2
     assert "none.parquet" in capsys.readouterr().err
     assert not (tmp_path / "f.png").exists()
 

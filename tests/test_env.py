@@ -13,8 +13,9 @@ import yaml
 from gymnasium.utils.env_checker import check_env
 
 import replication
+from replication.contracts import OUTCOMES, RUNNING
 from replication.world import rewards
-from replication.world.env import OUTCOMES, TARGET_COLOR, UAV_COLORS, EnvParams, MultiUAVEnv, RewardParams
+from replication.world.env import TARGET_COLOR, UAV_COLORS, EnvParams, MultiUAVEnv, RewardParams
 
 ROOT = Path(__file__).resolve().parent.parent
 SLOW = np.array([-1.0, 0.0])  # speed change -5 (floored at 5 px/step), no turn
@@ -171,7 +172,7 @@ def test_info_keys_and_shapes():
         assert step_info["uav_state"].shape == (3, 4)
         assert step_info["target"].shape == (3,) and step_info["target"][2] == 40
         assert step_info["obstacles"].shape == (5, 3) and np.all(step_info["obstacles"][:, 2] == 20)
-        assert step_info["outcome"] in OUTCOMES
+        assert step_info["outcome"] in (RUNNING, *OUTCOMES)
         assert 0.0 < step_info["coverage"] <= 1.0
     assert all(np.all(v == 0) for v in info["reward_terms"].values())  # reset: no reward yet
 

@@ -89,7 +89,7 @@ def test_episode_index_selects_another_held_out_seed(cfg, runs, tmp_path):
 def test_attention_figure_refuses_a_baseline_model(cfg, runs, tmp_path, capsys):
     png = tmp_path / "out" / "attention.png"
     argv = ["attention-figure", *sum((["--config", c] for c in SMOKE), []), "--run", str(runs["baseline"])]
-    assert run_command([*argv, "--out-png", str(png), "--out-svg", str(png.with_suffix(".svg"))]) == 1
+    assert run_command([*argv, "--out-png", str(png), "--out-svg", str(png.with_suffix(".svg"))]) == 2
     err = capsys.readouterr().err
     assert "'baseline' model" in err and "no attention weights" in err
     assert not png.parent.exists() or list(png.parent.iterdir()) == []
@@ -99,6 +99,6 @@ def test_attention_figure_refuses_a_baseline_model(cfg, runs, tmp_path, capsys):
 
 def test_episode_figure_of_a_missing_run_fails_clearly(tmp_path, capsys):
     argv = ["episode-figure", *sum((["--config", c] for c in SMOKE), []), "--run", str(tmp_path / "none")]
-    assert run_command([*argv, "--out-png", str(tmp_path / "f.png")]) == 1
+    assert run_command([*argv, "--out-png", str(tmp_path / "f.png")]) == 2
     assert "model.pt does not exist" in capsys.readouterr().err
     assert not (tmp_path / "f.png").exists()

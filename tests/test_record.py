@@ -177,7 +177,7 @@ def test_recording_id_is_deterministic_and_a_blueprint_is_stored(cfg, runs, reco
     (entry,) = reader.recordings()
     assert entry.recording_id == summary["recording_id"]
     assert entry.application_id == record.APPLICATION_ID
-    assert len(reader.blueprints()) == 1
+    assert len(reader.blueprints()) == 2
     again = record.record(cfg, runs["baseline"], tmp_path / "again.rrd", episodes=EPISODES)
     assert again["recording_id"] == summary["recording_id"]
 
@@ -217,7 +217,7 @@ def _no_files_left(directory: Path):
 
 def test_missing_model_fails_clearly_and_leaves_nothing(tmp_path, capsys):
     out = tmp_path / "out" / "x.rrd"
-    assert run_command(_record_argv(tmp_path / "no_run", out)) == 1
+    assert run_command(_record_argv(tmp_path / "no_run", out)) == 2
     err = capsys.readouterr().err
     assert "error:" in err and "model.pt does not exist" in err
     assert _no_files_left(out.parent)
@@ -225,7 +225,7 @@ def test_missing_model_fails_clearly_and_leaves_nothing(tmp_path, capsys):
 
 def test_variant_mismatch_fails_clearly_and_leaves_nothing(runs, tmp_path, capsys):
     out = tmp_path / "out" / "x.rrd"
-    assert run_command([*_record_argv(runs["baseline"], out), "--variant", "attention"]) == 1
+    assert run_command([*_record_argv(runs["baseline"], out), "--variant", "attention"]) == 2
     err = capsys.readouterr().err
     assert "'baseline' model" in err and "--variant attention" in err
     assert _no_files_left(out.parent)
@@ -236,7 +236,7 @@ def test_observation_size_mismatch_names_both_sizes_and_leaves_nothing(cfg, runs
     extra = tmp_path / "six_obstacles.yaml"
     extra.write_text("env:\n  n_obstacles: 6\n")
     out = tmp_path / "out" / "x.rrd"
-    assert run_command(_record_argv(runs["attention"], out, str(extra))) == 1
+    assert run_command(_record_argv(runs["attention"], out, str(extra))) == 2
     err = capsys.readouterr().err
     assert "observations of size 31" in err and "observations of size 34" in err and "n_obstacles=6" in err
     assert _no_files_left(out.parent)

@@ -14,8 +14,8 @@ import pandas as pd
 import pytest
 
 from replication import config
+from replication.errors import ConfigError, NonFiniteLoss
 from replication.learn import train
-from replication.learn.sac import NonFiniteLoss
 from replication.world.env import MultiUAVEnv
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -107,7 +107,7 @@ def test_checkpoint_of_another_run_is_refused_and_nothing_is_overwritten(tmp_pat
     (out / "episodes.csv").write_text("precious\n")
     before = checkpoint.read_bytes()
     result = subprocess.run(train_cli(out, "attention", checkpoint=checkpoint), capture_output=True, text=True)
-    assert result.returncode == 1
+    assert result.returncode == 2
     assert "variant is 'baseline'" in result.stderr and "'attention'" in result.stderr
     assert checkpoint.read_bytes() == before
     assert (out / "episodes.csv").read_text() == "precious\n"
@@ -116,7 +116,7 @@ def test_checkpoint_of_another_run_is_refused_and_nothing_is_overwritten(tmp_pat
     other.write_text("sac: {gamma: 0.9}\n")
     _checkpoint_of(cfg, "attention", checkpoint)
     result = subprocess.run(train_cli(out, checkpoint=checkpoint, extra=[str(other)]), capture_output=True, text=True)
-    assert result.returncode == 1 and "config_hash" in result.stderr
+    assert result.returncode == 2 and "config_hash" in result.stderr
 
 
 def test_corrupt_checkpoint_is_refused(tmp_path, cfg):
@@ -153,7 +153,7 @@ def test_non_finite_loss_stops_the_run_and_keeps_the_last_checkpoint(tmp_path, c
 
 def test_action_bias_of_the_wrong_length_is_refused(cfg):
     bad = config.deep_merge(cfg, {"exploration": {"action_bias": [0.5]}})
-    with pytest.raises(ValueError, match=r"exploration.action_bias: got \[0.5\] \(length 1\), expected length 2"):
+    with pytest.raises(ConfigError, match=r"exploration.action_bias: got \[0.5\] \(length 1\), expected length 2"):
         train.Trainer(bad, "attention", 0)
 
 

@@ -80,7 +80,7 @@ def test_mismatch_fails_naming_key_values_and_section(tmp_path):
 def test_smoke_config_fails_unless_resizing_is_allowed(tmp_path):
     out = tmp_path / "env_spec.json"
     result = run_cli("--config", "config.yaml", "--config", "tests/smoke.yaml", "--out", str(out))
-    assert result.returncode == 1 and "env.max_steps: paper §4.1 says 300, config has 40" in result.stderr
+    assert result.returncode == 2 and "env.max_steps: paper §4.1 says 300, config has 40" in result.stderr
     assert not out.exists()
     result = run_cli("--config", "config.yaml", "--config", "tests/smoke.yaml", "--out", str(out), "--allow-resized")
     assert result.returncode == 0, result.stderr

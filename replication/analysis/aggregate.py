@@ -4,7 +4,7 @@ Each run directory (one (variant, seed) training run, see ``replication.learn.tr
 anything is written: both files present, exactly the contract's columns, every value of the right type and
 range, one (variant, seed) per directory, episodes numbered 1..n without gaps, ``success`` agreeing with
 ``outcome`` and ``env_steps_total`` with the running sum of ``steps``. The first problem found is raised as
-an :class:`AggregateError` naming the file, the column, the row and the value.
+a :class:`~replication.errors.RunFileError` naming the file, the column, the row and the value.
 
 The outputs are long tables, one row per (variant, seed, episode), sorted by those keys and written to
 parquet with an explicit schema and no pandas metadata or index, so the same inputs give the same bytes.
@@ -22,15 +22,20 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from replication.learn.train import EPISODE_COLUMNS, EVAL_COLUMNS
+from replication.contracts import (
+    COLLISIONS,
+    EPISODE_COLUMNS,
+    EPISODES_FILE,
+    EVAL_COLUMNS,
+    EVAL_FILE,
+    OUTCOMES,
+    PROVENANCE_FIELDS,
+    PROVENANCE_FILE,
+)
+from replication.errors import RunFileError
 from replication.outputs import atomic_path
 
-OUTCOMES = ("success", "collision_obstacle", "collision_uav", "timeout")
 KEYS = ["variant", "seed", "episode"]
-
-
-class AggregateError(ValueError):
-    """A run file is missing or breaks the per-run metrics contract."""
 
 
 # ---------------------------------------------------------------------------------------------- value checks
@@ -103,11 +108,11 @@ EVAL_SCHEMA = pa.schema([(name, check[1]) for name, check in EVAL_CHECKS.items()
 def _read_csv(path: Path, checks: dict[str, _Check]) -> pd.DataFrame:
     """Read one run CSV as text and convert it column by column, or raise naming the first bad value."""
     if not path.is_file():
-        raise AggregateError(f"{path}: file is missing")
+        raise RunFileError(f"{path}: file is missing")
     try:
         raw = pd.read_csv(path, dtype=str, keep_default_na=False, na_filter=False)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise AggregateError(f"{path}: not a readable CSV file ({type(exc).__name__}: {exc})".strip()) from exc
+        raise RunFileError(f"{path}: not a readable CSV file ({type(exc).__name__}: {exc})".strip()) from exc
     columns = list(raw.columns)
     expected = list(checks)
     if columns != expected:
@@ -120,16 +125,16 @@ def _read_csv(path: Path, checks: dict[str, _Check]) -> pd.DataFrame:
             detail.append(f"unexpected column(s) {', '.join(extra)}")
         if not detail:
             detail.append(f"columns in the wrong order: {', '.join(columns)}")
-        raise AggregateError(f"{path}: {'; '.join(detail)}; expected exactly {', '.join(expected)}")
+        raise RunFileError(f"{path}: {'; '.join(detail)}; expected exactly {', '.join(expected)}")
     if raw.empty:
-        raise AggregateError(f"{path}: no data rows")
+        raise RunFileError(f"{path}: no data rows")
     out = {}
     for name, (parse, _, ok, demand) in checks.items():
         parsed = []
         for row, text in enumerate(raw[name], start=2):  # row 1 is the header
             value = parse(text)
             if value is None or not ok(value):
-                raise AggregateError(f"{path}: column {name}, line {row}: got {text!r}, expected {demand}")
+                raise RunFileError(f"{path}: column {name}, line {row}: got {text!r}, expected {demand}")
             parsed.append(value)
         out[name] = parsed
     return pd.DataFrame(out)
@@ -139,7 +144,7 @@ def _single_run(path: Path, frame: pd.DataFrame) -> tuple[str, int]:
     runs = frame[["variant", "seed"]].drop_duplicates()
     if len(runs) != 1:
         found = ", ".join(f"{v}/{s}" for v, s in runs.itertuples(index=False))
-        raise AggregateError(f"{path}: expected one (variant, seed) per run file, found {found}")
+        raise RunFileError(f"{path}: expected one (variant, seed) per run file, found {found}")
     return str(runs.iloc[0, 0]), int(runs.iloc[0, 1])
 
 
@@ -147,41 +152,41 @@ def read_run(run_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The validated (episodes, eval) tables of one run directory."""
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
-        raise AggregateError(f"{run_dir}: run directory is missing")
-    episodes_path, eval_path = run_dir / "episodes.csv", run_dir / "eval.csv"
+        raise RunFileError(f"{run_dir}: run directory is missing")
+    episodes_path, eval_path = run_dir / EPISODES_FILE, run_dir / EVAL_FILE
     episodes = _read_csv(episodes_path, EPISODE_CHECKS)
     evals = _read_csv(eval_path, EVAL_CHECKS)
     run = _single_run(episodes_path, episodes)
     if _single_run(eval_path, evals) != run:
-        raise AggregateError(
+        raise RunFileError(
             f"{eval_path}: holds run {_single_run(eval_path, evals)}, but {episodes_path} holds run {run}"
         )
     numbers = episodes["episode"].to_numpy()
     if not np.array_equal(numbers, np.arange(1, len(numbers) + 1)):
         bad = int(np.flatnonzero(numbers != np.arange(1, len(numbers) + 1))[0])
-        raise AggregateError(
+        raise RunFileError(
             f"{episodes_path}: episodes must be numbered 1..{len(numbers)} in order; line {bad + 2} has episode "
             f"{numbers[bad]}, expected {bad + 1}"
         )
     wrong = episodes["success"] != (episodes["outcome"] == "success").astype(int)
     if wrong.any():
         row = int(np.flatnonzero(wrong.to_numpy())[0])
-        raise AggregateError(
+        raise RunFileError(
             f"{episodes_path}: column success, line {row + 2}: got {episodes['success'].iloc[row]} for outcome "
             f"{episodes['outcome'].iloc[row]!r}"
         )
     cumulative = episodes["steps"].cumsum()
     if not (episodes["env_steps_total"] == cumulative).all():
         row = int(np.flatnonzero((episodes["env_steps_total"] != cumulative).to_numpy())[0])
-        raise AggregateError(
+        raise RunFileError(
             f"{episodes_path}: column env_steps_total, line {row + 2}: got {episodes['env_steps_total'].iloc[row]}, "
             f"expected the running sum of steps ({cumulative.iloc[row]})"
         )
     eval_numbers = evals["episode"]
     if eval_numbers.duplicated().any() or not eval_numbers.is_monotonic_increasing:
-        raise AggregateError(f"{eval_path}: column episode must be strictly increasing, got {list(eval_numbers)}")
+        raise RunFileError(f"{eval_path}: column episode must be strictly increasing, got {list(eval_numbers)}")
     if eval_numbers.iloc[-1] > len(numbers):
-        raise AggregateError(
+        raise RunFileError(
             f"{eval_path}: evaluation at episode {eval_numbers.iloc[-1]}, but {episodes_path} has only "
             f"{len(numbers)} episodes"
         )
@@ -192,13 +197,13 @@ def aggregate(run_dirs: Iterable[str | Path]) -> tuple[pd.DataFrame, pd.DataFram
     """All runs' episodes and evaluations, each one long table sorted by (variant, seed, episode)."""
     run_dirs = [Path(d) for d in run_dirs]
     if not run_dirs:
-        raise AggregateError("no run directories given")
+        raise RunFileError("no run directories given")
     episodes, evals, seen = [], [], {}
     for run_dir in run_dirs:
         ep, ev = read_run(run_dir)
         run = (str(ep["variant"].iloc[0]), int(ep["seed"].iloc[0]))
         if run in seen:
-            raise AggregateError(f"{run_dir}: run {run[0]} seed {run[1]} already read from {seen[run]}")
+            raise RunFileError(f"{run_dir}: run {run[0]} seed {run[1]} already read from {seen[run]}")
         seen[run] = run_dir
         episodes.append(ep)
         evals.append(ev)
@@ -232,17 +237,17 @@ def write_parquet(path: str | Path, frame: pd.DataFrame, schema: pa.Schema) -> N
 def _read_parquet(path: str | Path, schema: pa.Schema, what: str) -> pd.DataFrame:
     path = Path(path)
     if not path.is_file():
-        raise AggregateError(f"{path}: {what} table is missing (run `python -m replication aggregate` first)")
+        raise RunFileError(f"{path}: {what} table is missing (run `python -m replication aggregate` first)")
     try:
         table = pq.read_table(path)
     except (pa.ArrowException, OSError) as exc:
-        raise AggregateError(f"{path}: not a readable parquet file ({exc})") from exc
+        raise RunFileError(f"{path}: not a readable parquet file ({exc})") from exc
     missing = [f.name for f in schema if f.name not in table.column_names]
     if missing:
-        raise AggregateError(f"{path}: missing column(s) {', '.join(missing)} of the {what} table")
+        raise RunFileError(f"{path}: missing column(s) {', '.join(missing)} of the {what} table")
     frame = table.select(schema.names).to_pandas()
     if frame.empty:
-        raise AggregateError(f"{path}: the {what} table has no rows")
+        raise RunFileError(f"{path}: the {what} table has no rows")
     return frame
 
 
@@ -257,23 +262,20 @@ def load_eval(path: str | Path) -> pd.DataFrame:
 
 
 # ---------------------------------------------------------------------------------------------- provenance
-PROVENANCE_FIELDS = ("variant", "seed", "wall_seconds", "update_rounds", "env_steps", "episodes")
-
-
 def read_provenance(run_dirs: Sequence[str | Path]) -> pd.DataFrame:
     """The timing fields of each run's ``provenance.json``: one row per run, sorted by (variant, seed)."""
     rows = []
     for run_dir in run_dirs:
-        path = Path(run_dir) / "provenance.json"
+        path = Path(run_dir) / PROVENANCE_FILE
         if not path.is_file():
-            raise AggregateError(f"{path}: file is missing")
+            raise RunFileError(f"{path}: file is missing")
         try:
             data = json.loads(path.read_text())
         except (OSError, json.JSONDecodeError) as exc:
-            raise AggregateError(f"{path}: not a readable JSON file ({exc})") from exc
+            raise RunFileError(f"{path}: not a readable JSON file ({exc})") from exc
         missing = [k for k in PROVENANCE_FIELDS if not isinstance(data, dict) or k not in data]
         if missing:
-            raise AggregateError(f"{path}: missing field(s) {', '.join(missing)}")
+            raise RunFileError(f"{path}: missing field(s) {', '.join(missing)}")
         rows.append({k: data[k] for k in PROVENANCE_FIELDS})
     frame = pd.DataFrame(rows, columns=list(PROVENANCE_FIELDS))
     return frame.sort_values(["variant", "seed"], kind="mergesort").reset_index(drop=True)
@@ -291,7 +293,7 @@ def episode_count(episodes: pd.DataFrame) -> int:
     counts = episodes.groupby(["variant", "seed"])["episode"].max()
     if counts.nunique() != 1:
         detail = ", ".join(f"{v}/seed{s}: {n}" for (v, s), n in counts.items())
-        raise AggregateError(f"runs of different lengths cannot be compared episode by episode ({detail})")
+        raise RunFileError(f"runs of different lengths cannot be compared episode by episode ({detail})")
     return int(counts.iloc[0])
 
 
@@ -302,10 +304,10 @@ def per_run(frame: pd.DataFrame, variant: str, column: str) -> tuple[list[int], 
     """
     part = frame[frame["variant"] == variant]
     if part.empty:
-        raise AggregateError(f"no runs of variant {variant!r} (found {', '.join(variants_in(frame))})")
+        raise RunFileError(f"no runs of variant {variant!r} (found {', '.join(variants_in(frame))})")
     present = part.pivot(index="seed", columns="episode", values="episode")
     if present.isna().any().any():
-        raise AggregateError(f"variant {variant!r}: its runs do not all hold the same episodes")
+        raise RunFileError(f"variant {variant!r}: its runs do not all hold the same episodes")
     wide = part.pivot(index="seed", columns="episode", values=column).sort_index()
     return [int(s) for s in wide.index], wide.to_numpy(dtype=float)
 
@@ -313,7 +315,7 @@ def per_run(frame: pd.DataFrame, variant: str, column: str) -> tuple[list[int], 
 def with_derived(episodes: pd.DataFrame) -> pd.DataFrame:
     """The episodes table plus ``collision`` (1 when the episode ended in any collision, else 0)."""
     out = episodes.copy()
-    out["collision"] = out["outcome"].isin(["collision_obstacle", "collision_uav"]).astype("int64")
+    out["collision"] = out["outcome"].isin(COLLISIONS).astype("int64")
     return out
 
 
@@ -324,13 +326,13 @@ def window_means(frame: pd.DataFrame, variant: str, column: str, first: int, las
     """
     part = frame[frame["variant"] == variant]
     if part.empty:
-        raise AggregateError(f"no runs of variant {variant!r} (found {', '.join(variants_in(frame))})")
+        raise RunFileError(f"no runs of variant {variant!r} (found {', '.join(variants_in(frame))})")
     seeds = sorted(int(s) for s in part["seed"].unique())
     inside = part[(part["episode"] >= first) & (part["episode"] <= last)]
     means = inside.groupby("seed")[column].mean()
     empty = [s for s in seeds if s not in means.index]
     if empty:
-        raise AggregateError(
+        raise RunFileError(
             f"variant {variant!r}: seed(s) {', '.join(map(str, empty))} have no row in episodes {first}-{last}"
         )
     return seeds, means.loc[seeds].to_numpy(dtype=float)

@@ -25,9 +25,11 @@ from replication.analysis import stats
 from replication.analysis.aggregate import episode_count, per_run, window_means, with_derived
 from replication.analysis.table import format_number
 from replication.config import read_yaml
+from replication.errors import ClaimsError, ReplicationError
+from replication.variants import COMPARED, CONTROL, TREATMENT
 
-VARIANTS = ("attention", "baseline")
-COMPARISONS = {"attention > baseline": 1, "baseline > attention": -1}
+VARIANTS = COMPARED  # (treatment, control): every comparison is treatment - control
+COMPARISONS = {f"{TREATMENT} > {CONTROL}": 1, f"{CONTROL} > {TREATMENT}": -1}
 TRENDS = {"increasing": 1, "decreasing": -1}
 MEASURES = ("mean", "slope", "std_change", "episodes_to_threshold", "run_total")
 TABLES = ("episodes", "eval", "provenance")
@@ -43,10 +45,8 @@ CSV_COLUMNS = [
     "window",
     "episodes",
     "direction",
-    "n_seeds_attention",
-    "n_seeds_baseline",
-    "attention",
-    "baseline",
+    *(f"n_seeds_{v}" for v in COMPARED),
+    *COMPARED,
     "difference",
     "ci_low",
     "ci_high",
@@ -70,10 +70,6 @@ VERDICT_RULE = (
     "of the other (ties count half; for a one-variant claim, the share of seeds whose statistic lies on the "
     "claimed side of 0), with its bootstrap CI. No correction for multiple comparisons is made."
 )
-
-
-class ClaimsError(ValueError):
-    """The claims file is unreadable or a claim in it is malformed."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -319,7 +315,7 @@ def check_claim(claim: Claim, data: Data) -> dict:
         for variant in [claim.variant] if claim.within else VARIANTS:
             values[variant], note = seed_values(data, claim, variant, first, last)
             notes.append(note)
-    except ValueError as exc:  # too short a window for a slope, a variant missing, ...
+    except (ValueError, ReplicationError) as exc:  # too short a window for a slope, a variant missing, ...
         return {**row, **empty, "verdict": "inconclusive", "note": f"cannot be measured: {exc}"}
     notes = list(dict.fromkeys(notes))  # one threshold note, not one per variant
     out = {**row, **empty}
@@ -335,7 +331,7 @@ def check_claim(claim: Claim, data: Data) -> dict:
         diff, low, high = stats.mean_ci(x, samples, seed)
         pair = (x, zero) if claim.sign > 0 else (zero, x)
     else:
-        a, b = values["attention"], values["baseline"]
+        a, b = values[TREATMENT], values[CONTROL]
         diff, low, high = stats.mean_difference_ci(a, b, samples, seed)
         pair = (a, b) if claim.sign > 0 else (b, a)
     p, p_low, p_high = stats.probability_of_improvement_ci(*pair, samples, seed)
@@ -374,7 +370,7 @@ def check(
     )
     rows = [check_claim(claim, data) for claim in claims_file.claims]
     frame = pd.DataFrame(rows, columns=CSV_COLUMNS)
-    for column in ("n_seeds_attention", "n_seeds_baseline"):
+    for column in (f"n_seeds_{v}" for v in COMPARED):
         frame[column] = frame[column].astype("Int64")
     return frame
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 
 import matplotlib
 import numpy as np
@@ -23,21 +22,9 @@ from matplotlib.figure import Figure
 
 from replication.analysis import stats
 from replication.analysis.aggregate import episode_count, per_run, variants_in
-from replication.outputs import atomic_path
+from replication.outputs import DPI, FIGURE_RC
 
-DPI = 150
 SIZE = (7.0, 4.6)  # inches
-RC = {
-    "font.family": "sans-serif",
-    "font.sans-serif": ["DejaVu Sans"],
-    "font.size": 10,
-    "svg.fonttype": "path",
-    "svg.hashsalt": "replication-figures",
-    "path.simplify": False,
-    "axes.unicode_minus": True,
-    "savefig.dpi": DPI,
-    "figure.dpi": DPI,
-}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -99,7 +86,7 @@ def render(episodes: pd.DataFrame, kind: str, stats_cfg: Mapping, order: Sequenc
     spec = KINDS[kind]
     n_episodes = episode_count(episodes)
     found = curves(episodes, kind, stats_cfg, order)
-    with matplotlib.rc_context(RC):
+    with matplotlib.rc_context(FIGURE_RC):
         fig = Figure(figsize=SIZE, dpi=DPI)
         FigureCanvasAgg(fig)
         ax = fig.add_subplot()
@@ -135,14 +122,3 @@ def render(episodes: pd.DataFrame, kind: str, stats_cfg: Mapping, order: Sequenc
         )
         fig.tight_layout()
     return fig
-
-
-def save(fig: Figure, png: str | Path | None, svg: str | Path | None) -> None:
-    """Write the figure atomically as PNG and/or SVG with no timestamps or version tags."""
-    with matplotlib.rc_context(RC):
-        if png is not None:
-            with atomic_path(png) as tmp:
-                fig.savefig(tmp, format="png", dpi=DPI, metadata={"Software": None})
-        if svg is not None:
-            with atomic_path(svg) as tmp:
-                fig.savefig(tmp, format="svg", metadata={"Date": None})

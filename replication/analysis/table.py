@@ -23,7 +23,9 @@ import numpy as np
 import pandas as pd
 
 from replication.analysis import stats
-from replication.analysis.aggregate import AggregateError, episode_count, variants_in, window_means, with_derived
+from replication.analysis.aggregate import episode_count, variants_in, window_means, with_derived
+from replication.errors import RunFileError
+from replication.variants import CONTROL, TREATMENT
 
 CSV_COLUMNS = ["variant", "metric", "mean", "ci_low", "ci_high", "n_seeds"]
 LAST_WINDOW = 100  # paper scale: the last 100 of 300 episodes
@@ -73,7 +75,7 @@ def seed_values(
         return window_means(with_derived(episodes), variant, metric.column, first, last)
     part = evals[evals["variant"] == variant]
     if part.empty:
-        raise AggregateError(f"the eval table has no runs of variant {variant!r}")
+        raise RunFileError(f"the eval table has no runs of variant {variant!r}")
     final = part.loc[part.groupby("seed")["episode"].idxmax()].sort_values("seed")
     return [int(s) for s in final["seed"]], final[metric.column].to_numpy(dtype=float)
 
@@ -108,9 +110,9 @@ def compute(episodes: pd.DataFrame, evals: pd.DataFrame, stats_cfg: Mapping, ord
                 }
             )
     diffs = []
-    if "attention" in variants and "baseline" in variants:
+    if TREATMENT in variants and CONTROL in variants:
         for metric in METRICS:
-            a, b = values["attention", metric.name], values["baseline", metric.name]
+            a, b = values[TREATMENT, metric.name], values[CONTROL, metric.name]
             d, d_low, d_high = stats.mean_difference_ci(a, b, samples, seed)
             better, worse = (a, b) if metric.higher_is_better else (b, a)
             p, p_low, p_high = stats.probability_of_improvement_ci(better, worse, samples, seed)

@@ -14,7 +14,7 @@ import json
 import statistics
 import time
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 import torch
 from torch.utils._python_dispatch import TorchDispatchMode
@@ -22,6 +22,7 @@ from torch.utils.flop_counter import FlopCounterMode
 
 from replication.checks.validate_env import median_step_us
 from replication.learn.sac import SAC, SACParams
+from replication.variants import VARIANTS
 from replication.world.env import EnvParams, MultiUAVEnv
 
 MATMULS = {"mm", "bmm", "addmm", "baddbmm"}
@@ -120,11 +121,11 @@ def measure(repeats: int = 30, params: SACParams | None = None, env_params: EnvP
 
     result: dict = {"env_step_us": median_step_us(env)}
     update_ms, floor_ms, matmul_ms, gflop, throughput = {}, {}, {}, {}, {}
-    for variant in ("attention", "baseline"):
+    for variant in VARIANTS:
         agent = SAC(variant, n, obs_dim, act_dim, params)
         batch = random_batch(params.batch_size, n, obs_dim, act_dim)
         update = _update_fn(agent, batch)
-        if variant == "attention":
+        if "act_us" not in result:  # the actor is the same for every variant: time it once
             obs = batch[0][0]
             result["act_us"] = _best_of(lambda obs=obs, agent=agent: agent.act(obs), 200) * 1e6
         update_ms[variant] = _best_of(update, repeats) * 1e3
@@ -165,3 +166,12 @@ JSON_KEYS = ("env_step_us", "act_us", "update_ms", "floor_ms", "efficiency")
 def as_json(result: dict) -> str:
     """The benchmark's contract: one JSON object with exactly JSON_KEYS."""
     return json.dumps({k: result[k] for k in JSON_KEYS}, sort_keys=True)
+
+
+def with_train_gflop(provenance, cfg: Mapping):
+    """Add ``train_gflop``: each run's update rounds times the FLOPs of one update round at the config's sizes."""
+    env = MultiUAVEnv(config=cfg["env"])
+    (n, obs_dim), act_dim = env.observation_space.shape, env.action_space.shape[1]
+    params = SACParams.from_config(cfg["sac"])
+    per_update = {v: update_gflop(v, n, obs_dim, act_dim, params) for v in provenance["variant"].unique()}
+    return provenance.assign(train_gflop=provenance["update_rounds"] * provenance["variant"].map(per_update))

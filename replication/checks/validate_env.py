@@ -21,17 +21,15 @@ import numpy as np
 from gymnasium.utils.env_checker import check_env
 from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
-from replication.config import ConfigError, config_hash, read_yaml
-from replication.world.env import OUTCOMES, EnvParams, MultiUAVEnv
+from replication.config import config_hash, read_yaml
+from replication.contracts import OUTCOMES
+from replication.errors import CheckEnvError, SpecError, SpecMismatch
+from replication.world.env import EnvParams, MultiUAVEnv
 
 DEFAULT_SPEC = Path(__file__).resolve().parents[2] / "paper" / "spec.yaml"
 RANDOM_EPISODES = 100
 ACTION_SEED = 0  # seed of the numpy Generator drawing the random policy's actions
 _KEY = re.compile(r"^(?P<path>[A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*)(?:\[(?P<index>\d+)\])?$")
-
-
-class CheckEnvError(RuntimeError):
-    """gymnasium's ``check_env`` rejected the environment."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -60,11 +58,11 @@ def _show(value: Any) -> str:
 
 # ---------------------------------------------------------------------- the spec
 def load_spec(path: str | Path = DEFAULT_SPEC) -> dict[str, dict[str, Any]]:
-    """Read ``paper/spec.yaml``: {config key: {"value": ..., "section": "§x", ...}}; ConfigError if malformed."""
+    """Read ``paper/spec.yaml``: {config key: {"value": ..., "section": "§x", ...}}; SpecError if malformed."""
     path = Path(path)
-    data = read_yaml(path, "paper spec")
+    data = read_yaml(path, "paper spec", SpecError)
     if not isinstance(data, dict) or not data:
-        raise ConfigError(f"paper spec {path}: expected a non-empty mapping of config keys")
+        raise SpecError(f"paper spec {path}: expected a non-empty mapping of config keys")
     problems = []
     for key, entry in data.items():
         if not isinstance(key, str) or not _KEY.match(key):
@@ -74,7 +72,7 @@ def load_spec(path: str | Path = DEFAULT_SPEC) -> dict[str, dict[str, Any]]:
         elif not isinstance(entry.get("resizable", False), bool):
             problems.append(f"{key}.resizable: got {entry['resizable']!r}, expected true or false")
     if problems:
-        raise ConfigError(f"invalid paper spec {path}:\n  " + "\n  ".join(problems))
+        raise SpecError(f"invalid paper spec {path}:\n  " + "\n  ".join(problems))
     return data
 
 
@@ -153,6 +151,13 @@ def _leaves(tree: Mapping, prefix: str) -> dict[str, Any]:
     return out
 
 
+def require_match(mismatches: Sequence[Mismatch]) -> None:
+    """Raise SpecMismatch listing every mismatch, one per line, if there is any."""
+    if mismatches:
+        lines = "\n  ".join(str(m) for m in mismatches)
+        raise SpecMismatch(f"{len(mismatches)} value(s) differ from the paper:\n  {lines}")
+
+
 def assumptions(cfg: Mapping, spec: Mapping) -> dict[str, Any]:
     """The config's env values whose source is not the paper: env keys absent from the spec."""
     return {k: v for k, v in sorted(_leaves(cfg["env"], "env").items()) if k not in spec}
@@ -179,7 +184,7 @@ def run_check_env(env_cfg: Mapping) -> list[str]:
 def random_rollouts(env: MultiUAVEnv, episodes: int = RANDOM_EPISODES, action_seed: int = ACTION_SEED) -> dict:
     """Uniform random actions (one seeded Generator) on env seeds 0..episodes-1: outcome mix and lengths."""
     rng = np.random.default_rng(action_seed)
-    counts = dict.fromkeys(OUTCOMES[1:], 0)
+    counts = dict.fromkeys(OUTCOMES, 0)
     lengths, returns = [], []
     shape = env.action_space.shape
     for env_seed in range(episodes):

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 
 def add_parser(subparsers) -> None:
@@ -19,11 +18,7 @@ def add_parser(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from replication.analysis import aggregate
 
-    try:
-        episodes, evals = aggregate.aggregate(args.runs)
-    except aggregate.AggregateError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+    episodes, evals = aggregate.aggregate(args.runs)
     aggregate.write_parquet(args.episodes_out, episodes, aggregate.EPISODES_SCHEMA)
     aggregate.write_parquet(args.eval_out, evals, aggregate.EVAL_SCHEMA)
     runs = episodes[["variant", "seed"]].drop_duplicates()

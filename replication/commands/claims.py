@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 from replication import config
 from replication.commands import add_config_argument
@@ -27,32 +26,19 @@ def add_parser(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def with_train_gflop(provenance, cfg):
-    """Add ``train_gflop``: each run's update rounds times the FLOPs of one update round at the config's sizes."""
-    from replication.checks.bench import update_gflop
-    from replication.learn.sac import SACParams
-    from replication.world.env import MultiUAVEnv
-
-    env = MultiUAVEnv(config=cfg["env"])
-    (n, obs_dim), act_dim = env.observation_space.shape, env.action_space.shape[1]
-    params = SACParams.from_config(cfg["sac"])
-    per_update = {v: update_gflop(v, n, obs_dim, act_dim, params) for v in provenance["variant"].unique()}
-    return provenance.assign(train_gflop=provenance["update_rounds"] * provenance["variant"].map(per_update))
-
-
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config)
     from replication.analysis import aggregate, claims
     from replication.outputs import write_text
 
-    try:
-        claims_file = claims.load_claims(args.claims)
-        episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
-        provenance = with_train_gflop(aggregate.read_provenance(args.runs), cfg) if args.runs else None
-        results = claims.check(claims_file, episodes, evals, cfg["stats"], provenance)
-    except (aggregate.AggregateError, claims.ClaimsError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+    claims_file = claims.load_claims(args.claims)
+    episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
+    provenance = None
+    if args.runs:  # the training-compute claim counts the update's FLOPs with torch: only with --runs
+        from replication.checks.bench import with_train_gflop
+
+        provenance = with_train_gflop(aggregate.read_provenance(args.runs), cfg)
+    results = claims.check(claims_file, episodes, evals, cfg["stats"], provenance)
     markdown = claims.to_markdown(
         claims_file, results, cfg["stats"], aggregate.episode_count(episodes), claims.seeds_per_variant(episodes)
     )

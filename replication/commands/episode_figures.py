@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
-from replication import config
+from replication import config, variants
 from replication.commands import add_config_argument
 
 
@@ -30,7 +29,7 @@ def add_parser(subparsers) -> None:
         description="Fig. 1: the world of one evaluation episode (y down) with the trained policy's UAV paths.",
     )
     _common(p)
-    p.add_argument("--variant", choices=["attention", "baseline"], help="expected variant of the model")
+    p.add_argument("--variant", choices=variants.NAMES, help="expected variant of the model")
     p.set_defaults(func=run_episode_figure)
     p = subparsers.add_parser(
         "attention-figure",
@@ -43,27 +42,20 @@ def add_parser(subparsers) -> None:
 
 
 def _run(make, args: argparse.Namespace, **kwargs) -> int:
-    from replication.episodes.recording import RecordError
-    from replication.learn.model import ModelError
-
     cfg = config.load(args.config)
-    try:
-        info = make(cfg, args.run, args.out_png, args.out_svg, episode=args.episode, **kwargs)
-    except (ModelError, RecordError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+    info = make(cfg, args.run, args.out_png, args.out_svg, episode=args.episode, **kwargs)
     outputs = ", ".join(str(p) for p in (args.out_png, args.out_svg) if p)
     print(f"{outputs}: env seed {info['env_seed']}, {info['outcome']} after {info['steps']} steps")
     return 0
 
 
 def run_episode_figure(args: argparse.Namespace) -> int:
-    from replication.episodes import figures as episode_figures
+    from replication.episodes import figures
 
-    return _run(episode_figures.episode_figure, args, variant=args.variant)
+    return _run(figures.episode_figure, args, variant=args.variant)
 
 
 def run_attention_figure(args: argparse.Namespace) -> int:
-    from replication.episodes import figures as episode_figures
+    from replication.episodes import figures
 
-    return _run(episode_figures.attention_figure, args)
+    return _run(figures.attention_figure, args)

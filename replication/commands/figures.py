@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 from replication import config
 from replication.commands import add_config_argument
@@ -23,15 +22,11 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config)
-    from replication.analysis import aggregate
-    from replication.analysis import curves as figures
+    from replication.analysis import aggregate, curves
+    from replication.outputs import save_figure
 
-    try:
-        episodes = aggregate.load_episodes(args.episodes)
-        fig = figures.render(episodes, args.kind, cfg["stats"], cfg["variants"])
-    except aggregate.AggregateError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
-    figures.save(fig, args.out_png, args.out_svg)
+    episodes = aggregate.load_episodes(args.episodes)
+    fig = curves.render(episodes, args.kind, cfg["stats"], cfg["variants"])
+    save_figure(fig, args.out_png, args.out_svg)
     print(f"{args.kind} figure -> {args.out_png}, {args.out_svg}")
     return 0

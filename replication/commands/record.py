@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
-from replication import config
+from replication import config, variants
 from replication.commands import add_config_argument
 
 
@@ -22,22 +21,17 @@ def add_parser(subparsers) -> None:
     )
     p.add_argument(
         "--variant",
-        choices=["attention", "baseline"],
+        choices=variants.NAMES,
         help="expected variant of the model (default: whatever model.pt holds)",
     )
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from replication import record  # heavy imports after argument parsing
-    from replication.learn.model import ModelError
+    from replication.episodes import recording  # heavy imports after argument parsing
 
     cfg = config.load(args.config)
-    try:
-        summary = record.record(cfg, args.run, args.out, episodes=args.episodes, variant=args.variant)
-    except (ModelError, record.RecordError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+    summary = recording.record(cfg, args.run, args.out, episodes=args.episodes, variant=args.variant)
     outcomes = ", ".join(f"seed {e['env_seed']}: {e['outcome']} ({e['steps']} steps)" for e in summary["episodes"])
     print(f"{args.out}: {summary['variant']} model, {len(summary['episodes'])} episodes ({outcomes})")
     return 0

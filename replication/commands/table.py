@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 from replication import config
 from replication.commands import add_config_argument
@@ -24,12 +23,8 @@ def run(args: argparse.Namespace) -> int:
     from replication.analysis import aggregate, table
     from replication.outputs import write_text
 
-    try:
-        episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
-        results = table.compute(episodes, evals, cfg["stats"], cfg["variants"])
-    except aggregate.AggregateError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+    episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
+    results = table.compute(episodes, evals, cfg["stats"], cfg["variants"])
     write_text(args.out_md, table.to_markdown(results, cfg["stats"], cfg["train"]["eval_episodes"]))
     write_text(args.out_csv, table.to_csv(results))
     print(f"table -> {args.out_md}, {args.out_csv}")

@@ -3,16 +3,15 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
-from replication import config
+from replication import config, variants
 from replication.commands import add_config_argument
 
 
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser("train", help="train one (variant, seed) run", description=__doc__)
     add_config_argument(p)
-    p.add_argument("--variant", required=True, choices=["attention", "baseline"])
+    p.add_argument("--variant", required=True, choices=variants.NAMES)
     p.add_argument("--seed", required=True, type=int)
     p.add_argument("--out", required=True, metavar="DIR", help="run directory for episodes.csv, eval.csv, ...")
     p.add_argument(
@@ -25,16 +24,12 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from replication import train  # heavy imports after argument parsing
+    from replication.learn import train  # heavy imports after argument parsing
 
     cfg = config.load(args.config)
-    try:
-        provenance = train.run(
-            cfg, args.variant, args.seed, args.out, checkpoint=args.checkpoint, progress=not args.no_progress
-        )
-    except (train.CheckpointError, train.NonFiniteLoss, ValueError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+    provenance = train.run(
+        cfg, args.variant, args.seed, args.out, checkpoint=args.checkpoint, progress=not args.no_progress
+    )
     print(
         f"{args.variant} seed {args.seed}: {provenance['episodes']} episodes, {provenance['env_steps']} env steps, "
         f"{provenance['update_rounds']} update rounds in {provenance['wall_seconds']:.1f} s"

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 
 from replication.commands import add_config_argument
 
@@ -14,7 +13,7 @@ def add_parser(subparsers) -> None:
         "validate-env",
         help="check the env and the config against paper/spec.yaml; write env_spec.json",
         description=__doc__
-        + " Exits 1, writing nothing, when a paper value differs (one line per key) or check_env fails;"
+        + " Exits 2, writing nothing, when a paper value differs (one line per key) or check_env fails;"
         " the median env step time is printed, never written.",
     )
     add_config_argument(p)
@@ -40,16 +39,8 @@ def run(args: argparse.Namespace) -> int:
     mismatches = validate.compare(spec, cfg, MultiUAVEnv(config=cfg["env"]))
     resized = [m for m in mismatches if m.resizable] if args.allow_resized else []
     mismatches = [m for m in mismatches if m not in resized]
-    if mismatches:
-        print(f"error: {len(mismatches)} value(s) differ from the paper:", file=sys.stderr)
-        for mismatch in mismatches:
-            print(f"  {mismatch}", file=sys.stderr)
-        return 1
-    try:
-        summary = validate.report(cfg, spec, resized)
-    except validate.CheckEnvError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+    validate.require_match(mismatches)
+    summary = validate.report(cfg, spec, resized)
     write_text(args.out, json.dumps(summary, sort_keys=True, indent=1) + "\n")
     step_us = validate.median_step_us(MultiUAVEnv(config=cfg["env"]))
     for mismatch in resized:

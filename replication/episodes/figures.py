@@ -22,22 +22,21 @@ from pathlib import Path
 
 import numpy as np
 
-from replication.analysis.curves import save
 from replication.episodes.recording import (
     NEAR_GAP_PX,
     EpisodeTrace,
     LoadedRun,
-    RecordError,
     attention_weights,
     edge_gaps,
     load_run,
     trace_episode,
 )
-from replication.learn.model import ModelError
+from replication.errors import ModelError, RecordError
 from replication.learn.train import eval_env_seeds
+from replication.outputs import save_figure
 from replication.world.env import OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS
 
-_RC = {  # while drawing; saving uses replication.figures.save (fixed SVG hash salt, no metadata)
+_RC = {  # while drawing; saving uses replication.outputs.save_figure (fixed SVG hash salt, no metadata)
     "font.size": 9,
     "axes.titlesize": 9,
     "legend.fontsize": 8,
@@ -72,7 +71,7 @@ def episode_figure(
 ) -> dict:
     """Fig. 1: the world of one evaluation episode with the trained policy's UAV trajectories."""
     run, trace = _episode(cfg, run_dir, episode, variant)
-    save(draw_episode(run, trace), out_png, out_svg)
+    save_figure(draw_episode(run, trace), out_png, out_svg)
     return {"env_seed": trace.env_seed, "steps": trace.steps, "outcome": trace.outcome}
 
 
@@ -158,7 +157,7 @@ def attention_figure(
     """How each UAV's attention over the others changes along one evaluation episode, per head."""
     run, trace = _episode(cfg, run_dir, episode, None, needs_attention=True)
     fig = draw_attention(run, trace)
-    save(fig, out_png, out_svg)
+    save_figure(fig, out_png, out_svg)
     heads = run.agent.params.attention_heads
     return {"env_seed": trace.env_seed, "steps": trace.steps, "outcome": trace.outcome, "heads": heads}
 

@@ -47,7 +47,9 @@ import numpy as np
 import torch
 
 from replication.config import config_hash
-from replication.learn.model import ModelError, load_model
+from replication.contracts import MODEL_FILE
+from replication.errors import ModelError, RecordError
+from replication.learn.model import load_model
 from replication.learn.sac import SAC
 from replication.learn.train import eval_env_seeds, rollout, uav_env_factory
 from replication.outputs import atomic_path
@@ -62,10 +64,6 @@ TRAIL_RADIUS = 1.5
 NEAR_GAP_PX = 20.0  # near collision: edge-to-edge gap to an obstacle or UAV below two UAV radii (default 10 px)
 BOUNDARY_COLOR = (40, 40, 40)
 _RECORDING_NAMESPACE = uuid.UUID("6f1c9a52-3d0e-4b8e-9d51-0c2f7a3e8b14")
-
-
-class RecordError(ValueError):
-    """A run cannot be recorded or plotted with the given config and options."""
 
 
 @dataclasses.dataclass
@@ -106,7 +104,7 @@ class LoadedRun:
 
 def load_run(cfg: Mapping, run_dir: str | Path, variant: str | None = None) -> LoadedRun:
     """The run's model checked against the env built from ``cfg`` (and against ``variant`` if given)."""
-    model_path = Path(run_dir) / "model.pt"
+    model_path = Path(run_dir) / MODEL_FILE
     env = uav_env_factory(cfg)()
     n_agents, obs_dim = env.observation_space.shape
     agent = load_model(model_path)  # ModelError for a missing or unreadable file

@@ -5,6 +5,9 @@ one value per twin k and agent i. Both twins live in one module with stacked wei
 matmul (``torch.baddbmm``) evaluates both. Weights are shared across agents (agent-symmetric), and
 agents sit in the batch dimension, never in a Python loop. Both critics see the same information:
 agent i's own observation and action and all other agents' observations and actions.
+
+A new critic is a class with that ``forward(obs, act, need_weights=False) -> (q, weights or None)``, built as
+``Class(n_agents, obs_dim, act_dim, hidden_sizes[, heads])``; register it in ``replication/variants.py``.
 """
 
 from __future__ import annotations
@@ -14,6 +17,9 @@ import math
 import torch
 from torch import nn
 from torch.nn import functional as F
+
+from replication.errors import ConfigError
+from replication.variants import VARIANTS
 
 N_TWINS = 2
 
@@ -65,10 +71,10 @@ class AttentionCritic(nn.Module):
     def __init__(self, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int], heads: int):
         super().__init__()
         if len(hidden_sizes) != 2:
-            raise ValueError(f"sac.hidden_sizes: got {hidden_sizes}, the attention critic expects two sizes")
+            raise ConfigError(f"sac.hidden_sizes: got {hidden_sizes}, the attention critic expects two sizes")
         embed, merged = hidden_sizes
         if embed % heads:
-            raise ValueError(f"sac.hidden_sizes[0]: got {embed}, expected a multiple of sac.attention_heads={heads}")
+            raise ConfigError(f"sac.hidden_sizes[0]: got {embed}, expected a multiple of sac.attention_heads={heads}")
         self.heads, self.head_dim = heads, embed // heads
         self.encoder = TwinLinear(obs_dim + act_dim, embed)
         self.query, self.key, self.value = (TwinLinear(embed, embed) for _ in range(3))
@@ -110,12 +116,12 @@ class AttentionCritic(nn.Module):
 
 
 def make_critic(variant: str, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int], heads: int):
-    """The critic of a variant name: ``attention`` or ``baseline``."""
-    if variant == "attention":
-        return AttentionCritic(n_agents, obs_dim, act_dim, hidden_sizes, heads)
-    if variant == "baseline":
-        return BaselineCritic(n_agents, obs_dim, act_dim, hidden_sizes)
-    raise ValueError(f"variant: got {variant!r}, expected 'attention' or 'baseline'")
+    """The critic of a variant name, as ``replication.variants.VARIANTS`` registers it."""
+    if variant not in VARIANTS:
+        raise ConfigError(f"variant: got {variant!r}, expected one of {', '.join(VARIANTS)}")
+    spec = VARIANTS[variant]
+    extra = (heads,) if spec.takes_heads else ()
+    return spec.critic_class()(n_agents, obs_dim, act_dim, hidden_sizes, *extra)
 
 
 def attention_entropy(weights: torch.Tensor) -> torch.Tensor:

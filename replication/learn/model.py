@@ -6,12 +6,9 @@ from pathlib import Path
 
 import torch
 
+from replication.errors import ModelError
 from replication.learn.sac import SAC, SACParams
 from replication.outputs import atomic_path
-
-
-class ModelError(ValueError):
-    """A model file is missing, unreadable or does not fit what the caller needs."""
 
 
 def save_model(path: str | Path, agent: SAC, config_hash: str) -> None:

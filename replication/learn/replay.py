@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from replication.errors import CheckpointError
+
 
 class ReplayBuffer:
     """Holds up to ``capacity`` transitions; arrays are allocated once, at full size."""
@@ -44,7 +46,7 @@ class ReplayBuffer:
     def load_state_dict(self, state: dict) -> None:
         size = int(state["size"])
         if size > self.capacity:
-            raise ValueError(f"checkpoint buffer holds {size} transitions, more than the capacity {self.capacity}")
+            raise CheckpointError(f"checkpoint buffer holds {size} transitions, more than the capacity {self.capacity}")
         for f in self.FIELDS:
             getattr(self, f)[:size] = state[f].numpy()
         self.size, self.cursor = size, int(state["cursor"])

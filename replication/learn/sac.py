@@ -42,10 +42,6 @@ class SACParams:
         return cls(**values)
 
 
-class NonFiniteLoss(RuntimeError):
-    """A loss or Q value became NaN or infinite: training diverged."""
-
-
 def _adam(params, lr: float) -> torch.optim.Adam:
     return torch.optim.Adam(params, lr=lr, fused=True)
 

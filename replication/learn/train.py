@@ -27,34 +27,24 @@ import torch
 from tqdm import tqdm
 
 from replication.config import config_hash
+from replication.contracts import (
+    EPISODE_COLUMNS,
+    EPISODES_FILE,
+    EVAL_COLUMNS,
+    EVAL_FILE,
+    MODEL_FILE,
+    PROVENANCE_FILE,
+)
+from replication.errors import CheckpointError, ConfigError, NonFiniteLoss
 from replication.learn.model import save_model
 from replication.learn.replay import ReplayBuffer
-from replication.learn.sac import SAC, NonFiniteLoss, SACParams
+from replication.learn.sac import SAC, SACParams
 from replication.learn.seeding import derive_seed
 from replication.outputs import atomic_path, write_text
 from replication.world.env import MultiUAVEnv
 
-EPISODE_COLUMNS = [
-    "variant",
-    "seed",
-    "episode",
-    "return",
-    "steps",
-    "outcome",
-    "success",
-    "env_steps_total",
-    "coverage",
-    "critic_loss",
-    "actor_loss",
-    "attention_entropy",
-]
-EVAL_COLUMNS = ["variant", "seed", "episode", "return", "steps", "success_rate", "coverage"]
 CHECKPOINT_FORMAT = 1
 EVAL_PURPOSE = "eval"  # evaluation env seeds depend on this purpose only: the same for every run
-
-
-class CheckpointError(RuntimeError):
-    """A checkpoint is unreadable or belongs to another run."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -126,7 +116,7 @@ class Trainer:
         n, obs_dim = self.env.observation_space.shape
         self.n_agents, self.act_dim = n, self.env.action_space.shape[1]
         if len(self.schedule.action_bias) != self.act_dim:
-            raise ValueError(
+            raise ConfigError(
                 f"exploration.action_bias: got {list(self.schedule.action_bias)} "
                 f"(length {len(self.schedule.action_bias)}), expected length {self.act_dim} (the action size)"
             )
@@ -337,11 +327,11 @@ class Trainer:
         """episodes.csv, eval.csv, model.pt and provenance.json, each written atomically."""
         out_dir.mkdir(parents=True, exist_ok=True)
         write_text(
-            out_dir / "episodes.csv", pd.DataFrame(self.episode_rows, columns=EPISODE_COLUMNS).to_csv(index=False)
+            out_dir / EPISODES_FILE, pd.DataFrame(self.episode_rows, columns=EPISODE_COLUMNS).to_csv(index=False)
         )
-        write_text(out_dir / "eval.csv", pd.DataFrame(self.eval_rows, columns=EVAL_COLUMNS).to_csv(index=False))
-        save_model(out_dir / "model.pt", self.agent, self.hash)
-        write_text(out_dir / "provenance.json", json.dumps(self.provenance(), indent=1, sort_keys=True) + "\n")
+        write_text(out_dir / EVAL_FILE, pd.DataFrame(self.eval_rows, columns=EVAL_COLUMNS).to_csv(index=False))
+        save_model(out_dir / MODEL_FILE, self.agent, self.hash)
+        write_text(out_dir / PROVENANCE_FILE, json.dumps(self.provenance(), indent=1, sort_keys=True) + "\n")
 
     def provenance(self) -> dict:
         """Where, when-independent, and how fast: everything about the run that is not a result."""

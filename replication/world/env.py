@@ -11,9 +11,10 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from replication.contracts import RUNNING, TERMINAL
+from replication.errors import ConfigError
 from replication.world import rewards
 
-OUTCOMES = ("running", "success", "collision_obstacle", "collision_uav", "timeout")
 UAV_COLORS = ((220, 40, 40), (235, 190, 20), (40, 90, 220))  # red, yellow, blue as in the paper's Fig. 1
 TARGET_COLOR = (60, 170, 70)
 OBSTACLE_COLOR = (140, 140, 140)
@@ -189,7 +190,7 @@ class MultiUAVEnv(gym.Env):
         self._cell_stride = np.array([1, self._grid_shape[1]], dtype=np.intp)  # flat index = column + row * n_cols
         self._dist = np.zeros(n)
         self._steps = 0
-        self._outcome = "running"
+        self._outcome = RUNNING
 
     # ------------------------------------------------------------------ reset
     def _place(self, radius: float, keep_out: list[tuple[float, float, float]]) -> np.ndarray:
@@ -199,7 +200,7 @@ class MultiUAVEnv(gym.Env):
             xy = self.np_random.uniform((radius, radius), (p.world_width - radius, p.world_height - radius))
             if all(math.hypot(xy[0] - kx, xy[1] - ky) >= kd for kx, ky, kd in keep_out):
                 return xy
-        raise RuntimeError("could not place all bodies: the world is too crowded for these radii and clearances")
+        raise ConfigError("could not place all bodies: the world is too crowded for these radii and clearances")
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
@@ -227,7 +228,7 @@ class MultiUAVEnv(gym.Env):
         self._bodies[0] = self._target[:2]
         self._bodies[1 : 1 + p.n_obstacles] = self._obstacles[:, :2]
         self._steps = 0
-        self._outcome = "running"
+        self._outcome = RUNNING
         self._visited[:] = False
         self._mark_visited()
         delta, dist, gap = self._measure()
@@ -246,7 +247,7 @@ class MultiUAVEnv(gym.Env):
         return np.minimum(np.maximum(a, self._minus_one), self._one) * self._action_scale  # px/step, rad/step
 
     def step(self, action):
-        if self._outcome != "running":
+        if self._outcome != RUNNING:
             raise RuntimeError(f"step() called after the episode ended ({self._outcome}); call reset()")
         a = self._check_action(action)
         p, r = self.params, self._k
@@ -293,7 +294,7 @@ class MultiUAVEnv(gym.Env):
         terms[8] = rewards.collision_penalty(hit_obstacle | hit_uav, r.collision_penalty)
         terms[9] = rewards.boundary_penalty(wall_gap, r.boundary_coef, r.boundary_decay)
         reward = float(terms.sum()) / p.reward.divisor
-        terminated = self._outcome in ("success", "collision_obstacle", "collision_uav")
+        terminated = self._outcome in TERMINAL
         truncated = self._outcome == "timeout"
         obs = self._observation(delta, gap, cos_h, sin_h)
         return obs, reward, terminated, truncated, self._info(terms)
