@@ -9,7 +9,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -31,14 +31,17 @@ _Validator = jsonschema.validators.extend(
 )
 
 
-def schema() -> dict:
-    """The Draft 2020-12 JSON schema of the merged configuration (also used by the Snakefile)."""
-    return json.loads(resources.files("replication").joinpath("config.schema.json").read_text())
+CONFIG_SCHEMA = "config.schema.json"  # beside it: claims.schema.json (paper/claims.yaml), spec.schema.json
 
 
-def schema_path() -> Path:
-    """Filesystem path of the schema, for snakemake's ``validate()``."""
-    return Path(str(resources.files("replication").joinpath("config.schema.json")))
+def schema(name: str = CONFIG_SCHEMA) -> dict:
+    """A Draft 2020-12 JSON schema of the package: by default the merged configuration's (also the Snakefile's)."""
+    return json.loads(resources.files("replication").joinpath(name).read_text())
+
+
+def schema_path(name: str = CONFIG_SCHEMA) -> Path:
+    """Filesystem path of a schema, for snakemake's ``validate()``."""
+    return Path(str(resources.files("replication").joinpath(name)))
 
 
 def deep_merge(base: Mapping, override: Mapping) -> dict:
@@ -71,13 +74,12 @@ def _read_yaml(path: Path) -> dict:
     return data
 
 
-def _key_path(error: jsonschema.ValidationError) -> str:
-    return ".".join(str(p) for p in error.absolute_path) or "<top level>"
+def _key_path(path: Sequence) -> str:
+    return ".".join(str(p) for p in path) or "<top level>"
 
 
-def _describe(error: jsonschema.ValidationError) -> str:
+def _describe(error: jsonschema.ValidationError, key: str) -> str:
     """One line naming the key path, the value and what the schema expected."""
-    key = _key_path(error)
     if error.validator == "required":
         missing = [k for k in error.validator_value if k not in error.instance]
         return f"{key}: missing required key(s) {', '.join(missing)}"
@@ -95,6 +97,9 @@ def _describe(error: jsonschema.ValidationError) -> str:
         "minItems": lambda v: f"at least {v} item(s)",
         "uniqueItems": lambda v: "unique items",
         "minLength": lambda v: f"a string of at least {v} character(s)",
+        "maxItems": lambda v: f"at most {v} item(s)",
+        "minProperties": lambda v: f"at least {v} key(s)",
+        "pattern": lambda v: f"a string matching {v}",
     }.get(error.validator, lambda v: f"{error.validator} {v}")(error.validator_value)
     return f"{key}: got {error.instance!r}, expected {expected}"
 
@@ -119,11 +124,15 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
     return problems
 
 
+def schema_problems(data: Any, against: Mapping, key: Callable[[list], str] = _key_path) -> list[str]:
+    """Every way ``data`` breaks the schema ``against``, one line each; ``key`` names a location from its path."""
+    errors = sorted(_Validator(against).iter_errors(data), key=lambda e: (list(map(str, e.absolute_path)), e.validator))
+    return [_describe(e, key(list(e.absolute_path))) for e in errors]
+
+
 def validate(cfg: Mapping) -> dict:
     """Validate a merged config; raise ConfigError listing every problem, one per line."""
-    validator = _Validator(schema())
-    errors = sorted(validator.iter_errors(cfg), key=lambda e: (list(map(str, e.absolute_path)), e.validator))
-    problems = [_describe(e) for e in errors]
+    problems = schema_problems(cfg, schema())
     if not problems:
         problems = _semantic_problems(cfg)
     if problems:

@@ -8,9 +8,9 @@ import pytest
 
 from replication import cli, config
 from replication.episodes import figures as episode_figures
-from replication.episodes import recording as record
+from replication.episodes import traces
+from replication.errors import ModelError
 from replication.learn import train
-from replication.learn.model import ModelError
 from replication.world.env import UAV_COLORS
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -63,8 +63,8 @@ def test_figures_render_twice_byte_identically(runs, tmp_path, command, capsys):
 
 
 def test_episode_figure_shows_the_whole_world_with_y_down_and_every_path(cfg, runs):
-    run = record.load_run(cfg, runs["attention"])
-    trace = record.trace_episode(run.agent, run.env, train.eval_env_seeds(1)[0])
+    run = traces.load_run(cfg, runs["attention"])
+    trace = traces.trace_episode(run.agent, run.env, train.eval_env_seeds(1)[0])
     fig = episode_figures.draw_episode(run, trace)
     (ax,) = fig.axes
     assert ax.get_xlim() == (0.0, 800.0)

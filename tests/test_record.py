@@ -11,8 +11,9 @@ import torch
 
 from replication import cli, config
 from replication.episodes import recording as record
+from replication.errors import ModelError
 from replication.learn import train
-from replication.learn.model import ModelError, load_model
+from replication.learn.model import load_model
 from replication.world import rewards
 
 ROOT = Path(__file__).resolve().parent.parent

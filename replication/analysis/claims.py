@@ -13,7 +13,6 @@ file checks paper-scale and smoke runs: see :func:`scale_window`.
 from __future__ import annotations
 
 import dataclasses
-import io
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -23,8 +22,8 @@ import pandas as pd
 
 from replication.analysis import stats
 from replication.analysis.aggregate import episode_count, per_run, window_means, with_derived
-from replication.analysis.table import format_number
-from replication.config import read_yaml
+from replication.analysis.formats import csv_text, format_number
+from replication.config import read_yaml, schema, schema_problems
 from replication.errors import ClaimsError, ReplicationError
 from replication.variants import COMPARED, CONTROL, TREATMENT
 
@@ -33,6 +32,7 @@ COMPARISONS = {f"{TREATMENT} > {CONTROL}": 1, f"{CONTROL} > {TREATMENT}": -1}
 TRENDS = {"increasing": 1, "decreasing": -1}
 MEASURES = ("mean", "slope", "std_change", "episodes_to_threshold", "run_total")
 TABLES = ("episodes", "eval", "provenance")
+CLAIMS_SCHEMA = "claims.schema.json"  # beside config.schema.json
 VERDICTS = ("supported", "not supported", "inconclusive", "not checked")
 MIN_SEEDS = 2  # below this no CI is possible and the verdict is inconclusive
 FEW_SEEDS = 5  # below this the percentile bootstrap under-covers: verdicts are flagged as provisional
@@ -115,72 +115,78 @@ def _window(value, where: str, paper_episodes: int) -> tuple[int, int]:
     return int(value[0]), int(value[1])
 
 
+def _location(data, path: list) -> str:
+    """A schema error's place in the claims file: ``claim 3 (reward_late) direction`` or a top-level key."""
+    if len(path) >= 2 and path[0] == "claims":
+        item = data["claims"][path[1]]
+        named = f" ({item['id']})" if isinstance(item, dict) and "id" in item else ""
+        return " ".join([f"claim {path[1] + 1}{named}", ".".join(map(str, path[2:]))]).strip()
+    return ".".join(map(str, path)) or "<top level>"
+
+
+def _rule_broken(item: Mapping) -> str | None:
+    """The first rule tying a claim's fields together that ``item`` breaks (the schema checks each field)."""
+    within = item["direction"] in TRENDS
+    rules = (
+        (
+            (item["measure"] == "run_total") != (item["table"] == "provenance"),
+            "measure run_total goes with table provenance, and only it",
+        ),
+        (
+            within != (item["measure"] in ("slope", "std_change")),
+            "measures slope and std_change (and only they) take increasing/decreasing",
+        ),
+        (
+            within and item.get("variant") not in VARIANTS,
+            f"variant: got {item.get('variant')!r}, expected one of {', '.join(VARIANTS)}",
+        ),
+        (not within and "variant" in item, "variant is only for increasing/decreasing claims"),
+        (
+            (item["measure"] == "std_change") != ("reference_window" in item),
+            "reference_window is required by measure std_change, and only by it",
+        ),
+    )
+    return next((message for broken, message in rules if broken), None)
+
+
+def _claim(item: Mapping, label: str, paper_episodes: int) -> Claim:
+    reference = item.get("reference_window")
+    return Claim(
+        id=item["id"],
+        text=item["text"].strip(),
+        where=item["where"],
+        measure=item["measure"],
+        table=item["table"],
+        metric=item["metric"],
+        window=_window(item["window"], f"{label}: window", paper_episodes),
+        direction=item["direction"],
+        how=" ".join(item["how"].split()),
+        variant=item.get("variant"),
+        reference_window=None
+        if reference is None
+        else _window(reference, f"{label}: reference_window", paper_episodes),
+    )
+
+
 def load_claims(path: str | Path) -> ClaimsFile:
-    """Read and check ``paper/claims.yaml``; every problem names the claim and the field."""
+    """Read ``paper/claims.yaml`` and check it against ``claims.schema.json`` and the rules between fields.
+
+    Every problem names the claim (number and id) and the field.
+    """
     path = Path(path)
     data = read_yaml(path, "claims file", ClaimsError)
-    if not isinstance(data, dict) or not isinstance(data.get("claims"), list) or not data["claims"]:
-        raise ClaimsError(f"{path}: expected a mapping with a non-empty list `claims`")
-    paper_episodes = data.get("paper_episodes")
-    if not isinstance(paper_episodes, int) or paper_episodes < 1:
-        raise ClaimsError(f"{path}: paper_episodes: got {paper_episodes!r}, expected an integer >= 1")
-    fraction = data.get("threshold_fraction", 0.5)
-    if not isinstance(fraction, int | float) or not 0 < fraction <= 1:
-        raise ClaimsError(f"{path}: threshold_fraction: got {fraction!r}, expected a number in (0, 1]")
+    problems = schema_problems(data, schema(CLAIMS_SCHEMA), key=lambda where: _location(data, where))
+    if problems:
+        raise ClaimsError(f"invalid claims file {path}:\n  " + "\n  ".join(problems))
     claims, seen = [], set()
-    required = ("id", "text", "where", "measure", "table", "metric", "window", "direction", "how")
     for k, item in enumerate(data["claims"]):
-        label = f"{path}: claim {k + 1}" + (f" ({item.get('id')})" if isinstance(item, dict) else "")
-        if not isinstance(item, dict):
-            raise ClaimsError(f"{label}: expected a mapping")
-        missing = [f for f in required if f not in item]
-        if missing:
-            raise ClaimsError(f"{label}: missing field(s) {', '.join(missing)}")
-        unknown = sorted(set(item) - set(required) - {"variant", "reference_window"})
-        if unknown:
-            raise ClaimsError(f"{label}: unknown field(s) {', '.join(unknown)}")
-        if item["id"] in seen:
-            raise ClaimsError(f"{label}: duplicate id")
+        label = f"{path}: claim {k + 1} ({item['id']})"
+        broken = "duplicate id" if item["id"] in seen else _rule_broken(item)
+        if broken:
+            raise ClaimsError(f"{label}: {broken}")
         seen.add(item["id"])
-        if item["measure"] not in MEASURES:
-            raise ClaimsError(f"{label}: measure: got {item['measure']!r}, expected one of {', '.join(MEASURES)}")
-        if item["table"] not in TABLES:
-            raise ClaimsError(f"{label}: table: got {item['table']!r}, expected one of {', '.join(TABLES)}")
-        if (item["measure"] == "run_total") != (item["table"] == "provenance"):
-            raise ClaimsError(f"{label}: measure run_total goes with table provenance, and only it")
-        direction = item["direction"]
-        if direction not in COMPARISONS and direction not in TRENDS:
-            raise ClaimsError(
-                f"{label}: direction: got {direction!r}, expected one of {', '.join([*COMPARISONS, *TRENDS])}"
-            )
-        within = direction in TRENDS
-        if within != (item["measure"] in ("slope", "std_change")):
-            raise ClaimsError(f"{label}: measures slope and std_change (and only they) take increasing/decreasing")
-        if within and item.get("variant") not in VARIANTS:
-            raise ClaimsError(f"{label}: variant: got {item.get('variant')!r}, expected one of {', '.join(VARIANTS)}")
-        if not within and "variant" in item:
-            raise ClaimsError(f"{label}: variant is only for increasing/decreasing claims")
-        if (item["measure"] == "std_change") != ("reference_window" in item):
-            raise ClaimsError(f"{label}: reference_window is required by measure std_change, and only by it")
-        reference = item.get("reference_window")
-        claims.append(
-            Claim(
-                id=str(item["id"]),
-                text=str(item["text"]).strip(),
-                where=str(item["where"]),
-                measure=item["measure"],
-                table=item["table"],
-                metric=str(item["metric"]),
-                window=_window(item["window"], f"{label}: window", paper_episodes),
-                direction=direction,
-                how=" ".join(str(item["how"]).split()),
-                variant=item.get("variant"),
-                reference_window=None
-                if reference is None
-                else _window(reference, f"{label}: reference_window", paper_episodes),
-            )
-        )
-    return ClaimsFile(paper_episodes, float(fraction), claims)
+        claims.append(_claim(item, label, data["paper_episodes"]))
+    return ClaimsFile(data["paper_episodes"], float(data.get("threshold_fraction", 0.5)), claims)
 
 
 def scale_window(window: tuple[int, int], paper_episodes: int, n_episodes: int) -> tuple[int, int]:
@@ -285,9 +291,8 @@ def _join(*notes: str) -> str:
     return "; ".join(n for n in notes if n)
 
 
-def check_claim(claim: Claim, data: Data) -> dict:
-    samples, seed = data.stats_cfg["bootstrap_samples"], data.stats_cfg["seed"]
-    first, last = scale_window(claim.window, data.paper_episodes, data.n_episodes)
+def _describe_claim(claim: Claim, data: Data, first: int, last: int) -> dict:
+    """The columns of a claim's row that say what was checked (id .. direction)."""
     row = {
         "id": claim.id,
         "where": claim.where,
@@ -301,6 +306,28 @@ def check_claim(claim: Claim, data: Data) -> dict:
     if claim.measure == "std_change":
         ref = scale_window(claim.reference_window, data.paper_episodes, data.n_episodes)
         row["episodes"] += f" vs {ref[0]}-{ref[1]}"
+    return row
+
+
+def _effect(claim: Claim, values: Mapping[str, np.ndarray], stats_cfg: Mapping) -> tuple[float, ...]:
+    """(difference, its CI, P(claimed order), its CI) for a claim's per-seed values."""
+    samples, seed = stats_cfg["bootstrap_samples"], stats_cfg["seed"]
+    if claim.within:
+        x = values[claim.variant]
+        zero = np.zeros(1)
+        diff, low, high = stats.mean_ci(x, samples, seed)
+        pair = (x, zero) if claim.sign > 0 else (zero, x)
+    else:
+        a, b = values[TREATMENT], values[CONTROL]
+        diff, low, high = stats.mean_difference_ci(a, b, samples, seed)
+        pair = (a, b) if claim.sign > 0 else (b, a)
+    p, p_low, p_high = stats.probability_of_improvement_ci(*pair, samples, seed)
+    return tuple(float(v) for v in (diff, low, high, p, p_low, p_high))
+
+
+def check_claim(claim: Claim, data: Data) -> dict:
+    first, last = scale_window(claim.window, data.paper_episodes, data.n_episodes)
+    row = _describe_claim(claim, data, first, last)
     empty = dict.fromkeys(CSV_COLUMNS[8:18], math.nan)
     if claim.table == "provenance" and data.provenance is None:
         return {
@@ -325,26 +352,17 @@ def check_claim(claim: Claim, data: Data) -> dict:
     n_min = min(len(x) for x in values.values())
     if n_min == 0:
         return {**out, "verdict": "inconclusive", "note": _join(*notes, "no runs")}
-    if claim.within:
-        x = values[claim.variant]
-        zero = np.zeros(1)
-        diff, low, high = stats.mean_ci(x, samples, seed)
-        pair = (x, zero) if claim.sign > 0 else (zero, x)
-    else:
-        a, b = values[TREATMENT], values[CONTROL]
-        diff, low, high = stats.mean_difference_ci(a, b, samples, seed)
-        pair = (a, b) if claim.sign > 0 else (b, a)
-    p, p_low, p_high = stats.probability_of_improvement_ci(*pair, samples, seed)
-    label, note = verdict(claim.sign, float(diff), float(low), float(high), n_min)
+    diff, low, high, p, p_low, p_high = _effect(claim, values, data.stats_cfg)
+    label, note = verdict(claim.sign, diff, low, high, n_min)
     if label != "not checked" and n_min < FEW_SEEDS and n_min >= MIN_SEEDS:
         notes.append(f"only {n_min} seeds: provisional")
     out.update(
-        difference=float(diff),
-        ci_low=float(low),
-        ci_high=float(high),
-        prob_claimed_order=float(p),
-        prob_ci_low=float(p_low),
-        prob_ci_high=float(p_high),
+        difference=diff,
+        ci_low=low,
+        ci_high=high,
+        prob_claimed_order=p,
+        prob_ci_low=p_low,
+        prob_ci_high=p_high,
         verdict=label,
         note=_join(note, *notes),
     )
@@ -377,9 +395,7 @@ def check(
 
 # ---------------------------------------------------------------------------------------------- outputs
 def to_csv(results: pd.DataFrame) -> str:
-    buf = io.StringIO()
-    results.to_csv(buf, index=False, float_format="%.6g", lineterminator="\n")
-    return buf.getvalue()
+    return csv_text(results)
 
 
 def _cell(text: str) -> str:
@@ -389,6 +405,31 @@ def _cell(text: str) -> str:
 def _seeds(row) -> str:
     parts = [str(row[f"n_seeds_{v}"]) for v in VARIANTS if not pd.isna(row[f"n_seeds_{v}"])]
     return "/".join(parts) if parts else "\u2014"
+
+
+def _results_row(row: Mapping, claim: Claim) -> str:
+    """One line of the markdown results table."""
+    if pd.isna(row["difference"]):
+        effect, prob = "\u2014", "\u2014"
+    else:
+        effect = f"{format_number(row['difference'])} [{format_number(row['ci_low'])}, {format_number(row['ci_high'])}]"
+        prob = (
+            f"{format_number(row['prob_claimed_order'])} "
+            f"[{format_number(row['prob_ci_low'])}, {format_number(row['prob_ci_high'])}]"
+        )
+    cells = (
+        row["id"],
+        f"{claim.text} ({row['direction']})",
+        row["where"],
+        f"{row['measure']} ({row['table']}.{row['metric']})",
+        f"{row['window']} \u2192 {row['episodes']}",
+        *(format_number(row[v]) for v in COMPARED),
+        effect,
+        prob,
+        _seeds(row),
+        f"**{row['verdict']}**",
+    )
+    return "| " + " | ".join(_cell(c) for c in cells) + " |"
 
 
 def to_markdown(
@@ -429,38 +470,7 @@ def to_markdown(
         "| effect [95% CI] | P(claimed order) [95% CI] | n seeds | verdict |",
         "|---|---|---|---|---|---:|---:|---:|---:|---:|---|",
     ]
-    for row in results.to_dict("records"):
-        claim = by_id[row["id"]]
-        if pd.isna(row["difference"]):
-            effect, prob = "\u2014", "\u2014"
-        else:
-            effect = (
-                f"{format_number(row['difference'])} [{format_number(row['ci_low'])}, {format_number(row['ci_high'])}]"
-            )
-            prob = (
-                f"{format_number(row['prob_claimed_order'])} "
-                f"[{format_number(row['prob_ci_low'])}, {format_number(row['prob_ci_high'])}]"
-            )
-        lines.append(
-            "| "
-            + " | ".join(
-                _cell(c)
-                for c in (
-                    row["id"],
-                    f"{claim.text} ({row['direction']})",
-                    row["where"],
-                    f"{row['measure']} ({row['table']}.{row['metric']})",
-                    f"{row['window']} \u2192 {row['episodes']}",
-                    format_number(row["attention"]),
-                    format_number(row["baseline"]),
-                    effect,
-                    prob,
-                    _seeds(row),
-                    f"**{row['verdict']}**",
-                )
-            )
-            + " |"
-        )
+    lines += [_results_row(row, by_id[row["id"]]) for row in results.to_dict("records")]
     lines += ["", "## How each claim is measured", ""]
     for row in results.to_dict("records"):
         claim = by_id[row["id"]]

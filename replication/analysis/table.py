@@ -16,7 +16,6 @@ Numbers are printed with fixed format strings, so the same inputs give the same 
 from __future__ import annotations
 
 import dataclasses
-import io
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -24,6 +23,7 @@ import pandas as pd
 
 from replication.analysis import stats
 from replication.analysis.aggregate import episode_count, variants_in, window_means, with_derived
+from replication.analysis.formats import csv_text, format_number
 from replication.errors import RunFileError
 from replication.variants import CONTROL, TREATMENT
 
@@ -55,14 +55,6 @@ def last_window(n_episodes: int) -> tuple[int, int]:
     """The (first, last) training episodes of the ``*_last100`` metrics for a run of ``n_episodes``."""
     k = min(LAST_WINDOW, max(1, n_episodes // 3))
     return n_episodes - k + 1, n_episodes
-
-
-def format_number(x: float) -> str:
-    """Four significant digits, no negative zero; NaN as an em dash."""
-    if x is None or not np.isfinite(x):
-        return "\u2014"
-    text = f"{float(x):.4g}"
-    return "0" if text in ("-0", "0") else text
 
 
 def seed_values(
@@ -138,10 +130,7 @@ def compute(episodes: pd.DataFrame, evals: pd.DataFrame, stats_cfg: Mapping, ord
 
 
 def to_csv(results: Results) -> str:
-    frame = results.per_variant[CSV_COLUMNS]
-    buf = io.StringIO()
-    frame.to_csv(buf, index=False, float_format="%.6g", lineterminator="\n")
-    return buf.getvalue()
+    return csv_text(results.per_variant[CSV_COLUMNS])
 
 
 def to_markdown(results: Results, stats_cfg: Mapping, eval_episodes: int | None = None) -> str:

@@ -11,8 +11,6 @@ what it spends beyond it is the non-matmul work (attention kernel, optimiser, el
 from __future__ import annotations
 
 import json
-import statistics
-import time
 from collections import Counter
 from collections.abc import Callable, Mapping
 
@@ -20,7 +18,7 @@ import torch
 from torch.utils._python_dispatch import TorchDispatchMode
 from torch.utils.flop_counter import FlopCounterMode
 
-from replication.checks.validate_env import median_step_us
+from replication.checks.timing import best_of, median_step_us
 from replication.learn.sac import SAC, SACParams
 from replication.variants import VARIANTS
 from replication.world.env import EnvParams, MultiUAVEnv
@@ -43,25 +41,6 @@ class _MatmulRecorder(TorchDispatchMode):
         return func(*args, **(kwargs or {}))
 
 
-def _best_of(fn: Callable[[], object], repeats: int, rounds: int = 5, warmup: int = 3) -> float:
-    """Seconds per call of ``fn``: the median of ``repeats`` calls, best of ``rounds`` such rounds.
-
-    The median shrugs off single slow calls; the best round shrugs off a burst of load from other
-    processes on a shared machine, which otherwise moves the result by 10-30%.
-    """
-    for _ in range(warmup):
-        fn()
-    medians = []
-    for _ in range(rounds):
-        times = []
-        for _ in range(repeats):
-            start = time.perf_counter()
-            fn()
-            times.append(time.perf_counter() - start)
-        medians.append(statistics.median(times))
-    return min(medians)
-
-
 def _matmul_flops(name: str, shapes: tuple) -> int:
     """2 * m * k * n (times the batch) for one recorded product."""
     a, b = (shapes[1], shapes[2]) if name in ("addmm", "baddbmm") else (shapes[0], shapes[1])
@@ -76,7 +55,7 @@ def _matmul_replay(calls: Counter, repeats: int) -> tuple[float, float]:
     for (name, shapes), count in calls.items():
         args = [torch.randn(s) if isinstance(s, tuple) else s for s in shapes]
         op = getattr(torch, name)
-        seconds = _best_of(lambda op=op, args=args: op(*args), repeats)
+        seconds = best_of(lambda op=op, args=args: op(*args), repeats)
         best = max(best, _matmul_flops(name, shapes) / seconds)
         seconds_all += count * seconds
     return best, seconds_all
@@ -127,8 +106,8 @@ def measure(repeats: int = 30, params: SACParams | None = None, env_params: EnvP
         update = _update_fn(agent, batch)
         if "act_us" not in result:  # the actor is the same for every variant: time it once
             obs = batch[0][0]
-            result["act_us"] = _best_of(lambda obs=obs, agent=agent: agent.act(obs), 200) * 1e6
-        update_ms[variant] = _best_of(update, repeats) * 1e3
+            result["act_us"] = best_of(lambda obs=obs, agent=agent: agent.act(obs), 200) * 1e6
+        update_ms[variant] = best_of(update, repeats) * 1e3
         recorder = _MatmulRecorder()
         with FlopCounterMode(display=False) as flops, recorder:  # one pass counts FLOPs and records shapes
             update()

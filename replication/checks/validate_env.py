@@ -3,7 +3,8 @@
 ``compare(spec, cfg, env)`` lists every paper value that the merged config, or (for ``env.*`` keys) the live
 env's ``EnvParams``/``RewardParams``, does not carry. ``report(cfg, spec)`` runs gymnasium's ``check_env`` on
 the env of the config, rolls random-policy episodes and returns a deterministic summary: no timestamps, no
-timings. The median step time is measured separately (``median_step_us``) and only printed, never written.
+timings. The median step time is measured separately (``checks.timing.median_step_us``) and only printed,
+never written.
 """
 
 from __future__ import annotations
@@ -11,7 +12,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-import time
 import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -21,12 +21,13 @@ import numpy as np
 from gymnasium.utils.env_checker import check_env
 from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
-from replication.config import config_hash, read_yaml
+from replication.config import config_hash, read_yaml, schema, schema_problems
 from replication.contracts import OUTCOMES
 from replication.errors import CheckEnvError, SpecError, SpecMismatch
 from replication.world.env import EnvParams, MultiUAVEnv
 
-DEFAULT_SPEC = Path(__file__).resolve().parents[2] / "paper" / "spec.yaml"
+SPEC_PATH = Path("paper") / "spec.yaml"
+SPEC_SCHEMA = "spec.schema.json"
 RANDOM_EPISODES = 100
 ACTION_SEED = 0  # seed of the numpy Generator drawing the random policy's actions
 _KEY = re.compile(r"^(?P<path>[A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*)(?:\[(?P<index>\d+)\])?$")
@@ -57,20 +58,26 @@ def _show(value: Any) -> str:
 
 
 # ---------------------------------------------------------------------- the spec
-def load_spec(path: str | Path = DEFAULT_SPEC) -> dict[str, dict[str, Any]]:
-    """Read ``paper/spec.yaml``: {config key: {"value": ..., "section": "§x", ...}}; SpecError if malformed."""
+def default_spec() -> Path:
+    """``paper/spec.yaml`` of the repository the command runs in (the current directory); SpecError if absent.
+
+    The spec is the paper's data, not the package's: it is found from where the DAG runs, never from where the
+    package is installed. Pass ``--spec`` to name another file.
+    """
+    path = Path.cwd() / SPEC_PATH
+    if not path.is_file():
+        raise SpecError(f"paper spec {SPEC_PATH} not found in {Path.cwd()}: run in the repository or pass --spec")
+    return path
+
+
+def load_spec(path: str | Path) -> dict[str, dict[str, Any]]:
+    """Read ``paper/spec.yaml``: {config key: {"value": ..., "section": "§x", ...}}; SpecError if malformed.
+
+    The shape of the file is ``spec.schema.json`` (beside ``config.schema.json``).
+    """
     path = Path(path)
     data = read_yaml(path, "paper spec", SpecError)
-    if not isinstance(data, dict) or not data:
-        raise SpecError(f"paper spec {path}: expected a non-empty mapping of config keys")
-    problems = []
-    for key, entry in data.items():
-        if not isinstance(key, str) or not _KEY.match(key):
-            problems.append(f"{key!r}: expected a dotted config key, optionally with one [index]")
-        elif not isinstance(entry, dict) or "value" not in entry or not isinstance(entry.get("section"), str):
-            problems.append(f"{key}: got {entry!r}, expected a mapping with 'value' and 'section' (a string)")
-        elif not isinstance(entry.get("resizable", False), bool):
-            problems.append(f"{key}.resizable: got {entry['resizable']!r}, expected true or false")
+    problems = schema_problems(data, schema(SPEC_SCHEMA))
     if problems:
         raise SpecError(f"invalid paper spec {path}:\n  " + "\n  ".join(problems))
     return data
@@ -209,29 +216,6 @@ def random_rollouts(env: MultiUAVEnv, episodes: int = RANDOM_EPISODES, action_se
         "mean_length": round(float(np.mean(lengths)), 6),
         "mean_return": round(float(np.mean(returns)), 6),
     }
-
-
-def median_step_us(env: MultiUAVEnv, steps: int = 2000, rounds: int = 5, seed: int = 0) -> float:
-    """Median wall time of one ``env.step`` in µs under uniform random actions, best of ``rounds`` rounds.
-
-    Resets are not timed; the best round's median damps the noise of a shared machine.
-    """
-    rng = np.random.default_rng(seed)
-    actions = rng.uniform(-1.0, 1.0, size=(steps, *env.action_space.shape)).astype(np.float32)
-    medians = []
-    for _ in range(rounds):
-        times = np.empty(steps)
-        episode = 0
-        env.reset(seed=seed)
-        for t in range(steps):
-            start = time.perf_counter_ns()
-            _, _, terminated, truncated, _ = env.step(actions[t])
-            times[t] = time.perf_counter_ns() - start
-            if terminated or truncated:
-                episode += 1
-                env.reset(seed=seed + episode)
-        medians.append(float(np.median(times)) / 1000.0)
-    return min(medians)
 
 
 def _space(space) -> dict:

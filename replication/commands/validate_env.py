@@ -18,7 +18,9 @@ def add_parser(subparsers) -> None:
     )
     add_config_argument(p)
     p.add_argument("--out", required=True, metavar="JSON", help="where to write the summary, e.g. env_spec.json")
-    p.add_argument("--spec", metavar="YAML", help="the paper's values (default: paper/spec.yaml of the repository)")
+    p.add_argument(
+        "--spec", metavar="YAML", help="the paper's values (default: paper/spec.yaml in the current directory)"
+    )
     p.add_argument(
         "--allow-resized",
         action="store_true",
@@ -31,18 +33,19 @@ def add_parser(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from replication import config
     from replication.checks import validate_env as validate
+    from replication.checks.timing import median_step_us
     from replication.outputs import write_text
     from replication.world.env import MultiUAVEnv
 
     cfg = config.load(args.config)
-    spec = validate.load_spec(args.spec or validate.DEFAULT_SPEC)
+    spec = validate.load_spec(args.spec or validate.default_spec())
     mismatches = validate.compare(spec, cfg, MultiUAVEnv(config=cfg["env"]))
     resized = [m for m in mismatches if m.resizable] if args.allow_resized else []
     mismatches = [m for m in mismatches if m not in resized]
     validate.require_match(mismatches)
     summary = validate.report(cfg, spec, resized)
     write_text(args.out, json.dumps(summary, sort_keys=True, indent=1) + "\n")
-    step_us = validate.median_step_us(MultiUAVEnv(config=cfg["env"]))
+    step_us = median_step_us(MultiUAVEnv(config=cfg["env"]))
     for mismatch in resized:
         print(f"resized (allowed): {mismatch}")
     rollouts = summary["random_policy"]

@@ -36,7 +36,6 @@ rerun's row ids are time-based).
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import math
 import uuid
@@ -44,152 +43,43 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
-import torch
 
 from replication.config import config_hash
-from replication.contracts import MODEL_FILE
-from replication.errors import ModelError, RecordError
-from replication.learn.model import load_model
-from replication.learn.sac import SAC
-from replication.learn.train import eval_env_seeds, rollout, uav_env_factory
+from replication.episodes.traces import (
+    NEAR_GAP_PX,
+    EpisodeTrace,
+    attention_weights,
+    edge_gaps,
+    inside_target,
+    load_run,
+    nearest_gaps,
+    trace_episode,
+)
+from replication.errors import RecordError
+from replication.learn.train import eval_env_seeds
 from replication.outputs import atomic_path
 from replication.world import rewards
-from replication.world.env import OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS, EnvParams, MultiUAVEnv
+from replication.world.env import OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS
 
 APPLICATION_ID = "replication_multi_uav"
 HEADING_STEPS = 2.0  # heading arrow length = this many steps of travel at the current speed (px)
 ATTENTION_MAX_RADIUS = 5.0  # half-width (px) of an attention line at weight 1
 ATTENTION_OFFSET = 4.0  # sideways offset (px) per head of the attention lines
 TRAIL_RADIUS = 1.5
-NEAR_GAP_PX = 20.0  # near collision: edge-to-edge gap to an obstacle or UAV below two UAV radii (default 10 px)
 BOUNDARY_COLOR = (40, 40, 40)
 _RECORDING_NAMESPACE = uuid.UUID("6f1c9a52-3d0e-4b8e-9d51-0c2f7a3e8b14")
-
-
-@dataclasses.dataclass
-class EpisodeTrace:
-    """One deterministic evaluation episode, step by step (index t-1 holds transition t)."""
-
-    env_seed: int
-    start_state: np.ndarray  # (N, 4): x, y, v, psi of s_0
-    target: np.ndarray  # [x, y, r]
-    obstacles: np.ndarray  # (M, 3)
-    states: np.ndarray  # (T, N, 4): s_1..s_T
-    obs_before: np.ndarray  # (T, N, obs_dim): o_0..o_{T-1}, what each action was chosen from
-    actions: np.ndarray  # (T, N, act_dim)
-    team_reward: np.ndarray  # (T,)
-    terms: dict[str, np.ndarray]  # term -> (T, N), before the divisor
-    outcome: str
-    episode_return: float
-
-    @property
-    def steps(self) -> int:
-        return len(self.states)
-
-    @property
-    def positions(self) -> np.ndarray:
-        """(T + 1, N, 2): s_0..s_T positions."""
-        return np.concatenate((self.start_state[None, :, :2], self.states[:, :, :2]))
-
-
-@dataclasses.dataclass(frozen=True)
-class LoadedRun:
-    """A run's agent with the env it is rolled in."""
-
-    agent: SAC
-    env: MultiUAVEnv
-    model_path: Path
-    params: EnvParams
-
-
-def load_run(cfg: Mapping, run_dir: str | Path, variant: str | None = None) -> LoadedRun:
-    """The run's model checked against the env built from ``cfg`` (and against ``variant`` if given)."""
-    model_path = Path(run_dir) / MODEL_FILE
-    env = uav_env_factory(cfg)()
-    n_agents, obs_dim = env.observation_space.shape
-    agent = load_model(model_path)  # ModelError for a missing or unreadable file
-    if variant is not None and agent.variant != variant:
-        raise ModelError(f"model file {model_path} is a {agent.variant!r} model, but --variant {variant} was given")
-    shape = agent.shape
-    if shape["n_agents"] != n_agents or shape["obs_dim"] != obs_dim:
-        p = env.params
-        raise ModelError(
-            f"model file {model_path} was trained for {shape['n_agents']} UAVs with observations of size "
-            f"{shape['obs_dim']}, but the env built from the config has {n_agents} UAVs with observations of size "
-            f"{obs_dim} (env.n_uavs={p.n_uavs}, env.n_obstacles={p.n_obstacles}); use the config the run was "
-            "trained with"
-        )
-    if shape["act_dim"] != env.action_space.shape[1]:
-        raise ModelError(
-            f"model file {model_path} has action size {shape['act_dim']}, the env expects {env.action_space.shape[1]}"
-        )
-    return LoadedRun(agent, env, model_path, env.params)
-
-
-def trace_episode(agent: SAC, env, env_seed: int) -> EpisodeTrace:
-    """Roll one episode with ``train.rollout`` (deterministic actions) and keep every step."""
-    obs0, info0 = env.reset(seed=env_seed)  # rollout resets with the same seed: the same s_0
-    prev = [obs0]
-    states, obs_before, actions, team, terms = [], [], [], [], []
-
-    def on_step(t, obs, action, reward, info):
-        obs_before.append(prev[0])
-        prev[0] = obs
-        states.append(info["uav_state"])
-        actions.append(np.asarray(action, dtype=np.float32))
-        team.append(reward)
-        terms.append(np.stack([info["reward_terms"][name] for name in rewards.TERM_NAMES]))
-
-    total, steps, info = rollout(agent, env, env_seed, on_step)
-    stacked = np.stack(terms)  # (T, terms, N)
-    return EpisodeTrace(
-        env_seed=env_seed,
-        start_state=info0["uav_state"],
-        target=info0["target"],
-        obstacles=info0["obstacles"],
-        states=np.stack(states),
-        obs_before=np.stack(obs_before),
-        actions=np.stack(actions),
-        team_reward=np.asarray(team),
-        terms={name: stacked[:, k] for k, name in enumerate(rewards.TERM_NAMES)},
-        outcome=info["outcome"],
-        episode_return=total,
-    )
-
-
-@torch.no_grad()
-def attention_weights(agent: SAC, trace: EpisodeTrace) -> np.ndarray | None:
-    """(T, heads, N, N): weight of query UAV i on UAV j at each step (online critic, twin 0); None for baseline."""
-    obs = torch.from_numpy(np.ascontiguousarray(trace.obs_before, dtype=np.float32))
-    act = torch.from_numpy(np.ascontiguousarray(trace.actions, dtype=np.float32))
-    _, weights = agent.critic(obs, act, need_weights=True)
-    return None if weights is None else weights[0].numpy().astype(np.float64)
-
-
-def edge_gaps(params, trace: EpisodeTrace) -> tuple[np.ndarray, np.ndarray]:
-    """Edge-to-edge gaps (px) at s_1..s_T: to each obstacle (T, N, M) and to each UAV (T, N, N; inf on i=j)."""
-    pos = trace.states[:, :, :2]
-    obstacles = trace.obstacles
-    d_obs = np.hypot(*np.moveaxis(pos[:, :, None, :] - obstacles[None, None, :, :2], -1, 0))
-    gap_obs = d_obs - obstacles[None, None, :, 2] - params.uav_radius
-    d_uav = np.hypot(*np.moveaxis(pos[:, :, None, :] - pos[:, None, :, :], -1, 0))
-    gap_uav = d_uav - 2 * params.uav_radius
-    n = pos.shape[1]
-    gap_uav[:, np.arange(n), np.arange(n)] = np.inf
-    return gap_obs, gap_uav
 
 
 def episode_events(params, trace: EpisodeTrace) -> list[tuple[int, str, str]]:
     """(step, level, text) of the episode's notable moments, in step order."""
     events = [(0, "INFO", f"start: env seed {trace.env_seed}, {len(trace.start_state)} UAVs")]
     gap_obs, gap_uav = edge_gaps(params, trace)
-    dist = np.hypot(*np.moveaxis(trace.states[:, :, :2] - trace.target[None, None, :2], -1, 0))
-    inside = dist < trace.target[2]
+    inside = inside_target(trace)
     for i in range(inside.shape[1]):
         hits = np.flatnonzero(inside[:, i])
         if len(hits):
             events.append((int(hits[0]) + 1, "INFO", f"UAV {i + 1} reached the target"))
-    nearest = np.minimum(gap_obs.min(axis=2, initial=np.inf), gap_uav.min(axis=2))  # (T, N)
+    nearest = nearest_gaps(params, trace)
     for i in range(nearest.shape[1]):
         close = nearest[:, i] < NEAR_GAP_PX
         for t in np.flatnonzero(close & ~np.concatenate(([False], close[:-1]))):  # first step of each close run
@@ -244,10 +134,9 @@ def _attention_segments(pos: np.ndarray, weights: np.ndarray, head: int, uav_rad
     return strips, radii, colors
 
 
-def _log_episode(stream, rr, prefix: str, params, trace: EpisodeTrace, weights: np.ndarray | None) -> None:
-    n = trace.start_state.shape[0]
-    colors = [UAV_COLORS[i % len(UAV_COLORS)] for i in range(n)]
-    world = f"{prefix}/world"
+def _log_world(stream, rr, world: str, params, trace: EpisodeTrace, colors) -> None:
+    """The static entities of an episode: boundary, obstacles, target and start positions."""
+    n = len(colors)
     stream.log(
         f"{world}/boundary",
         rr.Boxes2D(mins=[0.0, 0.0], sizes=[params.world_width, params.world_height], colors=[BOUNDARY_COLOR]),
@@ -282,29 +171,35 @@ def _log_episode(stream, rr, prefix: str, params, trace: EpisodeTrace, weights: 
         ),
         static=True,
     )
+
+
+def _log_uavs(stream, rr, world: str, params, trace: EpisodeTrace, t: int, colors) -> None:
+    """Each UAV's position, trail and heading at step t."""
     positions = trace.positions
+    for i, (x, y, v, psi) in enumerate(trace.states[t - 1]):
+        uav = f"{world}/uav_{i + 1}"
+        stream.log(
+            f"{uav}/position",
+            rr.Points2D([[x, y]], radii=params.uav_radius, colors=[colors[i]], labels=[f"UAV {i + 1}"], draw_order=5.0),
+        )
+        stream.log(
+            f"{uav}/trail",
+            rr.LineStrips2D([positions[: t + 1, i]], radii=TRAIL_RADIUS, colors=[colors[i]], draw_order=3.0),
+        )
+        vector = HEADING_STEPS * v * np.array([math.cos(psi), math.sin(psi)])
+        stream.log(
+            f"{uav}/heading",
+            rr.Arrows2D(vectors=[vector], origins=[[x, y]], radii=1.5, colors=[colors[i]], draw_order=6.0),
+        )
+
+
+def _log_steps(stream, rr, world: str, params, trace: EpisodeTrace, weights: np.ndarray | None, colors) -> None:
+    """The world at every step: UAVs and (attention variant) the attention lines."""
     for t in range(1, trace.steps + 1):
         stream.set_time("step", sequence=t)
-        state = trace.states[t - 1]
-        for i in range(n):
-            uav = f"{world}/uav_{i + 1}"
-            x, y, v, psi = state[i]
-            stream.log(
-                f"{uav}/position",
-                rr.Points2D(
-                    [[x, y]], radii=params.uav_radius, colors=[colors[i]], labels=[f"UAV {i + 1}"], draw_order=5.0
-                ),
-            )
-            stream.log(
-                f"{uav}/trail",
-                rr.LineStrips2D([positions[: t + 1, i]], radii=TRAIL_RADIUS, colors=[colors[i]], draw_order=3.0),
-            )
-            vector = HEADING_STEPS * v * np.array([math.cos(psi), math.sin(psi)])
-            stream.log(
-                f"{uav}/heading",
-                rr.Arrows2D(vectors=[vector], origins=[[x, y]], radii=1.5, colors=[colors[i]], draw_order=6.0),
-            )
+        _log_uavs(stream, rr, world, params, trace, t, colors)
         if weights is not None:
+            state = trace.states[t - 1]
             for h in range(weights.shape[1]):
                 strips, radii, strip_colors = _attention_segments(state[:, :2], weights[t - 1, h], h, params.uav_radius)
                 stream.log(
@@ -312,6 +207,10 @@ def _log_episode(stream, rr, prefix: str, params, trace: EpisodeTrace, weights: 
                     rr.LineStrips2D(strips, radii=radii, colors=strip_colors, draw_order=4.0),
                 )
 
+
+def _log_series(stream, rr, prefix: str, trace: EpisodeTrace, weights: np.ndarray | None, colors) -> None:
+    """Reward terms, team reward, return and (attention variant) attention weights as time series."""
+    n = len(colors)
     steps = rr.TimeColumn("step", sequence=np.arange(1, trace.steps + 1))
 
     def series(path: str, values: np.ndarray, color, name: str) -> None:
@@ -334,6 +233,15 @@ def _log_episode(stream, rr, prefix: str, params, trace: EpisodeTrace, weights: 
                             colors[j],
                             f"head {h + 1}: UAV {i + 1} -> UAV {j + 1}",
                         )
+
+
+def _log_episode(stream, rr, prefix: str, params, trace: EpisodeTrace, weights: np.ndarray | None) -> None:
+    n = trace.start_state.shape[0]
+    colors = [UAV_COLORS[i % len(UAV_COLORS)] for i in range(n)]
+    world = f"{prefix}/world"
+    _log_world(stream, rr, world, params, trace, colors)
+    _log_steps(stream, rr, world, params, trace, weights, colors)
+    _log_series(stream, rr, prefix, trace, weights, colors)
     for step, level, text in episode_events(params, trace):
         stream.set_time("step", sequence=step)
         stream.log(f"{prefix}/events", rr.TextLog(text, level=level))

@@ -1,0 +1,56 @@
+"""The analysis layer runs without torch: aggregate, figure, table and claims with torch made unimportable.
+
+Each command runs in a fresh interpreter whose ``sys.modules["torch"]`` is ``None``, so any ``import torch``
+(direct or through another module) raises ImportError, on real smoke-trained runs (conftest.smoke_runs).
+The claims command runs without ``--runs``: the training-compute claim counts the update's FLOPs with torch
+and is then "not checked".
+"""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SMOKE = ["--config", str(ROOT / "config.yaml"), "--config", str(ROOT / "tests" / "smoke.yaml")]
+GUARD = "import sys; sys.modules['torch'] = None; from replication.cli import main; sys.exit(main(sys.argv[1:]))"
+
+
+def without_torch(*argv: str) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.run([sys.executable, "-c", GUARD, *argv], cwd=ROOT, capture_output=True, text=True, env=env)
+
+
+@pytest.fixture(scope="module")
+def tables(smoke_runs, tmp_path_factory):
+    out = tmp_path_factory.mktemp("no_torch")
+    episodes, evals = out / "episodes.parquet", out / "eval.parquet"
+    runs = [str(d) for d in smoke_runs.values()]
+    result = without_torch("aggregate", "--runs", *runs, "--episodes-out", str(episodes), "--eval-out", str(evals))
+    assert result.returncode == 0, result.stderr
+    return episodes, evals
+
+
+def test_the_guard_blocks_torch(tmp_path):
+    result = without_torch("train", *SMOKE, "--variant", "baseline", "--seed", "0", "--out", str(tmp_path / "run"))
+    assert result.returncode != 0 and "torch" in result.stderr
+
+
+@pytest.mark.slow
+def test_aggregate_figure_table_and_claims_run_without_torch(tables, tmp_path):
+    episodes, evals = (str(p) for p in tables)
+    commands = [
+        ["figure", *SMOKE, "--kind", "reward", "--episodes", episodes, "--out-png", str(tmp_path / "f.png")],
+        ["table", *SMOKE, "--episodes", episodes, "--eval", evals, "--out-md", str(tmp_path / "t.md")],
+        ["claims", *SMOKE, "--episodes", episodes, "--eval", evals, "--claims", str(ROOT / "paper" / "claims.yaml")],
+    ]
+    commands[0] += ["--out-svg", str(tmp_path / "f.svg")]
+    commands[1] += ["--out-csv", str(tmp_path / "t.csv")]
+    commands[2] += ["--out-md", str(tmp_path / "c.md"), "--out-csv", str(tmp_path / "c.csv")]
+    for argv in commands:
+        result = without_torch(*argv)
+        assert result.returncode == 0, f"{argv[0]}: {result.stderr}"
+    for name in ("f.png", "f.svg", "t.md", "t.csv", "c.md", "c.csv"):
+        assert (tmp_path / name).stat().st_size > 0, name
