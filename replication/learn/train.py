@@ -56,8 +56,6 @@ class Schedule:
     update_every: int
     critic_updates: int
     actor_updates: int
-    buffer_size: int
-    batch_size: int
     pulse_prob: float
     noise_std: float
     action_bias: tuple[float, ...]
@@ -74,8 +72,6 @@ class Schedule:
             update_every=sac["update_every"],
             critic_updates=sac["critic_updates"],
             actor_updates=sac["actor_updates"],
-            buffer_size=sac["buffer_size"],
-            batch_size=sac["batch_size"],
             pulse_prob=exploration["pulse_prob"],
             noise_std=exploration["noise_std"],
             action_bias=tuple(exploration["action_bias"]),
@@ -122,7 +118,7 @@ class Trainer:
             )
         torch.manual_seed(derive_seed(seed, "torch"))
         self.agent = SAC(variant, n, obs_dim, self.act_dim, SACParams.from_config(cfg["sac"]))
-        self.buffer = ReplayBuffer(self.schedule.buffer_size, n, obs_dim, self.act_dim)
+        self.buffer = ReplayBuffer(cfg["sac"]["buffer_size"], n, obs_dim, self.act_dim)
         self.rng = np.random.default_rng(derive_seed(seed, "exploration"))
         self.episode = 0  # episodes completed
         self.env_steps = 0
@@ -152,14 +148,14 @@ class Trainer:
     def _update_round(self, losses: dict[str, list[float]]) -> None:
         s = self.schedule
         for _ in range(s.critic_updates):
-            batch = self.buffer.sample(self.rng, s.batch_size)
+            batch = self.buffer.sample(self.rng, self.agent.params.batch_size)
             critic_loss, entropy = self.agent.update_critic(*batch)
             self._guard("critic", critic_loss)
             losses["critic"].append(critic_loss)
             if entropy is not None:
                 losses["entropy"].append(entropy)
         for _ in range(s.actor_updates):
-            obs = self.buffer.sample(self.rng, s.batch_size)[0]
+            obs = self.buffer.sample(self.rng, self.agent.params.batch_size)[0]
             actor_loss = self.agent.update_actor(obs)
             self._guard("actor", actor_loss)
             losses["actor"].append(actor_loss)
@@ -178,7 +174,7 @@ class Trainer:
         return (
             self.env_steps >= s.warmup_steps
             and self.since_update >= s.update_every
-            and self.buffer.size >= s.batch_size
+            and self.buffer.size >= self.agent.params.batch_size
         )
 
     # ------------------------------------------------------------------ episodes
