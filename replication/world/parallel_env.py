@@ -1,6 +1,6 @@
 """A PettingZoo ``ParallelEnv`` view of the multi-UAV world, for users of that API.
 
-It wraps the same core ``replication.env.MultiUAVEnv`` (dynamics, rewards, termination and seeding are
+It wraps the same core ``replication.world.env.MultiUAVEnv`` (dynamics, rewards, termination and seeding are
 that env's; see its docstring for the full specification) and only re-shapes its inputs and outputs
 per agent.
 
