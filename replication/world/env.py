@@ -145,9 +145,18 @@ class MultiUAVEnv(gym.Env):
         n = p.n_uavs
         self.action_space = spaces.Box(-1.0, 1.0, shape=(n, 2), dtype=np.float32)
         self.observation_space = spaces.Box(-1.0, 1.0, shape=(n, p.obs_dim), dtype=np.float32)
-        self._diagonal = math.hypot(p.world_width, p.world_height)
+        self._diagonal = np.array(math.hypot(p.world_width, p.world_height))  # 0-d, see the constants below
         self._scale_rel = np.array([1.0 / p.world_width, 1.0 / p.world_height])
         self._action_scale = np.array([p.max_speed_change, p.max_turn_rate])
+        # The constants of step() as 0-d float64 arrays: numpy combines an array with a 0-d array about twice
+        # as fast as with a Python float, with the same bits.
+        self._k = RewardParams(
+            **{f.name: np.array(float(getattr(p.reward, f.name))) for f in dataclasses.fields(p.reward)}
+        )
+        self._speed_min, self._speed_max = np.array(float(p.speed_min)), np.array(float(p.speed_max))
+        self._pi, self._two_pi = np.array(math.pi), np.array(2 * math.pi)
+        self._target_radius, self._uav_diameter = np.array(float(p.target_radius)), np.array(2.0 * p.uav_radius)
+        self._minus_one, self._one = np.array(-1.0), np.array(1.0)
         self._action_shape = self.action_space.shape
         speed_range = p.speed_max - p.speed_min
         self._own_scale = np.array([1.0 / p.world_width, 1.0 / p.world_height, 1.0 / speed_range])
@@ -235,22 +244,22 @@ class MultiUAVEnv(gym.Env):
             raise ValueError(f"action: got shape {a.shape}, expected {expected} ([speed_change, turn_rate] per UAV)")
         if not math.isfinite(a.sum()) and not np.isfinite(a).all():  # the sum is the fast check; it can overflow
             raise ValueError(f"action: got non-finite values {a.tolist()}, expected finite values in [-1, 1]")
-        return np.clip(a, -1.0, 1.0) * self._action_scale  # px/step, rad/step
+        return np.minimum(np.maximum(a, self._minus_one), self._one) * self._action_scale  # px/step, rad/step
 
     def step(self, action):
         if self._outcome != RUNNING:
             raise RuntimeError(f"step() called after the episode ended ({self._outcome}); call reset()")
         a = self._check_action(action)
-        p, r = self.params, self.params.reward
+        p, r = self.params, self._k
         m = p.n_obstacles
         speed, heading, pos = self._speed, self._heading, self._pos
-        np.clip(speed + a[:, 0], p.speed_min, p.speed_max, out=speed)
-        np.mod(heading + a[:, 1] + math.pi, 2 * math.pi, out=heading)
-        heading -= math.pi
+        np.minimum(np.maximum(speed + a[:, 0], self._speed_min), self._speed_max, out=speed)
+        np.mod(heading + a[:, 1] + self._pi, self._two_pi, out=heading)
+        heading -= self._pi
         cos_h, sin_h = np.cos(heading), np.sin(heading)
         pos[:, 0] += speed * cos_h
         pos[:, 1] += speed * sin_h
-        np.clip(pos, self._low, self._high, out=pos)
+        np.minimum(np.maximum(pos, self._low, out=pos), self._high, out=pos)
         self._steps += 1
         self._mark_visited()
 
@@ -261,7 +270,7 @@ class MultiUAVEnv(gym.Env):
         nearest_uav_gap = gap[:, 1 + m :].min(axis=1)
         hit_obstacle = nearest_obstacle_gap < 0
         hit_uav = nearest_uav_gap < 0
-        reached = target_dist < p.target_radius
+        reached = target_dist < self._target_radius
         if np.count_nonzero(hit_obstacle):
             self._outcome = "collision_obstacle"
         elif np.count_nonzero(hit_uav):
@@ -271,13 +280,13 @@ class MultiUAVEnv(gym.Env):
         elif self._steps >= p.max_steps:
             self._outcome = "timeout"
         wall_gap = np.minimum(pos - self._low, self._high - pos).min(axis=1)
-        nearest_uav = nearest_uav_gap + 2 * p.uav_radius  # centre distance; inf for a lone UAV
+        nearest_uav = nearest_uav_gap + self._uav_diameter  # centre distance; inf for a lone UAV
 
         terms = np.empty((len(rewards.TERM_NAMES), p.n_uavs))
         terms[0] = rewards.alignment_reward(cos_h, sin_h, delta[:, 0], target_dist, r.alignment_coef)
-        terms[1] = rewards.speed_reward(speed, r.v_opt, p.speed_max, r.speed_coef)
-        terms[2] = rewards.movement_reward(speed, p.speed_max, r.movement_coef)
-        terms[3] = rewards.progress_reward(prev_dist, target_dist, p.speed_max, r.progress_coef)
+        terms[1] = rewards.speed_reward(speed, r.v_opt, self._speed_max, r.speed_coef)
+        terms[2] = rewards.movement_reward(speed, self._speed_max, r.movement_coef)
+        terms[3] = rewards.progress_reward(prev_dist, target_dist, self._speed_max, r.progress_coef)
         terms[4] = rewards.completion_reward(reached, r.completion_bonus)
         terms[5] = rewards.distance_penalty(target_dist, self._diagonal, r.distance_coef)
         terms[6] = rewards.task_completion_reward(self._outcome == "success", r.task_completion_bonus)

@@ -9,13 +9,15 @@ from __future__ import annotations
 
 import numpy as np
 
+_ZERO = np.array(0.0)  # 0-d: numpy is faster with 0-d arrays than with Python floats, and the bits are the same
+
 
 def alignment_reward(
     cos_heading: np.ndarray, sin_heading: np.ndarray, to_target: np.ndarray, dist: np.ndarray, coef: float
 ) -> np.ndarray:
     """coef * max(0, cos phi)^2, phi = angle between the heading and the direction to the target (§3.2)."""
     cos_phi = (cos_heading * to_target[:, 0] + sin_heading * to_target[:, 1]) / np.maximum(dist, 1e-9)
-    return coef * np.maximum(cos_phi, 0.0) ** 2
+    return coef * np.maximum(cos_phi, _ZERO) ** 2
 
 
 def speed_reward(speed: np.ndarray, v_opt: float, v_max: float, coef: float) -> np.ndarray:
@@ -60,7 +62,7 @@ def collision_penalty(collided: np.ndarray, penalty: float) -> np.ndarray:
 
 def boundary_penalty(wall_gap: np.ndarray, coef: float, decay: float) -> np.ndarray:
     """-coef * exp(-gap / decay), gap = free distance to the nearest wall: smooth exponential decay (§3.2)."""
-    return -coef * np.exp(-np.maximum(wall_gap, 0.0) / decay)
+    return -coef * np.exp(-np.maximum(wall_gap, _ZERO) / decay)
 
 
 TERM_NAMES = (
