@@ -1,7 +1,8 @@
 """The analysis layer runs without torch: aggregate, figure, table and claims with torch made unimportable.
 
-Each command runs in a fresh interpreter whose ``sys.modules["torch"]`` is ``None``, so any ``import torch``
+Each command runs in a fresh interpreter with an import hook that refuses torch, so any ``import torch``
 (direct or through another module) raises ImportError, on real smoke-trained runs (conftest.smoke_runs).
+(``sys.modules["torch"] = None`` would not do: scipy takes a ``None`` there for an imported torch.)
 The claims command runs without ``--runs``: the training-compute claim counts the update's FLOPs with torch
 and is then "not checked".
 """
@@ -15,7 +16,21 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE = ["--config", str(ROOT / "config.yaml"), "--config", str(ROOT / "tests" / "smoke.yaml")]
-GUARD = "import sys; sys.modules['torch'] = None; from replication.cli import main; sys.exit(main(sys.argv[1:]))"
+GUARD = """
+import sys
+
+
+class NoTorch:
+    def find_spec(self, name, path=None, target=None):
+        if name == "torch" or name.startswith("torch."):
+            raise ImportError(f"{name} is blocked: the analysis layer must not import torch")
+
+
+sys.meta_path.insert(0, NoTorch())
+from replication.cli import main
+
+sys.exit(main(sys.argv[1:]))
+"""
 
 
 def without_torch(*argv: str) -> subprocess.CompletedProcess:

@@ -148,15 +148,7 @@ class MultiUAVEnv(gym.Env):
         self._diagonal = np.array(math.hypot(p.world_width, p.world_height))  # 0-d, see the constants below
         self._scale_rel = np.array([1.0 / p.world_width, 1.0 / p.world_height])
         self._action_scale = np.array([p.max_speed_change, p.max_turn_rate])
-        # The constants of step() as 0-d float64 arrays: numpy combines an array with a 0-d array about twice
-        # as fast as with a Python float, with the same bits.
-        self._k = RewardParams(
-            **{f.name: np.array(float(getattr(p.reward, f.name))) for f in dataclasses.fields(p.reward)}
-        )
-        self._speed_min, self._speed_max = np.array(float(p.speed_min)), np.array(float(p.speed_max))
-        self._pi, self._two_pi = np.array(math.pi), np.array(2 * math.pi)
-        self._target_radius, self._uav_diameter = np.array(float(p.target_radius)), np.array(2.0 * p.uav_radius)
-        self._minus_one, self._one = np.array(-1.0), np.array(1.0)
+        self._set_step_constants()
         self._action_shape = self.action_space.shape
         speed_range = p.speed_max - p.speed_min
         self._own_scale = np.array([1.0 / p.world_width, 1.0 / p.world_height, 1.0 / speed_range])
@@ -191,6 +183,22 @@ class MultiUAVEnv(gym.Env):
         self._dist = np.zeros(n)
         self._steps = 0
         self._outcome = RUNNING
+
+    def _set_step_constants(self) -> None:
+        """The constants of step() as 0-d float64 arrays.
+
+        numpy combines an array with a 0-d array faster than with a Python float, with the same bits; bench's
+        env step is about 10% slower with plain floats and np.clip (60 vs 67 us), and config values read as
+        Python ints would change bits in places. So they stay.
+        """
+        p = self.params
+        self._k = RewardParams(
+            **{f.name: np.array(float(getattr(p.reward, f.name))) for f in dataclasses.fields(p.reward)}
+        )
+        self._speed_min, self._speed_max = np.array(float(p.speed_min)), np.array(float(p.speed_max))
+        self._pi, self._two_pi = np.array(math.pi), np.array(2 * math.pi)
+        self._target_radius, self._uav_diameter = np.array(float(p.target_radius)), np.array(2.0 * p.uav_radius)
+        self._minus_one, self._one = np.array(-1.0), np.array(1.0)
 
     # ------------------------------------------------------------------ reset
     def _place(self, radius: float, keep_out: list[tuple[float, float, float]]) -> np.ndarray:
