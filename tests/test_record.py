@@ -178,7 +178,7 @@ def test_recording_id_is_deterministic_and_a_blueprint_is_stored(cfg, runs, reco
     (entry,) = reader.recordings()
     assert entry.recording_id == summary["recording_id"]
     assert entry.application_id == record.APPLICATION_ID
-    assert len(reader.blueprints()) == 2
+    assert len(reader.blueprints()) == 1
     again = record.record(cfg, runs["baseline"], tmp_path / "again.rrd", episodes=EPISODES)
     assert again["recording_id"] == summary["recording_id"]
 
