@@ -21,8 +21,8 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 import replication.config as rc
-import replication.validate as rv
-from replication.atomic import write_text
+import replication.checks.validate_env as rv
+from replication.outputs import write_text
 
 SPEC = "paper/spec.yaml"
 SCENARIO_DIR = "paper/scenarios"

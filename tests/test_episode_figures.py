@@ -6,9 +6,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from replication import cli, config, episode_figures, record, train
-from replication.env import UAV_COLORS
-from replication.model import ModelError
+from replication import cli, config
+from replication.episodes import figures as episode_figures
+from replication.episodes import traces
+from replication.errors import ModelError
+from replication.learn import train
+from replication.world.env import UAV_COLORS
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE = [str(ROOT / "config.yaml"), str(ROOT / "tests" / "smoke.yaml")]
@@ -60,8 +63,8 @@ def test_figures_render_twice_byte_identically(runs, tmp_path, command, capsys):
 
 
 def test_episode_figure_shows_the_whole_world_with_y_down_and_every_path(cfg, runs):
-    run = record.load_run(cfg, runs["attention"])
-    trace = record.trace_episode(run.agent, run.env, train.eval_env_seeds(1)[0])
+    run = traces.load_run(cfg, runs["attention"])
+    trace = traces.trace_episode(run.agent, run.env, train.eval_env_seeds(1)[0])
     fig = episode_figures.draw_episode(run, trace)
     (ax,) = fig.axes
     assert ax.get_xlim() == (0.0, 800.0)
@@ -86,7 +89,7 @@ def test_episode_index_selects_another_held_out_seed(cfg, runs, tmp_path):
 def test_attention_figure_refuses_a_baseline_model(cfg, runs, tmp_path, capsys):
     png = tmp_path / "out" / "attention.png"
     argv = ["attention-figure", *sum((["--config", c] for c in SMOKE), []), "--run", str(runs["baseline"])]
-    assert run_command([*argv, "--out-png", str(png), "--out-svg", str(png.with_suffix(".svg"))]) == 1
+    assert run_command([*argv, "--out-png", str(png), "--out-svg", str(png.with_suffix(".svg"))]) == 2
     err = capsys.readouterr().err
     assert "'baseline' model" in err and "no attention weights" in err
     assert not png.parent.exists() or list(png.parent.iterdir()) == []
@@ -96,6 +99,6 @@ def test_attention_figure_refuses_a_baseline_model(cfg, runs, tmp_path, capsys):
 
 def test_episode_figure_of_a_missing_run_fails_clearly(tmp_path, capsys):
     argv = ["episode-figure", *sum((["--config", c] for c in SMOKE), []), "--run", str(tmp_path / "none")]
-    assert run_command([*argv, "--out-png", str(tmp_path / "f.png")]) == 1
+    assert run_command([*argv, "--out-png", str(tmp_path / "f.png")]) == 2
     assert "model.pt does not exist" in capsys.readouterr().err
     assert not (tmp_path / "f.png").exists()

@@ -9,8 +9,12 @@ import numpy as np
 import pytest
 import torch
 
-from replication import cli, config, record, rewards, train
-from replication.model import ModelError, load_model
+from replication import cli, config
+from replication.episodes import recording as record
+from replication.errors import ModelError
+from replication.learn import train
+from replication.learn.model import load_model
+from replication.world import rewards
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE = [str(ROOT / "config.yaml"), str(ROOT / "tests" / "smoke.yaml")]
@@ -214,7 +218,7 @@ def _no_files_left(directory: Path):
 
 def test_missing_model_fails_clearly_and_leaves_nothing(tmp_path, capsys):
     out = tmp_path / "out" / "x.rrd"
-    assert run_command(_record_argv(tmp_path / "no_run", out)) == 1
+    assert run_command(_record_argv(tmp_path / "no_run", out)) == 2
     err = capsys.readouterr().err
     assert "error:" in err and "model.pt does not exist" in err
     assert _no_files_left(out.parent)
@@ -222,7 +226,7 @@ def test_missing_model_fails_clearly_and_leaves_nothing(tmp_path, capsys):
 
 def test_variant_mismatch_fails_clearly_and_leaves_nothing(runs, tmp_path, capsys):
     out = tmp_path / "out" / "x.rrd"
-    assert run_command([*_record_argv(runs["baseline"], out), "--variant", "attention"]) == 1
+    assert run_command([*_record_argv(runs["baseline"], out), "--variant", "attention"]) == 2
     err = capsys.readouterr().err
     assert "'baseline' model" in err and "--variant attention" in err
     assert _no_files_left(out.parent)
@@ -233,7 +237,7 @@ def test_observation_size_mismatch_names_both_sizes_and_leaves_nothing(cfg, runs
     extra = tmp_path / "six_obstacles.yaml"
     extra.write_text("env:\n  n_obstacles: 6\n")
     out = tmp_path / "out" / "x.rrd"
-    assert run_command(_record_argv(runs["attention"], out, str(extra))) == 1
+    assert run_command(_record_argv(runs["attention"], out, str(extra))) == 2
     err = capsys.readouterr().err
     assert "observations of size 31" in err and "observations of size 34" in err and "n_obstacles=6" in err
     assert _no_files_left(out.parent)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 from replication import config
 from replication.commands import add_config_argument
@@ -21,15 +20,11 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config, command="table")
-    from replication import aggregate, table
-    from replication.atomic import write_text
+    from replication.analysis import aggregate, table
+    from replication.outputs import write_text
 
-    try:
-        episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
-        results = table.compute(episodes, evals, cfg["stats"], cfg["variants"])
-    except aggregate.AggregateError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+    episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
+    results = table.compute(episodes, evals, cfg["stats"], cfg["variants"])
     write_text(args.out_md, table.to_markdown(results, cfg["stats"], cfg["train"]["eval_episodes"]))
     write_text(args.out_csv, table.to_csv(results))
     print(f"table -> {args.out_md}, {args.out_csv}")

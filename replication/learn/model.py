@@ -6,12 +6,9 @@ from pathlib import Path
 
 import torch
 
-from replication.atomic import atomic_path
-from replication.sac import SAC, SACParams
-
-
-class ModelError(ValueError):
-    """A model file is missing, unreadable or does not fit what the caller needs."""
+from replication.errors import ModelError
+from replication.learn.sac import SAC, SACParams
+from replication.outputs import atomic_path
 
 
 def save_model(path: str | Path, agent: SAC, config_hash: str) -> None:

@@ -3,7 +3,8 @@
 ``compare(spec, cfg, env)`` lists every paper value that the merged config, or (for ``env.*`` keys) the live
 env's ``EnvParams``/``RewardParams``, does not carry. ``report(cfg, spec)`` runs gymnasium's ``check_env`` on
 the env of the config, rolls random-policy episodes and returns a deterministic summary: no timestamps, no
-timings. The median step time is measured separately (``median_step_us``) and only printed, never written.
+timings. The median step time is measured separately (``checks.timing.median_step_us``) and only printed,
+never written.
 """
 
 from __future__ import annotations
@@ -11,7 +12,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-import time
 import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -21,17 +21,16 @@ import numpy as np
 from gymnasium.utils.env_checker import check_env
 from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
-from replication.config import ConfigError, config_hash, read_yaml
-from replication.env import OUTCOMES, EnvParams, MultiUAVEnv
+from replication.config import config_hash, read_yaml, schema, schema_problems
+from replication.contracts import OUTCOMES
+from replication.errors import CheckEnvError, SpecError, SpecMismatch
+from replication.world.env import EnvParams, MultiUAVEnv
 
-DEFAULT_SPEC = Path(__file__).resolve().parent.parent / "paper" / "spec.yaml"
+SPEC_PATH = Path("paper") / "spec.yaml"
+SPEC_SCHEMA = "spec.schema.json"
 RANDOM_EPISODES = 100
 ACTION_SEED = 0  # seed of the numpy Generator drawing the random policy's actions
 _KEY = re.compile(r"^(?P<path>[A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*)(?:\[(?P<index>\d+)\])?$")
-
-
-class CheckEnvError(RuntimeError):
-    """gymnasium's ``check_env`` rejected the environment."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -59,26 +58,28 @@ def _show(value: Any) -> str:
 
 
 # ---------------------------------------------------------------------- the spec
-def load_spec(path: str | Path = DEFAULT_SPEC) -> dict[str, dict[str, Any]]:
-    """Read ``paper/spec.yaml``: {config key: {"value": ..., "section": "§x", ...}}; ConfigError if malformed."""
+def default_spec() -> Path:
+    """``paper/spec.yaml`` of the repository the command runs in (the current directory); SpecError if absent.
+
+    The spec is the paper's data, not the package's: it is found from where the DAG runs, never from where the
+    package is installed. Pass ``--spec`` to name another file.
+    """
+    path = Path.cwd() / SPEC_PATH
+    if not path.is_file():
+        raise SpecError(f"paper spec {SPEC_PATH} not found in {Path.cwd()}: run in the repository or pass --spec")
+    return path
+
+
+def load_spec(path: str | Path) -> dict[str, dict[str, Any]]:
+    """Read ``paper/spec.yaml``: {config key: {"value": ..., "section": "§x", ...}}; SpecError if malformed.
+
+    The shape of the file is ``spec.schema.json`` (beside ``config.schema.json``).
+    """
     path = Path(path)
-    data = read_yaml(path, "paper spec")
-    if not isinstance(data, dict) or not data:
-        raise ConfigError(f"paper spec {path}: expected a non-empty mapping of config keys")
-    problems = []
-    for key, entry in data.items():
-        if not isinstance(key, str) or not _KEY.match(key):
-            problems.append(f"{key!r}: expected a dotted config key, optionally with one [index]")
-        elif not isinstance(entry, dict) or "value" not in entry or not isinstance(entry.get("section"), str):
-            problems.append(f"{key}: got {entry!r}, expected a mapping with 'value' and 'section' (a string)")
-        else:
-            problems += [
-                f"{key}.{flag}: got {entry[flag]!r}, expected true or false"
-                for flag in ("resizable", "subset")
-                if not isinstance(entry.get(flag, False), bool)
-            ]
+    data = read_yaml(path, "paper spec", SpecError)
+    problems = schema_problems(data, schema(SPEC_SCHEMA))
     if problems:
-        raise ConfigError(f"invalid paper spec {path}:\n  " + "\n  ".join(problems))
+        raise SpecError(f"invalid paper spec {path}:\n  " + "\n  ".join(problems))
     return data
 
 
@@ -169,6 +170,13 @@ def _leaves(tree: Mapping, prefix: str) -> dict[str, Any]:
     return out
 
 
+def require_match(mismatches: Sequence[Mismatch]) -> None:
+    """Raise SpecMismatch listing every mismatch, one per line, if there is any."""
+    if mismatches:
+        lines = "\n  ".join(str(m) for m in mismatches)
+        raise SpecMismatch(f"{len(mismatches)} value(s) differ from the paper:\n  {lines}")
+
+
 def assumptions(cfg: Mapping, spec: Mapping) -> dict[str, Any]:
     """The config's env values whose source is not the paper: env keys absent from the spec."""
     return {k: v for k, v in sorted(_leaves(cfg["env"], "env").items()) if k not in spec}
@@ -195,7 +203,7 @@ def run_check_env(env_cfg: Mapping) -> list[str]:
 def random_rollouts(env: MultiUAVEnv, episodes: int = RANDOM_EPISODES, action_seed: int = ACTION_SEED) -> dict:
     """Uniform random actions (one seeded Generator) on env seeds 0..episodes-1: outcome mix and lengths."""
     rng = np.random.default_rng(action_seed)
-    counts = dict.fromkeys(OUTCOMES[1:], 0)
+    counts = dict.fromkeys(OUTCOMES, 0)
     lengths, returns = [], []
     shape = env.action_space.shape
     for env_seed in range(episodes):
@@ -220,29 +228,6 @@ def random_rollouts(env: MultiUAVEnv, episodes: int = RANDOM_EPISODES, action_se
         "mean_length": round(float(np.mean(lengths)), 6),
         "mean_return": round(float(np.mean(returns)), 6),
     }
-
-
-def median_step_us(env: MultiUAVEnv, steps: int = 2000, rounds: int = 5, seed: int = 0) -> float:
-    """Median wall time of one ``env.step`` in µs under uniform random actions, best of ``rounds`` rounds.
-
-    Resets are not timed; the best round's median damps the noise of a shared machine.
-    """
-    rng = np.random.default_rng(seed)
-    actions = rng.uniform(-1.0, 1.0, size=(steps, *env.action_space.shape)).astype(np.float32)
-    medians = []
-    for _ in range(rounds):
-        times = np.empty(steps)
-        episode = 0
-        env.reset(seed=seed)
-        for t in range(steps):
-            start = time.perf_counter_ns()
-            _, _, terminated, truncated, _ = env.step(actions[t])
-            times[t] = time.perf_counter_ns() - start
-            if terminated or truncated:
-                episode += 1
-                env.reset(seed=seed + episode)
-        medians.append(float(np.median(times)) / 1000.0)
-    return min(medians)
 
 
 def _space(space) -> dict:

@@ -16,14 +16,16 @@ Numbers are printed with fixed format strings, so the same inputs give the same 
 from __future__ import annotations
 
 import dataclasses
-import io
 from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
-from replication import stats
-from replication.aggregate import AggregateError, episode_count, variants_in, window_means, with_derived
+from replication.analysis import stats
+from replication.analysis.aggregate import episode_count, variants_in, window_means, with_derived
+from replication.analysis.formats import csv_text, format_number
+from replication.errors import RunFileError
+from replication.variants import CONTROL, TREATMENT
 
 CSV_COLUMNS = ["variant", "metric", "mean", "ci_low", "ci_high", "n_seeds"]
 LAST_WINDOW = 100  # paper scale: the last 100 of 300 episodes
@@ -55,14 +57,6 @@ def last_window(n_episodes: int) -> tuple[int, int]:
     return n_episodes - k + 1, n_episodes
 
 
-def format_number(x: float) -> str:
-    """Four significant digits, no negative zero; NaN as an em dash."""
-    if x is None or not np.isfinite(x):
-        return "\u2014"
-    text = f"{float(x):.4g}"
-    return "0" if text in ("-0", "0") else text
-
-
 def seed_values(
     episodes: pd.DataFrame, evals: pd.DataFrame, metric: Metric, variant: str
 ) -> tuple[list[int], np.ndarray]:
@@ -73,7 +67,7 @@ def seed_values(
         return window_means(with_derived(episodes), variant, metric.column, first, last)
     part = evals[evals["variant"] == variant]
     if part.empty:
-        raise AggregateError(f"the eval table has no runs of variant {variant!r}")
+        raise RunFileError(f"the eval table has no runs of variant {variant!r}")
     final = part.loc[part.groupby("seed")["episode"].idxmax()].sort_values("seed")
     return [int(s) for s in final["seed"]], final[metric.column].to_numpy(dtype=float)
 
@@ -108,9 +102,9 @@ def compute(episodes: pd.DataFrame, evals: pd.DataFrame, stats_cfg: Mapping, ord
                 }
             )
     diffs = []
-    if "attention" in variants and "baseline" in variants:
+    if TREATMENT in variants and CONTROL in variants:
         for metric in METRICS:
-            a, b = values["attention", metric.name], values["baseline", metric.name]
+            a, b = values[TREATMENT, metric.name], values[CONTROL, metric.name]
             d, d_low, d_high = stats.mean_difference_ci(a, b, samples, seed)
             better, worse = (a, b) if metric.higher_is_better else (b, a)
             p, p_low, p_high = stats.probability_of_improvement_ci(better, worse, samples, seed)
@@ -136,10 +130,7 @@ def compute(episodes: pd.DataFrame, evals: pd.DataFrame, stats_cfg: Mapping, ord
 
 
 def to_csv(results: Results) -> str:
-    frame = results.per_variant[CSV_COLUMNS]
-    buf = io.StringIO()
-    frame.to_csv(buf, index=False, float_format="%.6g", lineterminator="\n")
-    return buf.getvalue()
+    return csv_text(results.per_variant[CSV_COLUMNS])
 
 
 def to_markdown(results: Results, stats_cfg: Mapping, eval_episodes: int | None = None) -> str:

@@ -11,18 +11,17 @@ what it spends beyond it is the non-matmul work (attention kernel, optimiser, el
 from __future__ import annotations
 
 import json
-import statistics
-import time
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 import torch
 from torch.utils._python_dispatch import TorchDispatchMode
 from torch.utils.flop_counter import FlopCounterMode
 
-from replication.env import EnvParams, MultiUAVEnv
-from replication.sac import SAC, SACParams
-from replication.validate import median_step_us
+from replication.checks.timing import best_of, median_step_us
+from replication.learn.sac import SAC, SACParams
+from replication.variants import VARIANTS
+from replication.world.env import EnvParams, MultiUAVEnv
 
 MATMULS = {"mm", "bmm", "addmm", "baddbmm"}
 
@@ -42,25 +41,6 @@ class _MatmulRecorder(TorchDispatchMode):
         return func(*args, **(kwargs or {}))
 
 
-def _best_of(fn: Callable[[], object], repeats: int, rounds: int = 5, warmup: int = 3) -> float:
-    """Seconds per call of ``fn``: the median of ``repeats`` calls, best of ``rounds`` such rounds.
-
-    The median shrugs off single slow calls; the best round shrugs off a burst of load from other
-    processes on a shared machine, which otherwise moves the result by 10-30%.
-    """
-    for _ in range(warmup):
-        fn()
-    medians = []
-    for _ in range(rounds):
-        times = []
-        for _ in range(repeats):
-            start = time.perf_counter()
-            fn()
-            times.append(time.perf_counter() - start)
-        medians.append(statistics.median(times))
-    return min(medians)
-
-
 def _matmul_flops(name: str, shapes: tuple) -> int:
     """2 * m * k * n (times the batch) for one recorded product."""
     a, b = (shapes[1], shapes[2]) if name in ("addmm", "baddbmm") else (shapes[0], shapes[1])
@@ -75,7 +55,7 @@ def _matmul_replay(calls: Counter, repeats: int) -> tuple[float, float]:
     for (name, shapes), count in calls.items():
         args = [torch.randn(s) if isinstance(s, tuple) else s for s in shapes]
         op = getattr(torch, name)
-        seconds = _best_of(lambda op=op, args=args: op(*args), repeats)
+        seconds = best_of(lambda op=op, args=args: op(*args), repeats)
         best = max(best, _matmul_flops(name, shapes) / seconds)
         seconds_all += count * seconds
     return best, seconds_all
@@ -120,14 +100,14 @@ def measure(repeats: int = 30, params: SACParams | None = None, env_params: EnvP
 
     result: dict = {"env_step_us": median_step_us(env)}
     update_ms, floor_ms, matmul_ms, gflop, throughput = {}, {}, {}, {}, {}
-    for variant in ("attention", "baseline"):
+    for variant in VARIANTS:
         agent = SAC(variant, n, obs_dim, act_dim, params)
         batch = random_batch(params.batch_size, n, obs_dim, act_dim)
         update = _update_fn(agent, batch)
-        if variant == "attention":
+        if "act_us" not in result:  # the actor is the same for every variant: time it once
             obs = batch[0][0]
-            result["act_us"] = _best_of(lambda obs=obs, agent=agent: agent.act(obs), 200) * 1e6
-        update_ms[variant] = _best_of(update, repeats) * 1e3
+            result["act_us"] = best_of(lambda obs=obs, agent=agent: agent.act(obs), 200) * 1e6
+        update_ms[variant] = best_of(update, repeats) * 1e3
         recorder = _MatmulRecorder()
         with FlopCounterMode(display=False) as flops, recorder:  # one pass counts FLOPs and records shapes
             update()
@@ -165,3 +145,12 @@ JSON_KEYS = ("env_step_us", "act_us", "update_ms", "floor_ms", "efficiency")
 def as_json(result: dict) -> str:
     """The benchmark's contract: one JSON object with exactly JSON_KEYS."""
     return json.dumps({k: result[k] for k in JSON_KEYS}, sort_keys=True)
+
+
+def with_train_gflop(provenance, cfg: Mapping):
+    """Add ``train_gflop``: each run's update rounds times the FLOPs of one update round at the config's sizes."""
+    env = MultiUAVEnv(config=cfg["env"])
+    (n, obs_dim), act_dim = env.observation_space.shape, env.action_space.shape[1]
+    params = SACParams.from_config(cfg["sac"])
+    per_update = {v: update_gflop(v, n, obs_dim, act_dim, params) for v in provenance["variant"].unique()}
+    return provenance.assign(train_gflop=provenance["update_rounds"] * provenance["variant"].map(per_update))

@@ -26,35 +26,25 @@ import pandas as pd
 import torch
 from tqdm import tqdm
 
-from replication.atomic import atomic_path, write_text
 from replication.config import config_hash
-from replication.env import MultiUAVEnv
-from replication.model import save_model
-from replication.replay import ReplayBuffer
-from replication.sac import SAC, NonFiniteLoss, SACParams
-from replication.seeding import derive_seed
+from replication.contracts import (
+    EPISODE_COLUMNS,
+    EPISODES_FILE,
+    EVAL_COLUMNS,
+    EVAL_FILE,
+    MODEL_FILE,
+    PROVENANCE_FILE,
+)
+from replication.errors import CheckpointError, ConfigError, NonFiniteLoss
+from replication.learn.model import save_model
+from replication.learn.replay import ReplayBuffer
+from replication.learn.sac import SAC, SACParams
+from replication.learn.seeding import derive_seed
+from replication.outputs import atomic_path, write_text
+from replication.world.env import MultiUAVEnv
 
-EPISODE_COLUMNS = [
-    "variant",
-    "seed",
-    "episode",
-    "return",
-    "steps",
-    "outcome",
-    "success",
-    "env_steps_total",
-    "coverage",
-    "critic_loss",
-    "actor_loss",
-    "attention_entropy",
-]
-EVAL_COLUMNS = ["variant", "seed", "episode", "return", "steps", "success_rate", "coverage"]
 CHECKPOINT_FORMAT = 1
 EVAL_PURPOSE = "eval"  # evaluation env seeds depend on this purpose only: the same for every run
-
-
-class CheckpointError(RuntimeError):
-    """A checkpoint is unreadable or belongs to another run."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -66,8 +56,6 @@ class Schedule:
     update_every: int
     critic_updates: int
     actor_updates: int
-    buffer_size: int
-    batch_size: int
     pulse_prob: float
     noise_std: float
     action_bias: tuple[float, ...]
@@ -84,8 +72,6 @@ class Schedule:
             update_every=sac["update_every"],
             critic_updates=sac["critic_updates"],
             actor_updates=sac["actor_updates"],
-            buffer_size=sac["buffer_size"],
-            batch_size=sac["batch_size"],
             pulse_prob=exploration["pulse_prob"],
             noise_std=exploration["noise_std"],
             action_bias=tuple(exploration["action_bias"]),
@@ -126,13 +112,13 @@ class Trainer:
         n, obs_dim = self.env.observation_space.shape
         self.n_agents, self.act_dim = n, self.env.action_space.shape[1]
         if len(self.schedule.action_bias) != self.act_dim:
-            raise ValueError(
+            raise ConfigError(
                 f"exploration.action_bias: got {list(self.schedule.action_bias)} "
                 f"(length {len(self.schedule.action_bias)}), expected length {self.act_dim} (the action size)"
             )
         torch.manual_seed(derive_seed(seed, "torch"))
         self.agent = SAC(variant, n, obs_dim, self.act_dim, SACParams.from_config(cfg["sac"]))
-        self.buffer = ReplayBuffer(self.schedule.buffer_size, n, obs_dim, self.act_dim)
+        self.buffer = ReplayBuffer(cfg["sac"]["buffer_size"], n, obs_dim, self.act_dim)
         self.rng = np.random.default_rng(derive_seed(seed, "exploration"))
         self.episode = 0  # episodes completed
         self.env_steps = 0
@@ -162,14 +148,14 @@ class Trainer:
     def _update_round(self, losses: dict[str, list[float]]) -> None:
         s = self.schedule
         for _ in range(s.critic_updates):
-            batch = self.buffer.sample(self.rng, s.batch_size)
+            batch = self.buffer.sample(self.rng, self.agent.params.batch_size)
             critic_loss, entropy = self.agent.update_critic(*batch)
             self._guard("critic", critic_loss)
             losses["critic"].append(critic_loss)
             if entropy is not None:
                 losses["entropy"].append(entropy)
         for _ in range(s.actor_updates):
-            obs = self.buffer.sample(self.rng, s.batch_size)[0]
+            obs = self.buffer.sample(self.rng, self.agent.params.batch_size)[0]
             actor_loss = self.agent.update_actor(obs)
             self._guard("actor", actor_loss)
             losses["actor"].append(actor_loss)
@@ -188,7 +174,7 @@ class Trainer:
         return (
             self.env_steps >= s.warmup_steps
             and self.since_update >= s.update_every
-            and self.buffer.size >= s.batch_size
+            and self.buffer.size >= self.agent.params.batch_size
         )
 
     # ------------------------------------------------------------------ episodes
@@ -337,11 +323,11 @@ class Trainer:
         """episodes.csv, eval.csv, model.pt and provenance.json, each written atomically."""
         out_dir.mkdir(parents=True, exist_ok=True)
         write_text(
-            out_dir / "episodes.csv", pd.DataFrame(self.episode_rows, columns=EPISODE_COLUMNS).to_csv(index=False)
+            out_dir / EPISODES_FILE, pd.DataFrame(self.episode_rows, columns=EPISODE_COLUMNS).to_csv(index=False)
         )
-        write_text(out_dir / "eval.csv", pd.DataFrame(self.eval_rows, columns=EVAL_COLUMNS).to_csv(index=False))
-        save_model(out_dir / "model.pt", self.agent, self.hash)
-        write_text(out_dir / "provenance.json", json.dumps(self.provenance(), indent=1, sort_keys=True) + "\n")
+        write_text(out_dir / EVAL_FILE, pd.DataFrame(self.eval_rows, columns=EVAL_COLUMNS).to_csv(index=False))
+        save_model(out_dir / MODEL_FILE, self.agent, self.hash)
+        write_text(out_dir / PROVENANCE_FILE, json.dumps(self.provenance(), indent=1, sort_keys=True) + "\n")
 
     def provenance(self) -> dict:
         """Where, when-independent, and how fast: everything about the run that is not a result."""
@@ -399,7 +385,7 @@ def _cpu_name() -> str:
 
 
 def _git_state() -> tuple[str | None, bool | None]:
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]  # the repository of an editable install
     try:
         commit = subprocess.run(
             ["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, check=True

@@ -16,8 +16,8 @@ from collections.abc import Mapping
 import torch
 from torch.nn import functional as F
 
-from replication.actor import Actor
-from replication.critics import attention_entropy, make_critic
+from replication.learn.actor import Actor
+from replication.learn.critics import attention_entropy, make_critic
 
 
 @dataclasses.dataclass(frozen=True)
@@ -40,10 +40,6 @@ class SACParams:
         values = {k: v for k, v in sac_cfg.items() if k in names}
         values["hidden_sizes"] = tuple(values.get("hidden_sizes", cls.hidden_sizes))
         return cls(**values)
-
-
-class NonFiniteLoss(RuntimeError):
-    """A loss or Q value became NaN or infinite: training diverged."""
 
 
 def _adam(params, lr: float) -> torch.optim.Adam:

@@ -11,9 +11,10 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from replication import rewards
+from replication.contracts import RUNNING, TERMINAL
+from replication.errors import ConfigError
+from replication.world import rewards
 
-OUTCOMES = ("running", "success", "collision_obstacle", "collision_uav", "timeout")
 UAV_COLORS = ((220, 40, 40), (235, 190, 20), (40, 90, 220))  # red, yellow, blue as in the paper's Fig. 1
 TARGET_COLOR = (60, 170, 70)
 OBSTACLE_COLOR = (140, 140, 140)
@@ -102,7 +103,7 @@ class MultiUAVEnv(gym.Env):
 
     ## Rewards
     One scalar team reward: the sum over UAVs and terms, divided by ``divisor`` (15). The terms
-    (``replication.rewards``, each documented with its formula): alignment, speed, movement, progress,
+    (``replication.world.rewards``, each documented with its formula): alignment, speed, movement, progress,
     completion (+200 per UAV at the target), distance, task_completion, formation, collision (-150 per
     UAV that collides), boundary. ``info["reward_terms"]`` holds each term per UAV, before the divisor.
 
@@ -147,15 +148,7 @@ class MultiUAVEnv(gym.Env):
         self._diagonal = np.array(math.hypot(p.world_width, p.world_height))  # 0-d, see the constants below
         self._scale_rel = np.array([1.0 / p.world_width, 1.0 / p.world_height])
         self._action_scale = np.array([p.max_speed_change, p.max_turn_rate])
-        # The constants of step() as 0-d float64 arrays: numpy combines an array with a 0-d array about twice
-        # as fast as with a Python float, with the same bits.
-        self._k = RewardParams(
-            **{f.name: np.array(float(getattr(p.reward, f.name))) for f in dataclasses.fields(p.reward)}
-        )
-        self._speed_min, self._speed_max = np.array(float(p.speed_min)), np.array(float(p.speed_max))
-        self._pi, self._two_pi = np.array(math.pi), np.array(2 * math.pi)
-        self._target_radius, self._uav_diameter = np.array(float(p.target_radius)), np.array(2.0 * p.uav_radius)
-        self._minus_one, self._one = np.array(-1.0), np.array(1.0)
+        self._set_step_constants()
         self._action_shape = self.action_space.shape
         speed_range = p.speed_max - p.speed_min
         self._own_scale = np.array([1.0 / p.world_width, 1.0 / p.world_height, 1.0 / speed_range])
@@ -189,7 +182,23 @@ class MultiUAVEnv(gym.Env):
         self._cell_stride = np.array([1, self._grid_shape[1]], dtype=np.intp)  # flat index = column + row * n_cols
         self._dist = np.zeros(n)
         self._steps = 0
-        self._outcome = "running"
+        self._outcome = RUNNING
+
+    def _set_step_constants(self) -> None:
+        """The constants of step() as 0-d float64 arrays.
+
+        numpy combines an array with a 0-d array faster than with a Python float, with the same bits; bench's
+        env step is about 10% slower with plain floats and np.clip (60 vs 67 us), and config values read as
+        Python ints would change bits in places. So they stay.
+        """
+        p = self.params
+        self._k = RewardParams(
+            **{f.name: np.array(float(getattr(p.reward, f.name))) for f in dataclasses.fields(p.reward)}
+        )
+        self._speed_min, self._speed_max = np.array(float(p.speed_min)), np.array(float(p.speed_max))
+        self._pi, self._two_pi = np.array(math.pi), np.array(2 * math.pi)
+        self._target_radius, self._uav_diameter = np.array(float(p.target_radius)), np.array(2.0 * p.uav_radius)
+        self._minus_one, self._one = np.array(-1.0), np.array(1.0)
 
     # ------------------------------------------------------------------ reset
     def _place(self, radius: float, keep_out: list[tuple[float, float, float]]) -> np.ndarray:
@@ -199,7 +208,7 @@ class MultiUAVEnv(gym.Env):
             xy = self.np_random.uniform((radius, radius), (p.world_width - radius, p.world_height - radius))
             if all(math.hypot(xy[0] - kx, xy[1] - ky) >= kd for kx, ky, kd in keep_out):
                 return xy
-        raise RuntimeError("could not place all bodies: the world is too crowded for these radii and clearances")
+        raise ConfigError("could not place all bodies: the world is too crowded for these radii and clearances")
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
@@ -227,7 +236,7 @@ class MultiUAVEnv(gym.Env):
         self._bodies[0] = self._target[:2]
         self._bodies[1 : 1 + p.n_obstacles] = self._obstacles[:, :2]
         self._steps = 0
-        self._outcome = "running"
+        self._outcome = RUNNING
         self._visited[:] = False
         self._mark_visited()
         delta, dist, gap = self._measure()
@@ -246,7 +255,7 @@ class MultiUAVEnv(gym.Env):
         return np.minimum(np.maximum(a, self._minus_one), self._one) * self._action_scale  # px/step, rad/step
 
     def step(self, action):
-        if self._outcome != "running":
+        if self._outcome != RUNNING:
             raise RuntimeError(f"step() called after the episode ended ({self._outcome}); call reset()")
         a = self._check_action(action)
         p, r = self.params, self._k
@@ -293,7 +302,7 @@ class MultiUAVEnv(gym.Env):
         terms[8] = rewards.collision_penalty(hit_obstacle | hit_uav, r.collision_penalty)
         terms[9] = rewards.boundary_penalty(wall_gap, r.boundary_coef, r.boundary_decay)
         reward = float(terms.sum()) / p.reward.divisor
-        terminated = self._outcome in ("success", "collision_obstacle", "collision_uav")
+        terminated = self._outcome in TERMINAL
         truncated = self._outcome == "timeout"
         obs = self._observation(delta, gap, cos_h, sin_h)
         return obs, reward, terminated, truncated, self._info(terms)

@@ -1,6 +1,6 @@
 """A PettingZoo ``ParallelEnv`` view of the multi-UAV world, for users of that API.
 
-It wraps the same core ``replication.env.MultiUAVEnv`` (dynamics, rewards, termination and seeding are
+It wraps the same core ``replication.world.env.MultiUAVEnv`` (dynamics, rewards, termination and seeding are
 that env's; see its docstring for the full specification) and only re-shapes its inputs and outputs
 per agent.
 
@@ -33,7 +33,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from replication.env import EnvParams, MultiUAVEnv
+from replication.world.env import EnvParams, MultiUAVEnv
 
 
 class MultiUAVParallelEnv(ParallelEnv):
