@@ -27,6 +27,8 @@ env:
   start_clearance: 30             # assumed: min free gap (px) between any two bodies at reset
   target_start_distance: 250      # assumed: min distance (px) of each UAV start from the target
   coverage_cell: 40               # assumed: grid cell (px) for the exploration-range (coverage) metric
+  obstacle_order: placement       # assumed: obstacles in the observation in placement order (or nearest first)
+  lethal_walls: false             # assumed: walls clip the position and penalise; they do not end the episode
   reward:
     divisor: 15                   # paper §3.2 (total reward divided by 15)
     alignment_coef: 3             # paper §3.2 (3 * max(0, cos phi)^2)
@@ -42,6 +44,7 @@ env:
     collision_penalty: 150        # paper §3.2 (-150 for each UAV that collides)
     boundary_coef: 2              # assumed: boundary penalty at the wall
     boundary_decay: 20            # assumed: e-folding distance (px) of the boundary penalty
+    motion_reward: commanded      # assumed: speed and movement terms read the speed v (or the displacement)
 
 sac:
   episodes: 300                   # paper §4.1
@@ -59,11 +62,13 @@ sac:
   update_every: 1                 # assumed: T_min of Algorithm 1, env steps between update rounds
   critic_updates: 1               # assumed: K_critic of Algorithm 1
   actor_updates: 1                # assumed: K_actor of Algorithm 1
+  reward_assignment: team         # assumed: every agent's TD target gets the team reward (or its own r_i)
 
 exploration:
   pulse_prob: 0.2                 # paper §4.1 (pulse exploration probability)
   noise_std: 0.3                  # paper §4.1 (exploration noise)
   action_bias: [0.5, 0.0]         # paper §4.1 (positive speed bias 0.5), added to exploration actions
+  noise_placement: after_tanh     # assumed: the exploration noise is added to the squashed action (or before)
 
 train:
   eval_every: 20                  # paper §4.2 (evaluated every 20 episodes)

@@ -42,6 +42,11 @@ class Actor(nn.Module):
         log_prob = log_prob - (2.0 * (math.log(2.0) - u - F.softplus(-2.0 * u))).sum(-1)
         return torch.tanh(u), log_prob
 
+    def sample_before_squash(self, obs: torch.Tensor) -> torch.Tensor:
+        """u = mean + std * noise, the Gaussian sample that ``sample`` squashes (same draws from torch's RNG)."""
+        mean, log_std = self._distribution(obs)
+        return mean + log_std.exp() * torch.randn_like(mean)
+
     def deterministic(self, obs: torch.Tensor) -> torch.Tensor:
         """The mode of the squashed policy, tanh(mean): used for evaluation and recordings."""
         return torch.tanh(self._distribution(obs)[0])

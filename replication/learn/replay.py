@@ -13,17 +13,18 @@ class ReplayBuffer:
 
     FIELDS = ("obs", "action", "reward", "next_obs", "terminated")
 
-    def __init__(self, capacity: int, n_agents: int, obs_dim: int, act_dim: int):
+    def __init__(self, capacity: int, n_agents: int, obs_dim: int, act_dim: int, per_agent_reward: bool = False):
         self.capacity = capacity
         self.obs = np.zeros((capacity, n_agents, obs_dim), dtype=np.float32)
         self.action = np.zeros((capacity, n_agents, act_dim), dtype=np.float32)
-        self.reward = np.zeros(capacity, dtype=np.float32)
+        self.reward = np.zeros((capacity, n_agents) if per_agent_reward else capacity, dtype=np.float32)
         self.next_obs = np.zeros((capacity, n_agents, obs_dim), dtype=np.float32)
         self.terminated = np.zeros(capacity, dtype=np.float32)
         self.size = 0
         self.cursor = 0
 
-    def add(self, obs, action, reward: float, next_obs, terminated: bool) -> None:
+    def add(self, obs, action, reward, next_obs, terminated: bool) -> None:
+        """Store one transition; ``reward`` is the team's scalar, or (N,) per agent with ``per_agent_reward``."""
         i = self.cursor
         self.obs[i] = obs
         self.action[i] = action

@@ -67,16 +67,22 @@ class SAC:
         return self.actor.deterministic(obs) if deterministic else self.actor.sample(obs)[0]
 
     @torch.no_grad()
+    def act_before_squash(self, obs: torch.Tensor) -> torch.Tensor:
+        """A sample of the policy's Gaussian before the tanh (N, act_dim): noise added to it stays in (-1, 1)."""
+        return self.actor.sample_before_squash(obs)
+
+    @torch.no_grad()
     def td_target(self, reward, next_obs, terminated) -> torch.Tensor:
-        """y (B, N) for every agent: the team reward, scaled, plus the discounted soft value unless terminated."""
+        """y (B, N) for every agent: its reward (the team's, or its own), scaled, plus the discounted soft value."""
         p = self.params
         next_action, next_log_prob = self.actor.sample(next_obs)
         target_q, _ = self.target_critic(next_obs, next_action)
         soft_value = target_q.min(dim=0).values - p.alpha * next_log_prob  # (B, N)
-        return p.reward_scale * reward[:, None] + p.gamma * (1.0 - terminated)[:, None] * soft_value
+        reward = reward if reward.dim() == 2 else reward[:, None]  # (B, N) per agent, or the team's (B,)
+        return p.reward_scale * reward + p.gamma * (1.0 - terminated)[:, None] * soft_value
 
-    def update_critic(self, obs, action, reward, next_obs, terminated) -> tuple[float, float | None]:
-        """One gradient step on the twin critic; returns (loss, attention entropy or None)."""
+    def update_critic(self, obs, action, reward, next_obs, terminated) -> tuple[float, float | None, float]:
+        """One gradient step on the twin critic; returns (loss, attention entropy or None, mean Q of the batch)."""
         y = self.td_target(reward, next_obs, terminated)
         q, weights = self.critic(obs, action, need_weights=True)
         loss = 0.5 * (F.mse_loss(q[0], y) + F.mse_loss(q[1], y))
@@ -84,10 +90,10 @@ class SAC:
         loss.backward()
         self.critic_optimizer.step()
         entropy = None if weights is None else float(attention_entropy(weights))
-        return loss.item(), entropy
+        return loss.item(), entropy, q.detach().mean().item()
 
-    def update_actor(self, obs) -> float:
-        """One gradient step on the actor through the (frozen) critic; returns the loss."""
+    def update_actor(self, obs) -> tuple[float, float]:
+        """One gradient step on the actor through the (frozen) critic; returns (loss, mean log-probability)."""
         self.critic.requires_grad_(False)  # no weight gradients for the critic in this pass
         try:
             action, log_prob = self.actor.sample(obs)
@@ -98,7 +104,7 @@ class SAC:
             self.actor_optimizer.step()
         finally:
             self.critic.requires_grad_(True)
-        return loss.item()
+        return loss.item(), log_prob.detach().mean().item()
 
     @torch.no_grad()
     def update_target(self) -> None:

@@ -28,6 +28,7 @@ from tqdm import tqdm
 
 from replication.config import config_hash
 from replication.contracts import (
+    DIAGNOSTICS_FILE,
     EPISODE_COLUMNS,
     EPISODES_FILE,
     EVAL_COLUMNS,
@@ -43,7 +44,7 @@ from replication.learn.seeding import derive_seed
 from replication.outputs import atomic_path, write_text
 from replication.world.env import MultiUAVEnv
 
-CHECKPOINT_FORMAT = 1
+CHECKPOINT_FORMAT = 2  # 2: diagnostics rows
 EVAL_PURPOSE = "eval"  # evaluation env seeds depend on this purpose only: the same for every run
 
 
@@ -58,6 +59,7 @@ class Schedule:
     actor_updates: int
     pulse_prob: float
     noise_std: float
+    noise_placement: str  # "after_tanh" (added to the squashed action) or "before_tanh" (to the Gaussian sample)
     action_bias: tuple[float, ...]
     eval_every: int
     eval_episodes: int
@@ -74,6 +76,7 @@ class Schedule:
             actor_updates=sac["actor_updates"],
             pulse_prob=exploration["pulse_prob"],
             noise_std=exploration["noise_std"],
+            noise_placement=exploration["noise_placement"],
             action_bias=tuple(exploration["action_bias"]),
             eval_every=train["eval_every"],
             eval_episodes=train["eval_episodes"],
@@ -118,7 +121,8 @@ class Trainer:
             )
         torch.manual_seed(derive_seed(seed, "torch"))
         self.agent = SAC(variant, n, obs_dim, self.act_dim, SACParams.from_config(cfg["sac"]))
-        self.buffer = ReplayBuffer(cfg["sac"]["buffer_size"], n, obs_dim, self.act_dim)
+        self.per_agent_reward = cfg["sac"]["reward_assignment"] == "per_agent"
+        self.buffer = ReplayBuffer(cfg["sac"]["buffer_size"], n, obs_dim, self.act_dim, self.per_agent_reward)
         self.rng = np.random.default_rng(derive_seed(seed, "exploration"))
         self.episode = 0  # episodes completed
         self.env_steps = 0
@@ -126,6 +130,7 @@ class Trainer:
         self.since_update = 0
         self.episode_rows: list[dict] = []
         self.eval_rows: list[dict] = []
+        self.diagnostic_rows: list[dict] = []
         self.wall_seconds = 0.0
         self.resumed_from: int | None = None
 
@@ -137,6 +142,11 @@ class Trainer:
     def _train_action(self, obs: np.ndarray) -> np.ndarray:
         if self.env_steps < self.schedule.warmup_steps:
             action = self._exploration_action(self.n_agents)
+        elif self.schedule.noise_placement == "before_tanh":
+            sample = self.agent.act_before_squash(torch.from_numpy(obs)).numpy()
+            noisy = np.tanh(sample + self.rng.normal(0.0, self.schedule.noise_std, size=sample.shape))
+            pulse = self.rng.random(self.n_agents) < self.schedule.pulse_prob
+            action = np.where(pulse[:, None], self._exploration_action(self.n_agents), noisy)
         else:
             policy = self.agent.act(torch.from_numpy(obs)).numpy()
             noisy = policy + self.rng.normal(0.0, self.schedule.noise_std, size=policy.shape)
@@ -149,16 +159,18 @@ class Trainer:
         s = self.schedule
         for _ in range(s.critic_updates):
             batch = self.buffer.sample(self.rng, self.agent.params.batch_size)
-            critic_loss, entropy = self.agent.update_critic(*batch)
+            critic_loss, entropy, q_mean = self.agent.update_critic(*batch)
             self._guard("critic", critic_loss)
             losses["critic"].append(critic_loss)
+            losses["q"].append(q_mean)
             if entropy is not None:
                 losses["entropy"].append(entropy)
         for _ in range(s.actor_updates):
             obs = self.buffer.sample(self.rng, self.agent.params.batch_size)[0]
-            actor_loss = self.agent.update_actor(obs)
+            actor_loss, log_prob = self.agent.update_actor(obs)
             self._guard("actor", actor_loss)
             losses["actor"].append(actor_loss)
+            losses["log_prob"].append(log_prob)
         self.agent.update_target()
         self.updates += 1
 
@@ -179,17 +191,19 @@ class Trainer:
 
     # ------------------------------------------------------------------ episodes
     def run_episode(self) -> dict:
-        """One training episode; returns its row of episodes.csv."""
+        """One training episode; returns its row of episodes.csv (its diagnostics row goes to diagnostic_rows)."""
         obs, info = self.env.reset(seed=derive_seed(self.seed, "env", self.episode))
-        losses: dict[str, list[float]] = {"critic": [], "actor": [], "entropy": []}
-        total, steps = 0.0, 0
+        losses: dict[str, list[float]] = {k: [] for k in ("critic", "actor", "entropy", "q", "log_prob")}
+        total, steps, actions, at_wall = 0.0, 0, [], []
         while True:
             action = self._train_action(obs)
             next_obs, reward, terminated, truncated, info = self.env.step(action)
-            self.buffer.add(obs, action, reward, next_obs, terminated)
+            self.buffer.add(obs, action, self._stored_reward(reward, info), next_obs, terminated)
             obs = next_obs
             total += float(reward)
             steps += 1
+            actions.append(action)
+            at_wall.append(info.get("wall_contact", math.nan))
             self.env_steps += 1
             self.since_update += 1
             if self._ready_to_update():
@@ -199,6 +213,7 @@ class Trainer:
                 break
         outcome = _outcome(info, terminated, truncated)
         self.episode += 1
+        self.diagnostic_rows.append(self._diagnostics(losses, np.asarray(actions), np.asarray(at_wall)))
         return {
             "variant": self.variant,
             "seed": self.seed,
@@ -212,6 +227,27 @@ class Trainer:
             "critic_loss": _mean_or_nan(losses["critic"]),
             "actor_loss": _mean_or_nan(losses["actor"]),
             "attention_entropy": _mean_or_nan(losses["entropy"]),
+        }
+
+    def _stored_reward(self, reward: float, info: Mapping):
+        """What the replay buffer keeps: the team reward, or each agent's own (``sac.reward_assignment``)."""
+        if not self.per_agent_reward:
+            return reward
+        if "agent_rewards" not in info:
+            raise ConfigError("sac.reward_assignment: got 'per_agent', but this env gives no info['agent_rewards']")
+        return info["agent_rewards"]
+
+    def _diagnostics(self, losses: Mapping[str, list[float]], actions: np.ndarray, at_wall: np.ndarray) -> dict:
+        """This episode's row of diagnostics.csv: what the learner believes and how the agents move."""
+        magnitude = np.abs(actions).mean(axis=(0, 1))  # per action component
+        return {
+            "variant": self.variant,
+            "seed": self.seed,
+            "episode": self.episode,
+            "q_mean": _mean_or_nan(losses["q"]),
+            "log_prob_mean": _mean_or_nan(losses["log_prob"]),
+            "wall_share": float(np.mean(at_wall)),
+            **{f"action_abs_{k}": float(magnitude[k]) for k in range(len(magnitude))},
         }
 
     def evaluate(self) -> dict:
@@ -251,6 +287,7 @@ class Trainer:
             "torch_rng": torch.get_rng_state(),
             "episode_rows": json.dumps(self.episode_rows),
             "eval_rows": json.dumps(self.eval_rows),
+            "diagnostic_rows": json.dumps(self.diagnostic_rows),
             "wall_seconds": self.wall_seconds + elapsed,
         }
 
@@ -283,6 +320,7 @@ class Trainer:
         self.updates, self.since_update = int(state["updates"]), int(state["since_update"])
         self.episode_rows = json.loads(state["episode_rows"])
         self.eval_rows = json.loads(state["eval_rows"])
+        self.diagnostic_rows = json.loads(state["diagnostic_rows"])
         self.wall_seconds = float(state["wall_seconds"])
         self.resumed_from = self.episode
 
@@ -326,6 +364,7 @@ class Trainer:
             out_dir / EPISODES_FILE, pd.DataFrame(self.episode_rows, columns=EPISODE_COLUMNS).to_csv(index=False)
         )
         write_text(out_dir / EVAL_FILE, pd.DataFrame(self.eval_rows, columns=EVAL_COLUMNS).to_csv(index=False))
+        write_text(out_dir / DIAGNOSTICS_FILE, pd.DataFrame(self.diagnostic_rows).to_csv(index=False))
         save_model(out_dir / MODEL_FILE, self.agent, self.hash)
         write_text(out_dir / PROVENANCE_FILE, json.dumps(self.provenance(), indent=1, sort_keys=True) + "\n")
 

@@ -38,6 +38,7 @@ class RewardParams:
     collision_penalty: float = 150.0
     boundary_coef: float = 2.0
     boundary_decay: float = 20.0
+    motion_reward: str = "commanded"  # speed and movement terms on the "commanded" speed or the actual "displacement"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -59,6 +60,8 @@ class EnvParams:
     start_clearance: float = 30.0
     target_start_distance: float = 250.0
     coverage_cell: float = 40.0
+    obstacle_order: str = "placement"  # obstacles in the observation: "placement" order or "nearest" first
+    lethal_walls: bool = False  # a UAV touching a wall ends the episode as a collision (collision_wall)
     reward: RewardParams = RewardParams()
 
     @classmethod
@@ -114,13 +117,22 @@ class MultiUAVEnv(gym.Env):
 
     ## Episode end
     Terminated: any UAV hits an obstacle (``collision_obstacle``) or another UAV (``collision_uav``), or,
-    with no collision, any UAV's centre is inside the target circle (``success``). A collision in the
-    same step as reaching the target counts as a collision. Truncated: ``max_steps`` steps (``timeout``).
+    with ``lethal_walls``, touches a wall (``collision_wall``); or, with no collision, any UAV's centre is
+    inside the target circle (``success``). A collision in the same step as reaching the target counts as a
+    collision. Truncated: ``max_steps`` steps (``timeout``).
 
     ## Info
     ``reward_terms`` (term -> (N,) array), ``uav_state`` ((N, 4): x, y, v, psi), ``target`` ([x, y, r]),
     ``obstacles`` ((M, 3): x, y, r), ``outcome`` (one of running, success, collision_obstacle,
-    collision_uav, timeout), ``coverage`` (share of ``coverage_cell``-sized grid cells visited so far).
+    collision_uav, collision_wall, timeout), ``coverage`` (share of ``coverage_cell``-sized grid cells visited
+    so far), ``agent_rewards`` ((N,): each UAV's own terms summed and divided, r_i; they sum to the team
+    reward), ``wall_contact`` ((N,) bool: the UAV's disc touches a wall after this step).
+
+    ## Assumption knobs
+    ``obstacle_order`` ("placement": the obstacle blocks in placement order; "nearest": each UAV sees its
+    obstacles sorted by edge gap), ``lethal_walls`` (see episode end), ``reward.motion_reward``
+    ("commanded": the speed and movement terms use the speed v; "displacement": the distance actually
+    moved this step, so a UAV pushed against a wall earns less for not moving).
 
     ## Arguments
     ``gym.make("replication/MultiUAV-v0", params=EnvParams(...), render_mode="rgb_array")``, or
@@ -193,7 +205,11 @@ class MultiUAVEnv(gym.Env):
         """
         p = self.params
         self._k = RewardParams(
-            **{f.name: np.array(float(getattr(p.reward, f.name))) for f in dataclasses.fields(p.reward)}
+            **{
+                f.name: np.array(float(value)) if isinstance(value, int | float) else value
+                for f in dataclasses.fields(p.reward)
+                for value in [getattr(p.reward, f.name)]
+            }
         )
         self._speed_min, self._speed_max = np.array(float(p.speed_min)), np.array(float(p.speed_max))
         self._pi, self._two_pi = np.array(math.pi), np.array(2 * math.pi)
@@ -261,6 +277,7 @@ class MultiUAVEnv(gym.Env):
         p, r = self.params, self._k
         m = p.n_obstacles
         speed, heading, pos = self._speed, self._heading, self._pos
+        start = pos.copy() if r.motion_reward == "displacement" else None
         np.minimum(np.maximum(speed + a[:, 0], self._speed_min), self._speed_max, out=speed)
         np.mod(heading + a[:, 1] + self._pi, self._two_pi, out=heading)
         heading -= self._pi
@@ -276,36 +293,43 @@ class MultiUAVEnv(gym.Env):
         self._dist = target_dist
         nearest_obstacle_gap = gap[:, 1 : 1 + m].min(axis=1) if m else np.full(p.n_uavs, np.inf)
         nearest_uav_gap = gap[:, 1 + m :].min(axis=1)
-        hit_obstacle = nearest_obstacle_gap < 0
-        hit_uav = nearest_uav_gap < 0
-        reached = target_dist < self._target_radius
-        if np.count_nonzero(hit_obstacle):
-            self._outcome = "collision_obstacle"
-        elif np.count_nonzero(hit_uav):
-            self._outcome = "collision_uav"
-        elif np.count_nonzero(reached):
-            self._outcome = "success"
-        elif self._steps >= p.max_steps:
-            self._outcome = "timeout"
         wall_gap = np.minimum(pos - self._low, self._high - pos).min(axis=1)
+        hit_wall = wall_gap <= 0 if p.lethal_walls else np.zeros(p.n_uavs, dtype=bool)
+        collided = self._end_episode(nearest_obstacle_gap < 0, nearest_uav_gap < 0, hit_wall, target_dist)
+        reached = target_dist < self._target_radius
         nearest_uav = nearest_uav_gap + self._uav_diameter  # centre distance; inf for a lone UAV
+        moved = speed if start is None else np.hypot(*(pos - start).T)  # px this step
 
         terms = np.empty((len(rewards.TERM_NAMES), p.n_uavs))
         terms[0] = rewards.alignment_reward(cos_h, sin_h, delta[:, 0], target_dist, r.alignment_coef)
-        terms[1] = rewards.speed_reward(speed, r.v_opt, self._speed_max, r.speed_coef)
-        terms[2] = rewards.movement_reward(speed, self._speed_max, r.movement_coef)
+        terms[1] = rewards.speed_reward(moved, r.v_opt, self._speed_max, r.speed_coef)
+        terms[2] = rewards.movement_reward(moved, self._speed_max, r.movement_coef)
         terms[3] = rewards.progress_reward(prev_dist, target_dist, self._speed_max, r.progress_coef)
         terms[4] = rewards.completion_reward(reached, r.completion_bonus)
         terms[5] = rewards.distance_penalty(target_dist, self._diagonal, r.distance_coef)
         terms[6] = rewards.task_completion_reward(self._outcome == "success", r.task_completion_bonus)
         terms[7] = rewards.formation_reward(nearest_uav, r.formation_distance, r.formation_coef)
-        terms[8] = rewards.collision_penalty(hit_obstacle | hit_uav, r.collision_penalty)
+        terms[8] = rewards.collision_penalty(collided, r.collision_penalty)
         terms[9] = rewards.boundary_penalty(wall_gap, r.boundary_coef, r.boundary_decay)
         reward = float(terms.sum()) / p.reward.divisor
         terminated = self._outcome in TERMINAL
         truncated = self._outcome == "timeout"
         obs = self._observation(delta, gap, cos_h, sin_h)
-        return obs, reward, terminated, truncated, self._info(terms)
+        return obs, reward, terminated, truncated, self._info(terms, wall_gap <= 0)
+
+    def _end_episode(self, hit_obstacle, hit_uav, hit_wall, target_dist) -> np.ndarray:
+        """Set the outcome (a collision beats reaching the target); return which UAVs collided."""
+        if np.count_nonzero(hit_obstacle):
+            self._outcome = "collision_obstacle"
+        elif np.count_nonzero(hit_uav):
+            self._outcome = "collision_uav"
+        elif np.count_nonzero(hit_wall):
+            self._outcome = "collision_wall"
+        elif np.count_nonzero(target_dist < self._target_radius):
+            self._outcome = "success"
+        elif self._steps >= self.params.max_steps:
+            self._outcome = "timeout"
+        return hit_obstacle | hit_uav | hit_wall
 
     # ------------------------------------------------------------------ geometry
     def _measure(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -332,6 +356,11 @@ class MultiUAVEnv(gym.Env):
         own[:, 4] = sin_h
         rel = delta * self._scale_rel  # (N, B, 2): dx/W, dy/H per body
         scaled_gap = gap * (1.0 / self._diagonal)  # target column: centre distance (its offset is 0)
+        if p.obstacle_order == "nearest" and m:  # each UAV's obstacles sorted by its own edge gap
+            order = 1 + np.argsort(gap[:, 1 : 1 + m], axis=1, kind="stable")
+            rows = np.arange(n)[:, None]
+            rel, scaled_gap = rel.copy(), scaled_gap.copy()
+            rel[:, 1 : 1 + m], scaled_gap[:, 1 : 1 + m] = rel[rows, order], scaled_gap[rows, order]
         parts = (
             own,
             rel[:, 0],
@@ -343,9 +372,12 @@ class MultiUAVEnv(gym.Env):
         )
         return np.concatenate(parts, axis=1, dtype=np.float32)
 
-    def _info(self, terms: np.ndarray) -> dict[str, Any]:
+    def _info(self, terms: np.ndarray, at_wall: np.ndarray | None = None) -> dict[str, Any]:
+        n = self.params.n_uavs
         return {
             "reward_terms": dict(zip(rewards.TERM_NAMES, terms)),  # noqa: B905 (lengths equal by construction)
+            "agent_rewards": terms.sum(axis=0) / self.params.reward.divisor,  # r_i: UAV i's terms, divided
+            "wall_contact": np.zeros(n, dtype=bool) if at_wall is None else at_wall,  # disc touching a wall
             "uav_state": self._state.copy(),
             "target": self._target.copy(),
             "obstacles": self._obstacles.copy(),

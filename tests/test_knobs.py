@@ -1,0 +1,134 @@
+"""Assumption knobs: each default reproduces the bytes of the runs made before it existed; each alternative
+changes what it says it changes."""
+
+import hashlib
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+
+from replication import config
+from replication.contracts import DIAGNOSTIC_COLUMNS
+from replication.learn import train
+from replication.learn.replay import ReplayBuffer
+from replication.world.env import EnvParams, MultiUAVEnv, RewardParams
+
+# sha256 of episodes.csv and eval.csv of the smoke config, seed 0, recorded before the knobs existed (commit
+# e0f7865). Training bits depend on the CPU's vector width, so the check runs where that matches.
+BEFORE_KNOBS = {
+    "baseline": (
+        "0c44d5b82fc705ee599a8b09e5b938bcdde81a862a3616f3631e940b374bc07c",
+        "e30e9d4464998beecce9b789475bb3b00bb6d4e99883c7a404d3b1e017e69c1d",
+    ),
+    "attention": (
+        "2a889690f41f3ef92af88d23a13bd06264dcd91b66ef8691de83da5a831b2056",
+        "e636507e1fd42b742b061cfaa0d41a366a3418d95c6c2230e1a996c81e3059c7",
+    ),
+}
+RECORDED_ON = "AVX512"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", ["baseline", "attention"])
+def test_default_knobs_reproduce_the_runs_made_before_them(smoke_runs, variant):
+    if torch.backends.cpu.get_cpu_capability() != RECORDED_ON:
+        pytest.skip(f"hashes recorded on an {RECORDED_ON} CPU; this one is {torch.backends.cpu.get_cpu_capability()}")
+    run = smoke_runs[variant, 0]
+    got = tuple(hashlib.sha256((run / name).read_bytes()).hexdigest() for name in ("episodes.csv", "eval.csv"))
+    assert got == BEFORE_KNOBS[variant]
+
+
+def test_the_config_defaults_are_today_s_behaviour():
+    cfg = config.load(["config.yaml"])
+    assert cfg["env"]["obstacle_order"] == "placement" and cfg["env"]["lethal_walls"] is False
+    assert cfg["env"]["reward"]["motion_reward"] == "commanded"
+    assert cfg["sac"]["reward_assignment"] == "team" and cfg["exploration"]["noise_placement"] == "after_tanh"
+    assert EnvParams.from_config(cfg["env"]) == EnvParams()
+
+
+def pinned_at_wall(**params) -> MultiUAVEnv:
+    """UAV 0 at the left wall heading into it at full speed; the others parked far from everything."""
+    env = MultiUAVEnv(params=EnvParams(**params))
+    env.reset(seed=0)
+    env._obstacles[:] = [[700.0, 100.0 + 90 * k, 20.0] for k in range(5)]
+    env._bodies[1:6] = env._obstacles[:, :2]
+    env._target[:] = [700.0, 560.0, 40.0]
+    env._bodies[0] = env._target[:2]
+    env._state[:] = [[10.0, 300.0, 30.0, math.pi], [300.0, 150.0, 5.0, 0.0], [300.0, 450.0, 5.0, 0.0]]
+    return env
+
+
+def test_displacement_motion_reward_pays_nothing_for_pushing_into_a_wall():
+    hold = np.array([[0.0, 0.0], [-1.0, 0.0], [-1.0, 0.0]], dtype=np.float32)
+    commanded = pinned_at_wall().step(hold)[4]["reward_terms"]
+    moved = pinned_at_wall(reward=RewardParams(motion_reward="displacement")).step(hold)[4]["reward_terms"]
+    assert commanded["movement"][0] == pytest.approx(1.5) and moved["movement"][0] == 0.0
+    assert moved["speed"][0] < commanded["speed"][0]
+    assert moved["movement"][1] == pytest.approx(commanded["movement"][1])  # a free UAV moves as commanded
+
+
+def test_lethal_walls_end_the_episode_as_a_wall_collision():
+    hold = np.zeros((3, 2), dtype=np.float32)
+    _, _, terminated, _, info = pinned_at_wall().step(hold)
+    assert not terminated and info["wall_contact"][0]
+    _, _, terminated, _, info = pinned_at_wall(lethal_walls=True).step(hold)
+    assert terminated and info["outcome"] == "collision_wall"
+    assert info["reward_terms"]["collision"].tolist() == [-150.0, 0.0, 0.0]
+
+
+def test_nearest_first_obstacle_order_sorts_each_uav_s_obstacles_by_gap():
+    placement, nearest = MultiUAVEnv(), MultiUAVEnv(params=EnvParams(obstacle_order="nearest"))
+    a, _ = placement.reset(seed=11)
+    b, _ = nearest.reset(seed=11)
+    gaps_a, gaps_b = a[:, 18:23], b[:, 18:23]
+    assert (np.diff(gaps_b, axis=1) >= 0).all() and not (np.diff(gaps_a, axis=1) >= 0).all()
+    assert np.allclose(np.sort(gaps_a, axis=1), gaps_b)
+    order = np.argsort(gaps_a, axis=1, kind="stable")
+    offsets_a = a[:, 8:18].reshape(3, 5, 2)
+    assert np.allclose(np.take_along_axis(offsets_a, order[..., None], axis=1), b[:, 8:18].reshape(3, 5, 2))
+    assert np.array_equal(a[:, :8], b[:, :8]) and np.array_equal(a[:, 23:], b[:, 23:])
+
+
+def test_agent_rewards_sum_to_the_team_reward_and_reach_each_agent_s_target():
+    env = MultiUAVEnv()
+    env.reset(seed=2)
+    _, reward, _, _, info = env.step(np.zeros((3, 2), dtype=np.float32))
+    assert info["agent_rewards"].shape == (3,) and info["agent_rewards"].sum() == pytest.approx(reward)
+    buffer = ReplayBuffer(8, 3, env.params.obs_dim, 2, per_agent_reward=True)
+    obs = np.zeros((3, env.params.obs_dim), dtype=np.float32)
+    buffer.add(obs, np.zeros((3, 2)), info["agent_rewards"], obs, True)
+    reward_batch = buffer.sample(np.random.default_rng(0), 4)[2]
+    assert reward_batch.shape == (4, 3)
+    trainer = train.Trainer(_smoke({"sac": {"reward_assignment": "per_agent"}}), "baseline", 0)
+    y = trainer.agent.td_target(reward_batch, torch.from_numpy(np.stack([obs] * 4)), torch.ones(4))
+    assert torch.allclose(y, trainer.agent.params.reward_scale * reward_batch)  # terminated: no bootstrap
+
+
+def _smoke(overlay: dict) -> dict:
+    return config.validate(config.deep_merge(config.load(["config.yaml", "tests/smoke.yaml"]), overlay))
+
+
+@pytest.mark.parametrize("placement", ["after_tanh", "before_tanh"])
+def test_noise_placement_decides_whether_noisy_actions_saturate(placement):
+    cfg = _smoke({"exploration": {"noise_placement": placement, "noise_std": 3.0, "pulse_prob": 0.0}})
+    trainer = train.Trainer(cfg, "baseline", 0)
+    trainer.env_steps = cfg["sac"]["warmup_steps"]  # past the warm-up: the policy acts
+    obs, _ = trainer.env.reset(seed=0)
+    actions = np.concatenate([trainer._train_action(obs) for _ in range(200)])
+    saturated = np.isclose(np.abs(actions), 1.0).mean()
+    assert (saturated > 0.3) if placement == "after_tanh" else (saturated < 0.05)
+
+
+@pytest.mark.slow
+def test_diagnostics_csv_has_one_row_per_episode_with_the_contracted_columns(smoke_runs, smoke_cfg):
+    for (variant, seed), run in smoke_runs.items():
+        diagnostics = pd.read_csv(run / "diagnostics.csv")
+        assert list(diagnostics.columns) == [*DIAGNOSTIC_COLUMNS, "action_abs_0", "action_abs_1"]
+        assert diagnostics["episode"].tolist() == list(range(1, smoke_cfg["sac"]["episodes"] + 1))
+        assert (diagnostics[["variant", "seed"]] == [variant, seed]).all().all()
+        assert diagnostics["wall_share"].between(0, 1).all()
+        assert diagnostics[["action_abs_0", "action_abs_1"]].stack().between(0, 1).all()
+        learned = diagnostics.dropna(subset=["q_mean"])
+        assert len(learned) > 0 and np.isfinite(learned["log_prob_mean"]).all()
