@@ -22,9 +22,13 @@ COMMANDS = {
     "bench": "replication.commands.bench",
     "aggregate": "replication.commands.aggregate",
     "figure": "replication.commands.figures",
+    "diagnostics-figure": "replication.commands.diagnostics",
     "table": "replication.commands.table",
     "claims": "replication.commands.claims",
+    "summary": "replication.commands.summary",
     "record": "replication.commands.record",
+    "reference": "replication.commands.evaluate",
+    "final-eval": "replication.commands.evaluate",
     "episode-figure": "replication.commands.episode_figures",
     "attention-figure": "replication.commands.episode_figures",
 }

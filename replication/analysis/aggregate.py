@@ -28,9 +28,12 @@ from replication.contracts import (
     EPISODES_FILE,
     EVAL_COLUMNS,
     EVAL_FILE,
+    FINAL_EVAL_COLUMNS,
+    FINAL_EVAL_FILE,
     OUTCOMES,
     PROVENANCE_FIELDS,
     PROVENANCE_FILE,
+    REFERENCE_COLUMNS,
 )
 from replication.errors import RunFileError
 from replication.outputs import atomic_path
@@ -336,3 +339,29 @@ def window_means(frame: pd.DataFrame, variant: str, column: str, first: int, las
             f"variant {variant!r}: seed(s) {', '.join(map(str, empty))} have no row in episodes {first}-{last}"
         )
     return seeds, means.loc[seeds].to_numpy(dtype=float)
+
+
+# ------------------------------------------------------------------------------------- held-out evaluations
+def _read_table(path: str | Path, columns: Sequence[str], what: str) -> pd.DataFrame:
+    """A CSV with exactly ``columns``, or RunFileError naming the file and what is wrong."""
+    path = Path(path)
+    if not path.is_file():
+        raise RunFileError(f"{path}: {what} is missing")
+    try:
+        frame = pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise RunFileError(f"{path}: not a readable CSV file ({type(exc).__name__})") from exc
+    if list(frame.columns) != list(columns) or frame.empty:
+        raise RunFileError(f"{path}: expected a non-empty {what} with columns {', '.join(columns)}")
+    return frame
+
+
+def load_reference(path: str | Path) -> pd.DataFrame:
+    """reference.csv: one row per reference controller on the held-out set."""
+    return _read_table(path, REFERENCE_COLUMNS, "reference table")
+
+
+def load_final_evals(run_dirs: Sequence[str | Path]) -> pd.DataFrame:
+    """Every run's final_eval.csv, concatenated: one row per (variant, seed, held-out episode)."""
+    frames = [_read_table(Path(d) / FINAL_EVAL_FILE, FINAL_EVAL_COLUMNS, "final evaluation") for d in run_dirs]
+    return pd.concat(frames, ignore_index=True)

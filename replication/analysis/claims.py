@@ -438,7 +438,9 @@ def to_markdown(
     stats_cfg: Mapping,
     n_episodes: int,
     seeds: Mapping[str, int],
+    heldout: str | None = None,
 ) -> str:
+    """claims.md; ``heldout`` (``analysis.heldout.sentence``) says, in the header, whether the learners learned."""
     counts = results["verdict"].value_counts()
     summary = ", ".join(f"{int(counts.get(v, 0))} {v}" for v in VERDICTS if counts.get(v, 0))
     by_id = {c.id: c for c in claims_file.claims}
@@ -449,6 +451,7 @@ def to_markdown(
         f"Runs of {n_episodes} training episodes ({runs}); {stats_cfg['bootstrap_samples']} bootstrap resamples, "
         f"seed {stats_cfg['seed']}. {len(results)} claims: {summary}.",
         "",
+        *([heldout, ""] if heldout else []),
         "## Verdict rule",
         "",
         VERDICT_RULE,

@@ -45,6 +45,13 @@ STYLES: dict[str, dict] = {
     "baseline": {"color": "#d62728", "linestyle": "--", "label": "without attention (baseline)"},
 }
 OTHER_COLORS = ("#2ca02c", "#9467bd", "#8c564b", "#7f7f7f")
+# Reference controllers (reference.csv) as thin horizontal lines: the column drawn for each kind, and a style.
+REFERENCE_COLUMNS = {"reward": "mean_return", "steps": "mean_steps", "success": "success_rate"}
+REFERENCE_STYLES = {
+    "scripted": {"color": "#2b2b2b", "linestyle": "-."},
+    "straight": {"color": "#6b6b6b", "linestyle": ":"},
+    "random": {"color": "#a0a0a0", "linestyle": (0, (1, 3))},
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -79,8 +86,24 @@ def _seeds_phrase(found: list[Curve]) -> str:
     return ", ".join(f"{c.variant}: {c.n_runs} seeds" for c in found)
 
 
-def render(episodes: pd.DataFrame, kind: str, stats_cfg: Mapping, order: Sequence[str] = ()) -> Figure:
-    """The figure of ``kind`` (reward, steps or success) for every variant in ``episodes``."""
+def draw_references(ax, kind: str, references: pd.DataFrame) -> None:
+    """Each reference controller's held-out level of ``kind`` as a thin labelled horizontal line."""
+    column = REFERENCE_COLUMNS[kind]
+    for row in references.itertuples():
+        style = REFERENCE_STYLES.get(row.policy, {"color": "#7f7f7f", "linestyle": ":"})
+        value = getattr(row, column)
+        ax.axhline(value, linewidth=0.9, **style, label=f"{row.policy} controller ({value:.2f}, held-out)")
+
+
+def render(
+    episodes: pd.DataFrame,
+    kind: str,
+    stats_cfg: Mapping,
+    order: Sequence[str] = (),
+    references: pd.DataFrame | None = None,
+) -> Figure:
+    """The figure of ``kind`` (reward, steps or success) for every variant in ``episodes``, with the
+    reference controllers' levels (``reference.csv``) when given."""
     if kind not in KINDS:
         raise ValueError(f"unknown figure kind {kind!r}; expected one of {', '.join(KINDS)}")
     spec = KINDS[kind]
@@ -107,6 +130,8 @@ def render(episodes: pd.DataFrame, kind: str, stats_cfg: Mapping, order: Sequenc
                 markersize=3,
                 label=f"{style['label']} (n={curve.n_runs})",
             )
+        if references is not None:
+            draw_references(ax, kind, references)
         ax.set_xlabel(f"Training episode (end of each {stats_cfg['bin_episodes']}-episode bin)")
         ax.set_ylabel(spec.ylabel)
         ax.set_xlim(0, n_episodes)

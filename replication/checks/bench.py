@@ -148,9 +148,14 @@ def as_json(result: dict) -> str:
 
 
 def with_train_gflop(provenance, cfg: Mapping):
-    """Add ``train_gflop``: each run's update rounds times the FLOPs of one update round at the config's sizes."""
+    """Add ``train_gflop``: each run's update rounds times the FLOPs of one update round at the config's sizes.
+
+    A round of K critic and K actor steps (``sac.critic_updates`` = ``sac.actor_updates`` = K) costs K rounds of
+    one step each; with K_critic != K_actor the larger K is counted (an upper bound).
+    """
     env = MultiUAVEnv(config=cfg["env"])
     (n, obs_dim), act_dim = env.observation_space.shape, env.action_space.shape[1]
     params = SACParams.from_config(cfg["sac"])
-    per_update = {v: update_gflop(v, n, obs_dim, act_dim, params) for v in provenance["variant"].unique()}
+    steps = max(cfg["sac"]["critic_updates"], cfg["sac"]["actor_updates"])
+    per_update = {v: steps * update_gflop(v, n, obs_dim, act_dim, params) for v in provenance["variant"].unique()}
     return provenance.assign(train_gflop=provenance["update_rounds"] * provenance["variant"].map(per_update))

@@ -23,6 +23,7 @@ def add_parser(subparsers) -> None:
         help="run directories whose provenance.json gives each run's update rounds, for the training-compute "
         "claim (else it is 'not checked')",
     )
+    p.add_argument("--reference", metavar="CSV", help="reference.csv (with --runs: the header states held-out success)")
     p.set_defaults(func=run)
 
 
@@ -39,8 +40,19 @@ def run(args: argparse.Namespace) -> int:
 
         provenance = with_train_gflop(aggregate.read_provenance(args.runs), cfg)
     results = claims.check(claims_file, episodes, evals, cfg["stats"], provenance)
+    heldout_line = None
+    if args.reference and args.runs:
+        from replication.analysis import heldout
+
+        finals, references = aggregate.load_final_evals(args.runs), aggregate.load_reference(args.reference)
+        heldout_line = heldout.sentence(finals, references, cfg["stats"], cfg["variants"])
     markdown = claims.to_markdown(
-        claims_file, results, cfg["stats"], aggregate.episode_count(episodes), claims.seeds_per_variant(episodes)
+        claims_file,
+        results,
+        cfg["stats"],
+        aggregate.episode_count(episodes),
+        claims.seeds_per_variant(episodes),
+        heldout_line,
     )
     write_text(args.out_md, markdown)
     write_text(args.out_csv, claims.to_csv(results))

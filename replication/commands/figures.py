@@ -15,6 +15,7 @@ def add_parser(subparsers) -> None:
     add_config_argument(p)
     p.add_argument("--kind", required=True, choices=KINDS, help="reward (Fig. 3), steps (Fig. 4) or success")
     p.add_argument("--episodes", required=True, metavar="PATH", help="episodes.parquet written by aggregate")
+    p.add_argument("--reference", metavar="CSV", help="reference.csv: draw the reference controllers' levels")
     p.add_argument("--out-png", required=True, metavar="PATH")
     p.add_argument("--out-svg", required=True, metavar="PATH")
     p.set_defaults(func=run)
@@ -26,7 +27,8 @@ def run(args: argparse.Namespace) -> int:
     from replication.outputs import save_figure
 
     episodes = aggregate.load_episodes(args.episodes)
-    fig = curves.render(episodes, args.kind, cfg["stats"], cfg["variants"])
+    references = aggregate.load_reference(args.reference) if args.reference else None
+    fig = curves.render(episodes, args.kind, cfg["stats"], cfg["variants"], references)
     save_figure(fig, args.out_png, args.out_svg)
     print(f"{args.kind} figure -> {args.out_png}, {args.out_svg}")
     return 0

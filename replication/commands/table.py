@@ -13,6 +13,8 @@ def add_parser(subparsers) -> None:
     add_config_argument(p)
     p.add_argument("--episodes", required=True, metavar="PATH", help="episodes.parquet written by aggregate")
     p.add_argument("--eval", required=True, metavar="PATH", help="eval.parquet written by aggregate")
+    p.add_argument("--reference", metavar="CSV", help="reference.csv (with --runs: adds the held-out block)")
+    p.add_argument("--runs", nargs="+", metavar="DIR", help="run directories holding final_eval.csv")
     p.add_argument("--out-md", required=True, metavar="PATH")
     p.add_argument("--out-csv", required=True, metavar="PATH")
     p.set_defaults(func=run)
@@ -25,7 +27,13 @@ def run(args: argparse.Namespace) -> int:
 
     episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
     results = table.compute(episodes, evals, cfg["stats"], cfg["variants"])
-    write_text(args.out_md, table.to_markdown(results, cfg["stats"], cfg["train"]["eval_episodes"]))
+    markdown = table.to_markdown(results, cfg["stats"], cfg["train"]["eval_episodes"])
+    if args.reference and args.runs:
+        from replication.analysis import heldout
+
+        finals, references = aggregate.load_final_evals(args.runs), aggregate.load_reference(args.reference)
+        markdown += "\n" + heldout.markdown_block(finals, references, cfg["stats"], cfg["variants"])
+    write_text(args.out_md, markdown)
     write_text(args.out_csv, table.to_csv(results))
     print(f"table -> {args.out_md}, {args.out_csv}")
     return 0

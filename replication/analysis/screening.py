@@ -1,0 +1,108 @@
+"""The screening summary: every scenario's final held-out performance side by side, and its success curves.
+
+A scenario (``paper/scenarios/NAME.yaml``) changes only assumed values. Per (scenario, variant): the final
+deterministic policies on the held-out set (mean over seeds of each run's rates, from ``final_eval.csv``),
+the share of UAV-steps at a wall there, and the training compute (update rounds x FLOPs per round).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import matplotlib
+import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from replication.analysis import curves, heldout, stats
+from replication.analysis.aggregate import episode_count, per_run
+from replication.analysis.formats import csv_text, format_number
+from replication.outputs import DPI, FIGURE_RC
+
+COLUMNS = [
+    "scenario",
+    "variant",
+    "n_seeds",
+    "episodes",
+    "eval_success_rate",
+    "eval_collision_rate",
+    "eval_return",
+    "eval_steps",
+    "wall_share",
+    "train_gflop",
+]
+SCENARIO_COLORS = ("#1f4fbf", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf", "#bcbd22")
+
+
+def summary_rows(scenario: str, episodes: pd.DataFrame, finals: pd.DataFrame, gflop: pd.DataFrame) -> list[dict]:
+    """The summary rows of one scenario: one per variant, means over its seeds."""
+    seeds = heldout.per_seed(finals).merge(gflop[["variant", "seed", "train_gflop"]], on=["variant", "seed"])
+    rows = []
+    for variant, part in seeds.groupby("variant", sort=True):
+        rows.append(
+            {
+                "scenario": scenario,
+                "variant": variant,
+                "n_seeds": len(part),
+                "episodes": episode_count(episodes[episodes["variant"] == variant]),
+                "eval_success_rate": float(part["success_rate"].mean()),
+                "eval_collision_rate": float(part["collision_rate"].mean()),
+                "eval_return": float(part["mean_return"].mean()),
+                "eval_steps": float(part["mean_steps"].mean()),
+                "wall_share": float(part["wall_share"].mean()),
+                "train_gflop": float(part["train_gflop"].mean()),
+            }
+        )
+    return rows
+
+
+def to_csv(summary: pd.DataFrame) -> str:
+    return csv_text(summary[COLUMNS])
+
+
+def to_markdown(summary: pd.DataFrame, references: pd.DataFrame) -> str:
+    """summary.md: the table, best held-out success first, with the reference levels."""
+    refs = ", ".join(f"{r.policy} {format_number(r.success_rate)}" for r in references.itertuples())
+    ordered = summary.sort_values(["eval_success_rate", "scenario", "variant"], ascending=[False, True, True])
+    lines = [
+        "# Screening: final held-out performance per scenario",
+        "",
+        f"Final deterministic policies on the held-out set ({int(references['episodes'].iloc[0])} env seeds), mean "
+        f"over seeds of each run's rates. Reference controllers on the same seeds (success): {refs}.",
+        "",
+        "| scenario | variant | seeds | episodes | success | collision | return | steps | wall share | GFLOP/run |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in ordered.itertuples():
+        cells = (r.eval_success_rate, r.eval_collision_rate, r.eval_return, r.eval_steps, r.wall_share, r.train_gflop)
+        lines.append(
+            f"| {r.scenario} | {r.variant} | {r.n_seeds} | {r.episodes} | "
+            + " | ".join(format_number(float(c)) for c in cells)
+            + " |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def render(episodes: Mapping[str, pd.DataFrame], references: pd.DataFrame, stats_cfg: Mapping) -> Figure:
+    """Training success curves (binned, mean over seeds) of every scenario, one panel per variant."""
+    variants = sorted({v for frame in episodes.values() for v in frame["variant"].unique()})
+    with matplotlib.rc_context(FIGURE_RC):
+        fig = Figure(figsize=(6.0 * len(variants), 4.8), dpi=DPI)
+        FigureCanvasAgg(fig)
+        for ax, variant in zip(fig.subplots(1, len(variants), squeeze=False)[0], variants, strict=True):
+            for k, (scenario, frame) in enumerate(episodes.items()):
+                if variant not in set(frame["variant"]):
+                    continue
+                _, values = per_run(frame, variant, "success")
+                ends, binned = stats.bin_episodes(values, stats_cfg["bin_episodes"])
+                color = SCENARIO_COLORS[k % len(SCENARIO_COLORS)]
+                ax.plot(ends, binned.mean(axis=0), color=color, linewidth=1.4, label=f"{scenario} (n={len(values)})")
+            curves.draw_references(ax, "success", references)
+            ax.set_ylim(-0.02, 1.02)
+            ax.set_title(f"{variant}: training success per {stats_cfg['bin_episodes']}-episode bin", fontsize=10)
+            ax.set_xlabel("training episode (end of bin)")
+            ax.grid(True, linewidth=0.5, alpha=0.4)
+            ax.legend(loc="upper left", frameon=False, fontsize=6.5)
+        fig.suptitle("Screening of the assumptions: training success (reference levels on the held-out set)")
+        fig.tight_layout()
+    return fig

@@ -1,0 +1,28 @@
+"""``diagnostics-figure``: the learning diagnostics of every run (Q, log-probability, walls, |action|)."""
+
+from __future__ import annotations
+
+import argparse
+
+from replication import config
+from replication.commands import add_config_argument
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser("diagnostics-figure", help="draw the learning diagnostics figure", description=__doc__)
+    add_config_argument(p)
+    p.add_argument("--runs", required=True, nargs="+", metavar="DIR", help="run directories with diagnostics.csv")
+    p.add_argument("--out-png", required=True, metavar="PATH")
+    p.add_argument("--out-svg", required=True, metavar="PATH")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    cfg = config.load(args.config, command="diagnostics-figure")
+    from replication.analysis import diagnostics
+    from replication.outputs import save_figure
+
+    fig = diagnostics.render(diagnostics.load(args.runs), cfg["stats"], cfg["variants"])
+    save_figure(fig, args.out_png, args.out_svg)
+    print(f"diagnostics -> {args.out_png}, {args.out_svg}")
+    return 0

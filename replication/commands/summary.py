@@ -1,0 +1,60 @@
+"""``summary``: the screening summary of several scenarios (summary.csv, summary.md, success curves).
+
+Each ``--scenario NAME:RUN_CONFIG:EPISODES`` names a scenario, its runs' config file (runs/<hash>/config.yaml)
+and its episodes.parquet; each ``--run NAME:DIR`` one of its run directories (final_eval.csv, provenance.json).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from replication import config
+from replication.commands import add_config_argument
+from replication.errors import ConfigError
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser("summary", help="summarise a screening of scenarios", description=__doc__)
+    add_config_argument(p)
+    p.add_argument("--scenario", required=True, nargs="+", metavar="NAME:RUN_CONFIG:EPISODES")
+    p.add_argument("--run", required=True, nargs="+", metavar="NAME:DIR")
+    p.add_argument("--reference", required=True, metavar="CSV", help="reference.csv of the held-out set")
+    p.add_argument("--out-csv", required=True, metavar="PATH")
+    p.add_argument("--out-md", required=True, metavar="PATH")
+    p.add_argument("--out-png", required=True, metavar="PATH")
+    p.add_argument("--out-svg", required=True, metavar="PATH")
+    p.set_defaults(func=run)
+
+
+def _split(token: str, parts: int, flag: str) -> list[str]:
+    fields = token.split(":")
+    if len(fields) != parts:
+        raise ConfigError(f"{flag}: got {token!r}, expected {parts} fields separated by ':'")
+    return fields
+
+
+def run(args: argparse.Namespace) -> int:
+    cfg = config.load(args.config, command="summary")
+    import pandas as pd
+
+    from replication.analysis import aggregate, screening
+    from replication.checks.bench import with_train_gflop
+    from replication.outputs import save_figure, write_text
+
+    runs: dict[str, list[str]] = {}
+    for token in args.run:
+        name, run_dir = _split(token, 2, "--run")
+        runs.setdefault(name, []).append(run_dir)
+    rows, curves = [], {}
+    for token in args.scenario:
+        name, run_config, episodes_path = _split(token, 3, "--scenario")
+        episodes = aggregate.load_episodes(episodes_path)
+        gflop = with_train_gflop(aggregate.read_provenance(runs[name]), config.load([run_config], command="train"))
+        rows += screening.summary_rows(name, episodes, aggregate.load_final_evals(runs[name]), gflop)
+        curves[name] = episodes
+    summary, references = pd.DataFrame(rows, columns=screening.COLUMNS), aggregate.load_reference(args.reference)
+    write_text(args.out_csv, screening.to_csv(summary))
+    write_text(args.out_md, screening.to_markdown(summary, references))
+    save_figure(screening.render(curves, references, cfg["stats"]), args.out_png, args.out_svg)
+    print(f"summary of {len(curves)} scenarios -> {args.out_csv}, {args.out_md}")
+    return 0
