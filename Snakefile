@@ -6,7 +6,8 @@
 #   snakemake -j2 --configfile OVERLAY.yaml         any overlay; runs it shares with others are reused
 #   snakemake -j2 scenarios                         only the scenarios named in `scenarios` (paper/scenarios/)
 #
-# Stages live in rules/: common.smk (config, scenarios, paths), train.smk, analysis.smk, episodes.smk.
+# Stages live in rules/: common.smk (config, scenarios, paths), train.smk, analysis.smk, episodes.smk,
+# screening.smk (the summary of the named scenarios).
 # Every job runs `python -m replication <command>` on a config file holding exactly the sections it reads,
 # so a config change reruns exactly the jobs that read it (see rules/common.smk).
 # Lint note: `snakemake --lint` asks for a conda:/container: environment per rule; the environment is
@@ -35,18 +36,23 @@ localrules:
     curve,
     table,
     claims,
+    reference,
+    summary,
 
 
 rule all:
     input:
         [target for s in SCENARIOS for target in targets(s)],
+        summary_targets(),
 
 
 rule scenarios:
     input:
         [target for s in NAMED for target in targets(s)],
+        summary_targets(),
 
 
 include: "rules/train.smk"
 include: "rules/analysis.smk"
 include: "rules/episodes.smk"
+include: "rules/screening.smk"

@@ -31,10 +31,24 @@ rule aggregate:
         " --eval-out {output.eval} > {log} 2>&1"
 
 
+rule reference:
+    input:
+        config=sliced_config("reference"),
+    output:
+        "{figures}/reference.csv",
+    params:
+        sections_hash=sections_hash("reference"),
+    log:
+        f"{LOGS}/{{figures}}/reference.log",
+    shell:
+        "python -m replication reference --config {input.config} --out {output} > {log} 2>&1"
+
+
 rule curve:
     input:
         config=sliced_config("figure"),
         episodes=lambda w: f"{BY_FIGURES[w.figures].results}/episodes.parquet",
+        reference=rules.reference.output,
     output:
         png=report("{figures}/{curve}.png", caption="report/curve.rst", category=REPORT_FIGURES, subcategory="{figures}"),
         svg="{figures}/{curve}.svg",
@@ -45,7 +59,7 @@ rule curve:
         f"{LOGS}/{{figures}}/{{curve}}.log",
     shell:
         "python -m replication figure --config {input.config} --kind {params.kind} --episodes {input.episodes}"
-        " --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+        " --reference {input.reference} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
 
 
 rule table:
@@ -53,16 +67,19 @@ rule table:
         config=sliced_config("table"),
         episodes=lambda w: f"{BY_FIGURES[w.figures].results}/episodes.parquet",
         eval=lambda w: f"{BY_FIGURES[w.figures].results}/eval.parquet",
+        reference=rules.reference.output,
+        finals=lambda w: run_files(BY_FIGURES[w.figures], "final_eval.csv"),
     output:
         md=report("{figures}/table1_results.md", caption="report/table1_results.rst", category="Results", subcategory="{figures}"),
         csv="{figures}/table1_results.csv",
     params:
+        runs=lambda w, input: [os.path.dirname(f) for f in input.finals],
         sections_hash=sections_hash("table"),
     log:
         f"{LOGS}/{{figures}}/table.log",
     shell:
         "python -m replication table --config {input.config} --episodes {input.episodes} --eval {input.eval}"
-        " --out-md {output.md} --out-csv {output.csv} > {log} 2>&1"
+        " --reference {input.reference} --runs {params.runs} --out-md {output.md} --out-csv {output.csv} > {log} 2>&1"
 
 
 rule claims:
@@ -72,6 +89,8 @@ rule claims:
         eval=lambda w: f"{BY_FIGURES[w.figures].results}/eval.parquet",
         claims="paper/claims.yaml",
         provenance=lambda w: run_files(BY_FIGURES[w.figures], "provenance.json"),
+        finals=lambda w: run_files(BY_FIGURES[w.figures], "final_eval.csv"),
+        reference=rules.reference.output,
     output:
         md=report("{figures}/claims.md", caption="report/claims.rst", category="Results", subcategory="{figures}"),
         csv="{figures}/claims.csv",
@@ -82,4 +101,21 @@ rule claims:
         f"{LOGS}/{{figures}}/claims.log",
     shell:
         "python -m replication claims --config {input.config} --episodes {input.episodes} --eval {input.eval}"
-        " --claims {input.claims} --runs {params.runs} --out-md {output.md} --out-csv {output.csv} > {log} 2>&1"
+        " --claims {input.claims} --runs {params.runs} --reference {input.reference} --out-md {output.md} --out-csv {output.csv} > {log} 2>&1"
+
+
+rule diagnostics_figure:
+    input:
+        config=sliced_config("diagnostics-figure"),
+        diagnostics=lambda w: run_files(BY_FIGURES[w.figures], "diagnostics.csv"),
+    output:
+        png=report("{figures}/diagnostics.png", caption="report/diagnostics.rst", category=REPORT_FIGURES, subcategory="{figures}"),
+        svg="{figures}/diagnostics.svg",
+    params:
+        runs=lambda w, input: [os.path.dirname(f) for f in input.diagnostics],
+        sections_hash=sections_hash("diagnostics-figure"),
+    log:
+        f"{LOGS}/{{figures}}/diagnostics.log",
+    shell:
+        "python -m replication diagnostics-figure --config {input.config} --runs {params.runs}"
+        " --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"

@@ -136,6 +136,7 @@ def targets(s: Scenario) -> list[str]:
     cfg, results, figures = s.cfg, s.results, s.figures
     files = expand(f"{figures}/{{curve}}.{{ext}}", curve=CURVES, ext=["png", "svg"])
     files += expand(f"{figures}/{{name}}.{{ext}}", name=["table1_results", "claims"], ext=["md", "csv"])
+    files += [f"{figures}/reference.csv", *expand(f"{figures}/diagnostics.{{ext}}", ext=["png", "svg"])]
     files += expand(
         f"{results}/recordings/{{variant}}_seed{{seed}}.rrd", variant=cfg["variants"], seed=cfg["record"]["seeds"]
     )
@@ -148,6 +149,15 @@ def write_config(path: str, log: str, cfg: dict, sections) -> None:
     """Write a job's config file (``sections`` of ``cfg``) and a log line saying what it holds."""
     write_text(path, rc.config_slice(cfg, sections))
     write_text(log, f"{path}: sections {', '.join(sections)}\n")
+
+
+def summary_targets() -> list[str]:
+    """The screening summary of the named scenarios (none without them)."""
+    if not NAMED:
+        return []
+    return [f"{MAIN.figures}/summary.{ext}" for ext in ("csv", "md")] + [
+        f"{MAIN.figures}/summary_success.{ext}" for ext in ("png", "svg")
+    ]
 
 
 def scenario_of(wildcards) -> Scenario:

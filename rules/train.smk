@@ -41,6 +41,7 @@ rule train:
         eval=f"{RUN}/eval.csv",
         provenance=f"{RUN}/provenance.json",
         model=f"{RUN}/model.pt",
+        diagnostics=f"{RUN}/diagnostics.csv",
     params:
         out=lambda w, output: os.path.dirname(output.episodes),
         # Outside the outputs: a failed or killed job loses its outputs, not its checkpoint, so
@@ -57,3 +58,18 @@ rule train:
     shell:
         "python -m replication train --config {input.config} --variant {wildcards.variant} --seed {wildcards.seed}"
         " --out {params.out} --checkpoint {params.checkpoint} > {log} 2>&1"
+
+
+rule final_eval:
+    input:
+        config=rules.run_config.output,
+        model=f"{RUN}/model.pt",
+    output:
+        f"{RUN}/final_eval.csv",
+    params:
+        run=lambda w, input: os.path.dirname(input.model),
+    log:
+        f"{RUNS}/{{hash}}/logs/final_eval/{{variant}}_seed{{seed}}.log",
+    shell:
+        "python -m replication final-eval --config {input.config} --run {params.run} --variant {wildcards.variant}"
+        " --seed {wildcards.seed} --out {output} > {log} 2>&1"

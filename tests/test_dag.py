@@ -27,6 +27,9 @@ DETERMINISTIC = [
     "table1_results.csv",
     "claims.md",
     "claims.csv",
+    "reference.csv",
+    "diagnostics.png",
+    "diagnostics.svg",
 ]
 
 
@@ -46,7 +49,14 @@ def test_smoke_dag_writes_every_output_and_only_under_results_smoke(smoke_dag):
     for variant in ("attention", "baseline"):
         for seed in cfg["seeds"]:
             run = run_folder / variant / f"seed{seed}"
-            for name in ("episodes.csv", "eval.csv", "provenance.json", "model.pt"):
+            for name in (
+                "episodes.csv",
+                "eval.csv",
+                "provenance.json",
+                "model.pt",
+                "diagnostics.csv",
+                "final_eval.csv",
+            ):
                 assert (run / name).stat().st_size > 0
             assert (run_folder / "benchmarks" / "train" / f"{variant}_seed{seed}.tsv").exists()
             assert (run_folder / "logs" / "train" / f"{variant}_seed{seed}.log").exists()

@@ -12,7 +12,16 @@ from conftest import snakemake
 from replication import config
 
 SMOKE = ("--configfile", "tests/smoke.yaml")
-AFTER_RUNS = {"aggregate", "curve", "table", "claims", "record", "episode_figure"}  # everything fed by the runs
+AFTER_RUNS = {  # everything fed by the runs
+    "aggregate",
+    "curve",
+    "table",
+    "claims",
+    "record",
+    "episode_figure",
+    "final_eval",
+    "diagnostics_figure",
+}
 RETRAIN = {"run_config", "validate_env", "train", *AFTER_RUNS}
 
 
@@ -44,12 +53,18 @@ def done_dag(smoke_dag, tmp_path):
 @pytest.mark.parametrize(
     ("section", "text", "expected", "slices"),
     [
-        ("env", "env: {reward: {v_opt: 21}}", RETRAIN, 4),  # claims, record and both episode figures read env
+        # claims, record, both episode figures and the reference controllers read env
+        ("env", "env: {reward: {v_opt: 21}}", {*RETRAIN, "reference"}, 5),
         ("sac", "sac: {batch_size: 16}", RETRAIN, 1),  # claims reads sac (training FLOPs)
-        ("exploration", "exploration: {action_bias: [0.5, 0.1]}", RETRAIN, 0),
-        ("train", "train: {eval_episodes: 3}", RETRAIN, 1),  # the table reads train.eval_episodes
-        ("seeds", "seeds: [0]\nrecord: {seeds: [0]}", {"aggregate", "curve", "table", "claims"}, 0),
-        ("stats", "stats: {bootstrap_samples: 100}", {"curve", "table", "claims"}, 3),
+        ("exploration", "exploration: {action_bias: [0.5, 0.1]}", {*RETRAIN, "reference"}, 1),
+        ("train", "train: {eval_episodes: 3}", {*RETRAIN, "reference"}, 2),  # table and reference read train
+        (
+            "seeds",
+            "seeds: [0]\nrecord: {seeds: [0]}",
+            {"aggregate", "curve", "table", "claims", "diagnostics_figure"},
+            0,
+        ),
+        ("stats", "stats: {bootstrap_samples: 100}", {"curve", "table", "claims", "diagnostics_figure"}, 4),
         ("record", "record: {episodes: 1}", {"record"}, 1),
     ],
 )
@@ -113,10 +128,11 @@ def test_scenarios_run_beside_the_main_config_and_share_its_runs(done_dag):
     listing = overlay(done_dag, "with_scenarios.yaml", "scenarios: [tight_stats, cruise]\n")
     plan = planned(done_dag, listing, target="scenarios")
     assert plan["train"] == 4, "only cruise changes a run section; tight_stats reuses the smoke runs"
-    assert plan["aggregate"] == 2 and plan["table"] == 2 and plan["curve"] == 6
+    assert plan["aggregate"] == 2 and plan["table"] == 2 and plan["curve"] == 6 and plan["summary"] == 1
     out = snakemake(done_dag, "-n", "scenarios", *SMOKE, listing).stdout
     assert "results/smoke/figures/tight_stats/table1_results.md" in out
     assert "results/smoke/figures/cruise/claims.md" in out
+    assert "results/smoke/figures/summary.csv" in out, "the screening summary of the named scenarios"
 
 
 @pytest.mark.parametrize(

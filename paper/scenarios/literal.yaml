@@ -1,0 +1,2 @@
+# Today's configuration, as config.yaml has it: the reference point of the screening.
+{}

@@ -1,0 +1,12 @@
+# Screening of the assumptions (issue "Do the learners learn?"): scenarios of paper/scenarios/ that each change
+# only assumed values, on the baseline critic (2.5x cheaper) with 2 seeds, at the paper's 300 episodes:
+#   snakemake -j2 scenarios --configfile paper/screening.yaml
+# Each scenario's outputs go to results/screening/NAME/ and figures/screening/NAME/; the summary of all of
+# them to figures/screening/summary.{csv,md} and summary_success.{png,svg}. Runs are shared with every other
+# config (results/runs/<hash>/): literal's runs are the paper-scale baseline seeds 0-1.
+results: results/screening
+figures: figures/screening
+variants: [baseline]
+seeds: [0, 1]
+record: {seeds: [0]}
+scenarios: [literal, displacement, nearest, per_agent, lethal_walls, before_tanh, utd4, distance15, combo_shaping, combo_all]

@@ -1,0 +1,27 @@
+# Screening stage: with scenarios named in `scenarios`, one summary of all of them in the main figures
+# folder (summary.csv, summary.md and their training success curves beside the reference levels).
+
+
+rule summary:
+    input:
+        config=f"{MAIN.results}/config/summary.yaml",
+        reference=f"{MAIN.figures}/reference.csv",
+        run_configs=[f"{RUNS}/{s.run_hash}/config.yaml" for s in NAMED],
+        episodes=[f"{s.results}/episodes.parquet" for s in NAMED],
+        finals=[f for s in NAMED for f in run_files(s, "final_eval.csv")],
+        provenance=[f for s in NAMED for f in run_files(s, "provenance.json")],
+    output:
+        csv=f"{MAIN.figures}/summary.csv",
+        md=report(f"{MAIN.figures}/summary.md", caption="report/summary.rst", category="Screening"),
+        png=report(f"{MAIN.figures}/summary_success.png", caption="report/summary.rst", category="Screening"),
+        svg=f"{MAIN.figures}/summary_success.svg",
+    params:
+        scenarios=[f"{s.name}:{RUNS}/{s.run_hash}/config.yaml:{s.results}/episodes.parquet" for s in NAMED],
+        runs=[f"{s.name}:{os.path.dirname(f)}" for s in NAMED for f in run_files(s, "final_eval.csv")],
+        sections_hash=rc.config_hash(config, rc.SECTIONS["summary"]),
+    log:
+        f"{LOGS}/summary.log",
+    shell:
+        "python -m replication summary --config {input.config} --reference {input.reference}"
+        " --scenario {params.scenarios} --run {params.runs}"
+        " --out-csv {output.csv} --out-md {output.md} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
