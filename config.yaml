@@ -29,6 +29,8 @@ env:
   coverage_cell: 40               # assumed: grid cell (px) for the exploration-range (coverage) metric
   obstacle_order: placement       # assumed: obstacles in the observation in placement order (or nearest first)
   lethal_walls: false             # assumed: walls clip the position and penalise; they do not end the episode
+  # Optional, left out = world frame and gaps over the diagonal (so runs made before these keys keep their hash):
+  #   observation_frame: world | heading, obstacle_gap_scale: 0 | px   (assumed, see paper/ASSUMPTIONS.md §2)
   reward:
     divisor: 15                   # paper §3.2 (total reward divided by 15)
     alignment_coef: 3             # paper §3.2 (3 * max(0, cos phi)^2)

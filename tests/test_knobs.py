@@ -132,3 +132,24 @@ def test_diagnostics_csv_has_one_row_per_episode_with_the_contracted_columns(smo
         assert diagnostics[["action_abs_0", "action_abs_1"]].stack().between(0, 1).all()
         learned = diagnostics.dropna(subset=["q_mean"])
         assert len(learned) > 0 and np.isfinite(learned["log_prob_mean"]).all()
+
+
+def test_heading_frame_puts_what_lies_ahead_on_the_forward_axis():
+    world, ego = MultiUAVEnv(), MultiUAVEnv(params=EnvParams(observation_frame="heading"))
+    a, info = world.reset(seed=5)
+    b, _ = ego.reset(seed=5)
+    state, target = info["uav_state"], info["target"]
+    to_target = target[:2] - state[:, :2]
+    heading = np.stack([np.cos(state[:, 3]), np.sin(state[:, 3])], axis=1)
+    forward = (to_target * heading).sum(axis=1) / np.hypot(800, 600)
+    assert np.allclose(b[:, 5], forward, atol=1e-6)
+    assert np.allclose(np.hypot(b[:, 5], b[:, 6]), np.hypot(*to_target.T) / np.hypot(800, 600), atol=1e-6)
+    assert np.array_equal(a[:, :5], b[:, :5]) and np.array_equal(a[:, 18:23], b[:, 18:23])  # own block, gaps
+
+
+def test_obstacle_gap_scale_spreads_the_near_gaps_over_the_whole_range():
+    env = MultiUAVEnv(params=EnvParams(obstacle_gap_scale=100.0))
+    obs, _ = env.reset(seed=5)
+    gaps_px = env._measure()[2][:, 1:6]
+    assert np.allclose(obs[:, 18:23], np.minimum(gaps_px / 100.0, 1.0), atol=1e-6)
+    assert obs[:, 18:23].max() == 1.0

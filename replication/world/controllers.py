@@ -49,17 +49,25 @@ class ObservationView:
     def heading(self, obs):  # (N,) rad
         return np.arctan2(obs[:, 4], obs[:, 3])
 
+    def _world(self, obs, offsets):  # (N, K, 2) observed offsets -> px in the world frame
+        if self.params.observation_frame == "world":
+            return offsets * self.scale
+        c, s = obs[:, 3, None], obs[:, 4, None]  # own heading: forward/left back to x/y
+        forward, left = offsets[..., 0] * self.diagonal, offsets[..., 1] * self.diagonal
+        return np.stack((c * forward - s * left, s * forward + c * left), axis=-1)
+
     def to_target(self, obs):  # (N, 2) px
-        return obs[:, 5:7] * self.scale
+        return self._world(obs, obs[:, None, 5:7])[:, 0]
 
     def to_obstacles(self, obs):  # (N, M, 2) px from the UAV to each obstacle centre
-        return obs[:, self._obstacles].reshape(len(obs), self.m, 2) * self.scale
+        return self._world(obs, obs[:, self._obstacles].reshape(len(obs), self.m, 2))
 
-    def obstacle_gaps(self, obs):  # (N, M) px, edge to edge
-        return obs[:, self._gaps] * self.diagonal
+    def obstacle_gaps(self, obs):  # (N, M) px, edge to edge (capped at obstacle_gap_scale when that is set)
+        scale = self.params.obstacle_gap_scale
+        return obs[:, self._gaps] * (scale if scale > 0 else self.diagonal)
 
     def to_others(self, obs):  # (N, N-1, 2) px from the UAV to each other UAV
-        return obs[:, self._others].reshape(len(obs), self.others, 2) * self.scale
+        return self._world(obs, obs[:, self._others].reshape(len(obs), self.others, 2))
 
 
 def _steer(view: ObservationView, obs: np.ndarray, direction: np.ndarray, slow_on_turns: bool) -> np.ndarray:

@@ -61,6 +61,8 @@ class EnvParams:
     target_start_distance: float = 250.0
     coverage_cell: float = 40.0
     obstacle_order: str = "placement"  # obstacles in the observation: "placement" order or "nearest" first
+    observation_frame: str = "world"  # offsets as world (dx/W, dy/H) or "heading" (forward/left over D)
+    obstacle_gap_scale: float = 0.0  # 0: obstacle gaps over D; > 0: gap / this many px, capped at 1
     lethal_walls: bool = False  # a UAV touching a wall ends the episode as a collision (collision_wall)
     reward: RewardParams = RewardParams()
 
@@ -130,7 +132,10 @@ class MultiUAVEnv(gym.Env):
 
     ## Assumption knobs
     ``obstacle_order`` ("placement": the obstacle blocks in placement order; "nearest": each UAV sees its
-    obstacles sorted by edge gap), ``lethal_walls`` (see episode end), ``reward.motion_reward``
+    obstacles sorted by edge gap), ``observation_frame`` ("world": offsets dx/W, dy/H and the others' absolute
+    headings; "heading": offsets as (forward, left) / D in the UAV's own heading frame and the others' headings
+    relative to its own), ``obstacle_gap_scale`` (0: obstacle gaps / D; s > 0: min(gap / s, 1), so the gaps
+    that matter span the whole range), ``lethal_walls`` (see episode end), ``reward.motion_reward``
     ("commanded": the speed and movement terms use the speed v; "displacement": the distance actually
     moved this step, so a UAV pushed against a wall earns less for not moving).
 
@@ -354,8 +359,10 @@ class MultiUAVEnv(gym.Env):
         own[:, :3] = self._state[:, :3] * self._own_scale + self._own_shift
         own[:, 3] = cos_h
         own[:, 4] = sin_h
-        rel = delta * self._scale_rel  # (N, B, 2): dx/W, dy/H per body
+        rel = self._offsets(delta, cos_h, sin_h)  # (N, B, 2) per body
         scaled_gap = gap * (1.0 / self._diagonal)  # target column: centre distance (its offset is 0)
+        if p.obstacle_gap_scale > 0 and m:
+            scaled_gap[:, 1 : 1 + m] = np.minimum(gap[:, 1 : 1 + m] * (1.0 / p.obstacle_gap_scale), 1.0)
         if p.obstacle_order == "nearest" and m:  # each UAV's obstacles sorted by its own edge gap
             order = 1 + np.argsort(gap[:, 1 : 1 + m], axis=1, kind="stable")
             rows = np.arange(n)[:, None]
@@ -368,9 +375,25 @@ class MultiUAVEnv(gym.Env):
             rel[:, 1 : 1 + m].reshape(n, -1),
             scaled_gap[:, 1 : 1 + m],
             rel[self._other_rows, self._other_body_cols].reshape(n, -1),
-            own[self._other_cols, 3:5].reshape(n, -1),
+            self._other_headings(own, cos_h, sin_h).reshape(n, -1),
         )
         return np.concatenate(parts, axis=1, dtype=np.float32)
+
+    def _offsets(self, delta: np.ndarray, cos_h: np.ndarray, sin_h: np.ndarray) -> np.ndarray:
+        """Offsets to every body: dx/W, dy/H (world frame) or forward/left over D (each UAV's heading frame)."""
+        if self.params.observation_frame == "world":
+            return delta * self._scale_rel
+        c, s = cos_h[:, None], sin_h[:, None]
+        dx, dy = delta[..., 0] * (1.0 / self._diagonal), delta[..., 1] * (1.0 / self._diagonal)
+        return np.stack((c * dx + s * dy, c * dy - s * dx), axis=-1)
+
+    def _other_headings(self, own: np.ndarray, cos_h: np.ndarray, sin_h: np.ndarray) -> np.ndarray:
+        """(N, N-1, 2) cos, sin of each other UAV's heading: absolute, or relative to UAV i's in the heading frame."""
+        theirs = own[self._other_cols, 3:5]
+        if self.params.observation_frame == "world":
+            return theirs
+        c, s = cos_h[:, None], sin_h[:, None]
+        return np.stack((c * theirs[..., 0] + s * theirs[..., 1], c * theirs[..., 1] - s * theirs[..., 0]), axis=-1)
 
     def _info(self, terms: np.ndarray, at_wall: np.ndarray | None = None) -> dict[str, Any]:
         n = self.params.n_uavs
