@@ -38,6 +38,7 @@ localrules:
     claims,
     reference,
     summary,
+    verdicts,
 
 
 rule all:

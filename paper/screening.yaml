@@ -9,4 +9,5 @@ figures: figures/screening
 variants: [baseline]
 seeds: [0, 1]
 record: {seeds: [0]}
+regimes: []
 scenarios: [literal, displacement, nearest, per_agent, lethal_walls, before_tanh, utd4, distance15, combo_shaping, combo_all]

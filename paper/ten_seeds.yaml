@@ -7,3 +7,4 @@
 results: results/ten_seeds
 figures: figures/ten_seeds
 seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+regimes: []

@@ -26,6 +26,7 @@ COMMANDS = {
     "table": "replication.commands.table",
     "claims": "replication.commands.claims",
     "summary": "replication.commands.summary",
+    "verdicts": "replication.commands.verdicts",
     "record": "replication.commands.record",
     "reference": "replication.commands.evaluate",
     "final-eval": "replication.commands.evaluate",

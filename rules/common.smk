@@ -62,7 +62,7 @@ def _overlay_scenario(name: str, main: dict) -> Scenario:
     """paper/scenarios/NAME.yaml over the main config; its folders default to <results>/NAME, <figures>/NAME."""
     path = f"{SCENARIO_DIR}/{name}.yaml"
     overlay = rc.read_yaml(path, "scenario file") or {}
-    shared = sorted({"runs", "scenarios", "allow_resized"} & set(overlay))
+    shared = sorted({"runs", "scenarios", "allow_resized", "regimes"} & set(overlay))
     if shared:
         raise WorkflowError(f"{path}: sets {', '.join(shared)}; a scenario shares these with the main config")
     folders = {"results": f"{main['results']}/{name}", "figures": f"{main['figures']}/{name}", "scenarios": []}
@@ -152,12 +152,14 @@ def write_config(path: str, log: str, cfg: dict, sections) -> None:
 
 
 def summary_targets() -> list[str]:
-    """The screening summary of the named scenarios (none without them)."""
-    if not NAMED:
-        return []
-    return [f"{MAIN.figures}/summary.{ext}" for ext in ("csv", "md")] + [
-        f"{MAIN.figures}/summary_success.{ext}" for ext in ("png", "svg")
-    ]
+    """The screening summary of the named scenarios and the verdicts across regimes (each only when asked for)."""
+    files = []
+    if NAMED:
+        files += [f"{MAIN.figures}/summary.{ext}" for ext in ("csv", "md")]
+        files += [f"{MAIN.figures}/summary_success.{ext}" for ext in ("png", "svg")]
+    if config["regimes"]:
+        files += [f"{MAIN.figures}/verdicts.{ext}" for ext in ("md", "csv")]
+    return files
 
 
 def scenario_of(wildcards) -> Scenario:

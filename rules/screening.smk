@@ -1,5 +1,6 @@
-# Screening stage: with scenarios named in `scenarios`, one summary of all of them in the main figures
-# folder (summary.csv, summary.md and their training success curves beside the reference levels).
+# Comparison stage: with scenarios named in `scenarios`, one summary of all of them in the main figures
+# folder (summary.csv, summary.md and their training success curves beside the reference levels); with
+# `regimes`, the claims' verdicts of several committed figure folders side by side (verdicts.md, verdicts.csv).
 
 
 rule summary:
@@ -25,3 +26,20 @@ rule summary:
         "python -m replication summary --config {input.config} --reference {input.reference}"
         " --scenario {params.scenarios} --run {params.runs}"
         " --out-csv {output.csv} --out-md {output.md} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+
+
+rule verdicts:
+    input:
+        reference=f"{MAIN.figures}/reference.csv",
+        claims=[f"{r['figures']}/claims.csv" for r in config["regimes"]],
+        tables=[f"{r['figures']}/table1_results.csv" for r in config["regimes"]],
+    output:
+        md=report(f"{MAIN.figures}/verdicts.md", caption="report/verdicts.rst", category="Results"),
+        csv=f"{MAIN.figures}/verdicts.csv",
+    params:
+        regimes=[f"{r['name']}:{r['figures']}" for r in config["regimes"]],
+    log:
+        f"{LOGS}/verdicts.log",
+    shell:
+        "python -m replication verdicts --regime {params.regimes} --reference {input.reference}"
+        " --out-md {output.md} --out-csv {output.csv} > {log} 2>&1"

@@ -162,3 +162,30 @@ def test_every_command_declares_the_sections_it_reads():
         sliced = yaml.safe_load(config.config_slice(cfg, sections))
         assert sliced == {k: cfg[k] for k in sections}, f"{command}: the slice must round-trip exactly"
         assert config.config_hash(sliced, sections) == config.config_hash(cfg, sections)
+
+
+@pytest.mark.slow
+def test_verdicts_put_two_smoke_regimes_side_by_side(done_dag):
+    scenarios = done_dag / "paper" / "scenarios"
+    scenarios.mkdir(exist_ok=True)
+    (scenarios / "tight_stats.yaml").write_text("stats: {bootstrap_samples: 100}\n")
+    listing = overlay(
+        done_dag,
+        "regimes.yaml",
+        "scenarios: [tight_stats]\n"
+        "regimes:\n  - {name: smoke, figures: results/smoke/figures}\n"
+        "  - {name: tight_stats, figures: results/smoke/figures/tight_stats}\n",
+    )
+    result = snakemake(done_dag, "-j2", *SMOKE, listing)
+    assert "rule train:" not in result.stdout + result.stderr, "tight_stats shares the smoke runs"
+    long = pd.read_csv(done_dag / "results/smoke/figures/verdicts.csv")
+    claims = pd.read_csv(done_dag / "results/smoke/figures/claims.csv")
+    assert list(dict.fromkeys(long["regime"])) == ["smoke", "tight_stats"]
+    assert len(long) == 2 * (len(claims) + 1) and long["claim"].iloc[0] == "final_eval_success"
+    main = long[long["regime"] == "smoke"].set_index("claim")
+    assert (main.loc[claims["id"], "verdict"].to_numpy() == claims["verdict"].to_numpy()).all()
+    markdown = (done_dag / "results/smoke/figures/verdicts.md").read_text()
+    assert "| claim | smoke | tight_stats |" in markdown
+    before = (done_dag / "results/smoke/figures/verdicts.md").read_bytes()
+    snakemake(done_dag, "-j2", *SMOKE, listing, "--forcerun", "verdicts")
+    assert (done_dag / "results/smoke/figures/verdicts.md").read_bytes() == before

@@ -1,0 +1,91 @@
+"""Verdicts across regimes: each claim's effect, CI and verdict in every regime side by side.
+
+A regime is a committed figures folder of one configuration (e.g. the literal config with 5 and with 10 seeds,
+a configuration in which SAC learns). Its ``claims.csv`` gives the verdicts, its ``table1_results.csv`` the final
+evaluation success of each variant; the first row puts those beside the reference controllers' success.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import pandas as pd
+
+from replication.analysis.formats import csv_text, format_number
+
+SUCCESS_ROW = "final_eval_success"
+REFERENCE_POLICIES = ("scripted", "straight")
+
+
+def _success_cell(table: pd.DataFrame) -> dict:
+    """Each variant's final evaluation success (mean over seeds) from a table1_results.csv."""
+    rows = table[table["metric"] == "final_eval_success_rate"].set_index("variant")
+    return {v: float(rows.loc[v, "mean"]) for v in rows.index}
+
+
+def matrix(regimes: Mapping[str, tuple[pd.DataFrame, pd.DataFrame]], references: pd.DataFrame) -> pd.DataFrame:
+    """Long table: one row per (claim, regime) with effect, CI, verdict and seeds; the success row first."""
+    refs = references.set_index("policy")["success_rate"]
+    rows = []
+    for regime, (claims, table) in regimes.items():
+        success = _success_cell(table)
+        rows.append(
+            {
+                "claim": SUCCESS_ROW,
+                "regime": regime,
+                "effect": success.get("attention", float("nan")) - success.get("baseline", float("nan")),
+                "ci_low": float("nan"),
+                "ci_high": float("nan"),
+                "verdict": " ".join(f"{v}={format_number(x)}" for v, x in success.items())
+                + "; "
+                + " ".join(f"{p}={format_number(float(refs[p]))}" for p in REFERENCE_POLICIES if p in refs),
+                "n_seeds": int(table["n_seeds"].max()),
+            }
+        )
+        for c in claims.itertuples():
+            rows.append(
+                {
+                    "claim": c.id,
+                    "regime": regime,
+                    "effect": float(c.difference),
+                    "ci_low": float(c.ci_low),
+                    "ci_high": float(c.ci_high),
+                    "verdict": c.verdict,
+                    "n_seeds": int(pd.Series([c.n_seeds_attention, c.n_seeds_baseline]).min()),  # one-variant claims
+                }
+            )
+    return pd.DataFrame(rows, columns=["claim", "regime", "effect", "ci_low", "ci_high", "verdict", "n_seeds"])
+
+
+def to_csv(long: pd.DataFrame) -> str:
+    return csv_text(long)
+
+
+def to_markdown(long: pd.DataFrame) -> str:
+    """One row per claim, one column per regime: effect [95% CI] and verdict."""
+    regimes = list(dict.fromkeys(long["regime"]))
+    claims = list(dict.fromkeys(long["claim"]))
+    cell = {(r.claim, r.regime): r for r in long.itertuples()}
+    lines = [
+        "# Verdicts across regimes",
+        "",
+        "Each claim of paper/claims.yaml in every regime: attention − baseline [95% CI], verdict (n seeds). The "
+        f"first row is each regime's final evaluation success per variant beside the {' and '.join(REFERENCE_POLICIES)}"
+        " controllers' held-out success.",
+        "",
+        "| claim | " + " | ".join(regimes) + " |",
+        "|---|" + "---|" * len(regimes),
+    ]
+    for claim in claims:
+        cells = []
+        for regime in regimes:
+            r = cell.get((claim, regime))
+            if r is None:
+                cells.append("—")
+            elif claim == SUCCESS_ROW:
+                cells.append(f"{r.verdict} (n={r.n_seeds})")
+            else:
+                ci = f"[{format_number(r.ci_low)}, {format_number(r.ci_high)}]"
+                cells.append(f"{format_number(r.effect)} {ci} **{r.verdict}** (n={r.n_seeds})")
+        lines.append(f"| {claim} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
