@@ -10,4 +10,4 @@ variants: [baseline]
 seeds: [0, 1]
 record: {seeds: [0]}
 regimes: []
-scenarios: [literal, displacement, nearest, per_agent, lethal_walls, before_tanh, utd4, distance15, combo_shaping, combo_all, local_view, local_shaping, per_agent_shaping, local_per_agent]
+scenarios: [literal, displacement, nearest, per_agent, lethal_walls, before_tanh, utd4, distance15, combo_shaping, combo_all, local_view, local_shaping, per_agent_shaping, local_per_agent, scout_best]
