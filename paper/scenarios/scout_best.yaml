@@ -9,3 +9,5 @@ env:
   reward: {distance_coef: 15, progress_coef: 60, formation_coef: 0, motion_reward: displacement}
 sac: {reward_assignment: per_agent}
 exploration: {noise_placement: before_tanh}
+# Budget: the best scenario of the screening is also run with the attention critic.
+variants: [attention, baseline]
