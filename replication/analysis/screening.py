@@ -31,7 +31,7 @@ COLUMNS = [
     "wall_share",
     "train_gflop",
 ]
-SCENARIO_COLORS = ("#1f4fbf", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf", "#bcbd22")
+SCENARIO_STYLES = ("-", "--", "-.")  # cycled with matplotlib's 20 tab20 colours: 60 distinct lines
 
 
 def summary_rows(scenario: str, episodes: pd.DataFrame, finals: pd.DataFrame, gflop: pd.DataFrame) -> list[dict]:
@@ -87,7 +87,9 @@ def render(episodes: Mapping[str, pd.DataFrame], references: pd.DataFrame, stats
     """Training success curves (binned, mean over seeds) of every scenario, one panel per variant."""
     variants = sorted({v for frame in episodes.values() for v in frame["variant"].unique()})
     with matplotlib.rc_context(FIGURE_RC):
-        fig = Figure(figsize=(6.0 * len(variants), 4.8), dpi=DPI)
+        fig = Figure(figsize=(6.0 * len(variants) + 2.6, 4.8), dpi=DPI)
+        tab20 = matplotlib.colormaps["tab20"].colors
+        colors = tab20[0::2] + tab20[1::2]  # the ten strong colours first, then their light twins
         FigureCanvasAgg(fig)
         for ax, variant in zip(fig.subplots(1, len(variants), squeeze=False)[0], variants, strict=True):
             for k, (scenario, frame) in enumerate(episodes.items()):
@@ -95,14 +97,14 @@ def render(episodes: Mapping[str, pd.DataFrame], references: pd.DataFrame, stats
                     continue
                 _, values = per_run(frame, variant, "success")
                 ends, binned = stats.bin_episodes(values, stats_cfg["bin_episodes"])
-                color = SCENARIO_COLORS[k % len(SCENARIO_COLORS)]
-                ax.plot(ends, binned.mean(axis=0), color=color, linewidth=1.4, label=f"{scenario} (n={len(values)})")
+                style = {"color": colors[k % 20], "linestyle": SCENARIO_STYLES[(k // 20) % 3]}
+                ax.plot(ends, binned.mean(axis=0), linewidth=1.4, **style, label=f"{scenario} (n={len(values)})")
             curves.draw_references(ax, "success", references)
             ax.set_ylim(-0.02, 1.02)
             ax.set_title(f"{variant}: training success per {stats_cfg['bin_episodes']}-episode bin", fontsize=10)
             ax.set_xlabel("training episode (end of bin)")
             ax.grid(True, linewidth=0.5, alpha=0.4)
-            ax.legend(loc="upper left", frameon=False, fontsize=6.5)
-        fig.suptitle("Screening of the assumptions: training success (reference levels on the held-out set)")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, fontsize=7)
+        fig.suptitle("Screening: training success per scenario; reference controllers on the held-out set", fontsize=11)
         fig.tight_layout()
     return fig
