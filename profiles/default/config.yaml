@@ -4,3 +4,6 @@ cores: 2
 rerun-incomplete: true
 printshellcmds: true
 show-failed-logs: true
+# Greedy job selection: the default ILP scheduler starts a CBC solver process for every selection, which costs
+# time with a few hundred small jobs (the screening) and was seen to hang under heavy load.
+scheduler: greedy
