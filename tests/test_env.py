@@ -99,17 +99,26 @@ def test_check_env_passes_on_registered_env():
     assert env.unwrapped.action_space.shape == (3, 2)
 
 
+OPTIONAL_ENV_KEYS = {"observation_frame": "world", "obstacle_gap_scale": 0.0}  # left out of config.yaml
+
+
+def _same(default, configured) -> bool:
+    if isinstance(default, str | bool):
+        return default == configured
+    return math.isclose(default, configured)
+
+
 def test_defaults_equal_config_yaml_env_section():
     env_cfg = yaml.safe_load((ROOT / "config.yaml").read_text())["env"]
     defaults = EnvParams()
     fields = {f.name for f in dataclasses.fields(EnvParams)} - {"reward"}
-    assert fields == set(env_cfg) - {"reward"}
+    assert fields == set(env_cfg) - {"reward"} | set(OPTIONAL_ENV_KEYS)
     for name in fields:
-        assert math.isclose(getattr(defaults, name), env_cfg[name]), name
+        assert _same(getattr(defaults, name), env_cfg.get(name, OPTIONAL_ENV_KEYS.get(name))), name
     reward_fields = {f.name for f in dataclasses.fields(RewardParams)}
     assert reward_fields == set(env_cfg["reward"])
     for name in reward_fields:
-        assert math.isclose(getattr(defaults.reward, name), env_cfg["reward"][name]), name
+        assert _same(getattr(defaults.reward, name), env_cfg["reward"][name]), name
     assert EnvParams.from_config(env_cfg) == defaults
 
 
@@ -166,7 +175,9 @@ def test_info_keys_and_shapes():
     env = MultiUAVEnv()
     _, info = env.reset(seed=1)
     for step_info in (info, env.step(np.zeros((3, 2), np.float32))[4]):
-        assert set(step_info) == {"reward_terms", "uav_state", "target", "obstacles", "outcome", "coverage"}
+        keys = {"reward_terms", "uav_state", "target", "obstacles", "outcome", "coverage", "agent_rewards"}
+        assert set(step_info) == keys | {"wall_contact"}
+        assert step_info["agent_rewards"].shape == (3,) and step_info["wall_contact"].dtype == bool
         assert tuple(step_info["reward_terms"]) == rewards.TERM_NAMES
         assert all(v.shape == (3,) for v in step_info["reward_terms"].values())
         assert step_info["uav_state"].shape == (3, 4)

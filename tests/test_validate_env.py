@@ -14,6 +14,7 @@ import yaml
 
 from replication import config
 from replication.checks import validate_env as validate
+from replication.contracts import OUTCOMES
 from replication.world.env import EnvParams, MultiUAVEnv
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -38,7 +39,7 @@ def test_validate_env_on_config_yaml_writes_deterministic_json(tmp_path):
         assert re.search(r"median env step: [0-9.]+ µs", result.stdout)
     assert outs[0].read_bytes() == outs[1].read_bytes()
     text = outs[0].read_text()
-    for timing_word in ("\\u00b5s", "µs", "median", "seconds", "wall", "date"):  # no timings, no timestamps
+    for timing_word in ("\\u00b5s", "µs", "median", "seconds", "wall_", "wall clock", "date"):  # no timings or dates
         assert timing_word not in text
     summary = json.loads(text)
     assert set(summary) == {
@@ -61,7 +62,7 @@ def test_validate_env_on_config_yaml_writes_deterministic_json(tmp_path):
     assert "env.target_radius" in summary["assumptions"] and "env.world_width" not in summary["assumptions"]
     mix = summary["random_policy"]
     assert mix["episodes"] == 100 and sum(mix["outcomes"].values()) == 100
-    assert set(mix["outcomes"]) == {"success", "collision_obstacle", "collision_uav", "timeout"}
+    assert set(mix["outcomes"]) == set(OUTCOMES) and mix["outcomes"]["collision_wall"] == 0  # walls are not lethal
     assert 1 <= mix["mean_length"] <= 300
 
 
