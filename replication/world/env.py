@@ -300,8 +300,8 @@ class MultiUAVEnv(gym.Env):
         nearest_uav_gap = gap[:, 1 + m :].min(axis=1)
         wall_gap = np.minimum(pos - self._low, self._high - pos).min(axis=1)
         hit_wall = wall_gap <= 0 if p.lethal_walls else np.zeros(p.n_uavs, dtype=bool)
-        collided = self._end_episode(nearest_obstacle_gap < 0, nearest_uav_gap < 0, hit_wall, target_dist)
         reached = target_dist < self._target_radius
+        collided = self._end_episode(nearest_obstacle_gap < 0, nearest_uav_gap < 0, hit_wall, reached)
         nearest_uav = nearest_uav_gap + self._uav_diameter  # centre distance; inf for a lone UAV
         moved = speed if start is None else np.hypot(*(pos - start).T)  # px this step
 
@@ -322,7 +322,7 @@ class MultiUAVEnv(gym.Env):
         obs = self._observation(delta, gap, cos_h, sin_h)
         return obs, reward, terminated, truncated, self._info(terms, wall_gap <= 0)
 
-    def _end_episode(self, hit_obstacle, hit_uav, hit_wall, target_dist) -> np.ndarray:
+    def _end_episode(self, hit_obstacle, hit_uav, hit_wall, reached) -> np.ndarray:
         """Set the outcome (a collision beats reaching the target); return which UAVs collided."""
         if np.count_nonzero(hit_obstacle):
             self._outcome = "collision_obstacle"
@@ -330,7 +330,7 @@ class MultiUAVEnv(gym.Env):
             self._outcome = "collision_uav"
         elif np.count_nonzero(hit_wall):
             self._outcome = "collision_wall"
-        elif np.count_nonzero(target_dist < self._target_radius):
+        elif np.count_nonzero(reached):
             self._outcome = "success"
         elif self._steps >= self.params.max_steps:
             self._outcome = "timeout"
