@@ -2,7 +2,9 @@
 
 A scenario (``paper/scenarios/NAME.yaml``) changes only assumed values. Per (scenario, variant): the final
 deterministic policies on the held-out set (mean over seeds of each run's rates, from ``final_eval.csv``),
-the share of UAV-steps at a wall there, and the training compute (update rounds x FLOPs per round).
+the share of UAV-steps at a wall there, the training compute (update rounds x FLOPs per round), and how soon
+training passes the ``straight`` controller: the end of the first bin whose training success, mean over seeds,
+reaches straight's held-out success (empty when it never does).
 """
 
 from __future__ import annotations
@@ -10,12 +12,14 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import matplotlib
+import numpy as np
 import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from replication.analysis import curves, heldout, stats
 from replication.analysis.aggregate import episode_count, per_run
+from replication.errors import RunFileError
 from replication.analysis.formats import csv_text, format_number
 from replication.outputs import DPI, FIGURE_RC
 
@@ -30,11 +34,30 @@ COLUMNS = [
     "eval_steps",
     "wall_share",
     "train_gflop",
+    "passes_straight_episode",
 ]
 SCENARIO_STYLES = ("-", "--", "-.")  # cycled with matplotlib's 20 tab20 colours: 60 distinct lines
 
 
-def summary_rows(scenario: str, episodes: pd.DataFrame, finals: pd.DataFrame, gflop: pd.DataFrame) -> list[dict]:
+def reference_success(references: pd.DataFrame, policy: str) -> float:
+    """One reference controller's held-out success rate from reference.csv."""
+    rows = references[references["policy"] == policy]
+    if rows.empty:
+        raise RunFileError(f"reference table: no row for policy {policy!r} (found {', '.join(references['policy'])})")
+    return float(rows["success_rate"].iloc[0])
+
+
+def first_bin_reaching(episodes: pd.DataFrame, variant: str, level: float, bin_episodes: int) -> int | None:
+    """The last episode of the first bin whose training success, mean over seeds, is at least ``level``."""
+    _, values = per_run(episodes, variant, "success")
+    ends, binned = stats.bin_episodes(values, bin_episodes)
+    reached = np.flatnonzero(binned.mean(axis=0) >= level)
+    return int(ends[reached[0]]) if reached.size else None
+
+
+def summary_rows(
+    scenario: str, episodes: pd.DataFrame, finals: pd.DataFrame, gflop: pd.DataFrame, straight: float, bin_episodes: int
+) -> list[dict]:
     """The summary rows of one scenario: one per variant, means over its seeds."""
     seeds = heldout.per_seed(finals).merge(gflop[["variant", "seed", "train_gflop"]], on=["variant", "seed"])
     rows = []
@@ -51,6 +74,7 @@ def summary_rows(scenario: str, episodes: pd.DataFrame, finals: pd.DataFrame, gf
                 "eval_steps": float(part["mean_steps"].mean()),
                 "wall_share": float(part["wall_share"].mean()),
                 "train_gflop": float(part["train_gflop"].mean()),
+                "passes_straight_episode": first_bin_reaching(episodes, variant, straight, bin_episodes),
             }
         )
     return rows
@@ -70,17 +94,25 @@ def to_markdown(summary: pd.DataFrame, references: pd.DataFrame) -> str:
         f"Final deterministic policies on the held-out set ({int(references['episodes'].iloc[0])} env seeds), mean "
         f"over seeds of each run's rates. Reference controllers on the same seeds (success): {refs}.",
         "",
-        "| scenario | variant | seeds | episodes | success | collision | return | steps | wall share | GFLOP/run |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "Training passes straight: the last episode of the first training bin whose success, mean over seeds,"
+        " reaches the straight controller's (training episodes carry exploration noise).",
+        "",
+        "| scenario | variant | seeds | episodes | success | collision | return | steps | wall share | GFLOP/run "
+        "| training passes straight |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in ordered.itertuples():
         cells = (r.eval_success_rate, r.eval_collision_rate, r.eval_return, r.eval_steps, r.wall_share, r.train_gflop)
         lines.append(
             f"| {r.scenario} | {r.variant} | {r.n_seeds} | {r.episodes} | "
             + " | ".join(format_number(float(c)) for c in cells)
-            + " |"
+            + f" | {_episode_or_never(r.passes_straight_episode)} |"
         )
     return "\n".join(lines) + "\n"
+
+
+def _episode_or_never(episode) -> str:
+    return "never" if pd.isna(episode) else f"episode {int(episode)}"
 
 
 def render(episodes: Mapping[str, pd.DataFrame], references: pd.DataFrame, stats_cfg: Mapping) -> Figure:

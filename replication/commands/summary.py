@@ -45,14 +45,17 @@ def run(args: argparse.Namespace) -> int:
     for token in args.run:
         name, run_dir = _split(token, 2, "--run")
         runs.setdefault(name, []).append(run_dir)
+    references = aggregate.load_reference(args.reference)
+    straight = screening.reference_success(references, "straight")
     rows, curves = [], {}
     for token in args.scenario:
         name, run_config, episodes_path = _split(token, 3, "--scenario")
         episodes = aggregate.load_episodes(episodes_path)
         gflop = with_train_gflop(aggregate.read_provenance(runs[name]), config.load([run_config], command="train"))
-        rows += screening.summary_rows(name, episodes, aggregate.load_final_evals(runs[name]), gflop)
+        finals = aggregate.load_final_evals(runs[name])
+        rows += screening.summary_rows(name, episodes, finals, gflop, straight, cfg["stats"]["bin_episodes"])
         curves[name] = episodes
-    summary, references = pd.DataFrame(rows, columns=screening.COLUMNS), aggregate.load_reference(args.reference)
+    summary = pd.DataFrame(rows, columns=screening.COLUMNS)
     write_text(args.out_csv, screening.to_csv(summary))
     write_text(args.out_md, screening.to_markdown(summary, references))
     save_figure(screening.render(curves, references, cfg["stats"]), args.out_png, args.out_svg)
