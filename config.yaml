@@ -6,11 +6,12 @@
 results: results                  # assumed: output folder of the DAG (runs, parquet, recordings)
 figures: figures                  # assumed: folder of the committed figures and tables
 runs: results/runs                # assumed: training runs, shared by every overlay: runs/<hash>/<variant>/seed<seed>
-scenarios: []                     # assumed: paper/scenarios/NAME.yaml overlays run beside this config (none)
+scenarios: [competent]            # assumed: paper/scenarios/NAME.yaml run beside this config (the best screened one)
 allow_resized: false              # assumed: reduced sizes are refused (only tests/smoke.yaml allows them)
 regimes:                          # assumed: committed figure folders whose verdicts figures/verdicts.md compares
   - {name: literal_5_seeds, figures: figures}
   - {name: literal_10_seeds, figures: figures/ten_seeds}
+  - {name: competent_5_seeds, figures: figures/competent}
 variants: [attention, baseline]   # paper §4: critic with multi-head attention vs classical double Q-network
 seeds: [0, 1, 2, 3, 4]            # assumed: the paper reports one run; 5 seeds give a 95% CI
 

@@ -8,3 +8,4 @@ results: results/ten_seeds
 figures: figures/ten_seeds
 seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
 regimes: []
+scenarios: []        # the competent scenario of config.yaml runs at 5 seeds only

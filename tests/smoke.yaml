@@ -3,6 +3,7 @@
 results: results/smoke
 figures: results/smoke/figures
 runs: results/smoke/runs
+scenarios: []         # the smoke DAG runs the main config only (tests add scenarios)
 regimes: []           # the paper's regimes are the committed figures; the smoke DAG compares none
 allow_resized: true   # the sizes below are smaller than the paper's; every other paper value must still match
 seeds: [0, 1]
