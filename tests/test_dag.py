@@ -123,15 +123,16 @@ def test_bad_config_stops_the_dag_before_any_job(tmp_path, override, message):
 
 
 @pytest.mark.parametrize("extra", [[], ["paper/ten_seeds.yaml"]], ids=["paper", "ten_seeds"])
-def test_paper_dag_plans_two_training_runs_per_seed(tmp_path, extra):
+def test_paper_dag_plans_two_training_runs_per_seed_and_scenario(tmp_path, extra):
     repo = copy_repo(tmp_path)
     plan = snakemake(repo, "-n", "-j2", *(["--configfile", *extra] if extra else [])).stdout
     merged = {}
     for name in ["config.yaml", *extra]:
         merged.update(yaml.safe_load((repo / name).read_text()))
     counts = dict(line.split() for line in plan.splitlines() if line.startswith(("train ", "validate_env ")))
-    assert int(counts["train"]) == 2 * len(merged["seeds"])
-    assert int(counts["validate_env"]) == 1
+    configs = 1 + len(merged["scenarios"])  # the main config and each scenario (config.yaml: competent)
+    assert int(counts["train"]) == 2 * len(merged["seeds"]) * configs
+    assert int(counts["validate_env"]) == configs
     outputs = [
         o.strip()
         for line in plan.splitlines()
