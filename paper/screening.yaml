@@ -10,6 +10,6 @@ variants: [baseline]
 seeds: [0, 1]
 record: {seeds: [0]}
 regimes: []
-# utd4 runs one seed (it costs about 4x a run); local_shaping, per_agent_shaping and local_per_agent are defined
-# in paper/scenarios/ but not run yet.
-scenarios: [literal, displacement, nearest, per_agent, lethal_walls, before_tanh, utd4, distance15, combo_shaping, combo_all, local_view, scout_best, sb_bonus, sb_slow, sb_progress, sb_team, sb_utd4, sb_low_progress]
+# utd4 runs one seed (it costs about 4x a run). The sb_* scenarios vary one value of scout_best each; local_shaping,
+# per_agent_shaping and local_per_agent are the steps between combo_shaping and scout_best.
+scenarios: [literal, displacement, nearest, per_agent, lethal_walls, before_tanh, utd4, distance15, combo_shaping, combo_all, local_view, scout_best, sb_bonus, sb_slow, sb_progress, sb_team, sb_utd4, sb_low_progress, local_shaping, per_agent_shaping, local_per_agent]
