@@ -66,6 +66,10 @@ def test_smoke_dag_writes_every_output_and_only_under_results_smoke(smoke_dag):
     table = pd.read_csv(smoke / "figures" / "table1_results.csv")
     assert list(table.columns) == ["variant", "metric", "mean", "ci_low", "ci_high", "n_seeds"]
     assert set(table["n_seeds"]) == {len(cfg["seeds"])}
+    heldout = table[table["metric"] == "heldout_success_rate"].set_index("variant")["mean"]
+    finals = pd.concat(pd.read_csv(f) for f in run_folder.glob("*/seed*/final_eval.csv"))
+    per_seed = finals.assign(success=finals["outcome"] == "success").groupby(["variant", "seed"])["success"].mean()
+    assert heldout.to_dict() == pytest.approx(per_seed.groupby("variant").mean().to_dict()), "held-out success rows"
     claims = pd.read_csv(smoke / "figures" / "claims.csv")
     assert len(claims) == len(yaml.safe_load((smoke_dag / "paper" / "claims.yaml").read_text())["claims"])
     for name in DETERMINISTIC:

@@ -181,7 +181,7 @@ def test_verdicts_put_two_smoke_regimes_side_by_side(done_dag):
     long = pd.read_csv(done_dag / "results/smoke/figures/verdicts.csv")
     claims = pd.read_csv(done_dag / "results/smoke/figures/claims.csv")
     assert list(dict.fromkeys(long["regime"])) == ["smoke", "tight_stats"]
-    assert len(long) == 2 * (len(claims) + 1) and long["claim"].iloc[0] == "final_eval_success"
+    assert len(long) == 2 * (len(claims) + 1) and long["claim"].iloc[0] == "heldout_success"
     main = long[long["regime"] == "smoke"].set_index("claim")
     assert (main.loc[claims["id"], "verdict"].to_numpy() == claims["verdict"].to_numpy()).all()
     markdown = (done_dag / "results/smoke/figures/verdicts.md").read_text()

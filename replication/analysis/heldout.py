@@ -15,6 +15,8 @@ from replication.analysis import stats
 from replication.analysis.formats import format_number
 from replication.contracts import COLLISIONS
 
+HELDOUT_METRIC = "heldout_success_rate"
+
 
 def per_seed(finals: pd.DataFrame) -> pd.DataFrame:
     """One row per (variant, seed): the run's held-out success, collision and timeout rates, return, steps."""
@@ -44,6 +46,15 @@ def success_by_variant(finals: pd.DataFrame, stats_cfg: Mapping, order: Sequence
         mean, low, high = stats.mean_ci(x, stats_cfg["bootstrap_samples"], stats_cfg["seed"])
         out.append((variant, float(mean), float(low), float(high), len(x)))
     return out
+
+
+def table_rows(finals: pd.DataFrame, stats_cfg: Mapping, order: Sequence[str]) -> pd.DataFrame:
+    """Table 1's CSV rows of the held-out success: metric ``heldout_success_rate``, mean and CI over seeds."""
+    rows = [
+        {"variant": v, "metric": HELDOUT_METRIC, "mean": m, "ci_low": lo, "ci_high": hi, "n_seeds": n}
+        for v, m, lo, hi, n in success_by_variant(finals, stats_cfg, order)
+    ]
+    return pd.DataFrame(rows, columns=["variant", "metric", "mean", "ci_low", "ci_high", "n_seeds"])
 
 
 def sentence(finals: pd.DataFrame, references: pd.DataFrame, stats_cfg: Mapping, order: Sequence[str]) -> str:

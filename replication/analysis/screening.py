@@ -19,8 +19,8 @@ from matplotlib.figure import Figure
 
 from replication.analysis import curves, heldout, stats
 from replication.analysis.aggregate import episode_count, per_run
-from replication.errors import RunFileError
 from replication.analysis.formats import csv_text, format_number
+from replication.errors import RunFileError
 from replication.outputs import DPI, FIGURE_RC
 
 COLUMNS = [

@@ -129,8 +129,10 @@ def compute(episodes: pd.DataFrame, evals: pd.DataFrame, stats_cfg: Mapping, ord
     )
 
 
-def to_csv(results: Results) -> str:
-    return csv_text(results.per_variant[CSV_COLUMNS])
+def to_csv(results: Results, heldout_rows: pd.DataFrame | None = None) -> str:
+    """The per-variant rows, then (when given) the held-out success rows of ``heldout.table_rows``."""
+    frames = [results.per_variant[CSV_COLUMNS]] + ([heldout_rows[CSV_COLUMNS]] if heldout_rows is not None else [])
+    return csv_text(pd.concat(frames, ignore_index=True))
 
 
 def to_markdown(results: Results, stats_cfg: Mapping, eval_episodes: int | None = None) -> str:

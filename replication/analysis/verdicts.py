@@ -1,8 +1,9 @@
 """Verdicts across regimes: each claim's effect, CI and verdict in every regime side by side.
 
 A regime is a committed figures folder of one configuration (e.g. the literal config with 5 and with 10 seeds,
-a configuration in which SAC learns). Its ``claims.csv`` gives the verdicts, its ``table1_results.csv`` the final
-evaluation success of each variant; the first row puts those beside the reference controllers' success.
+a configuration in which SAC learns). Its ``claims.csv`` gives the verdicts, its ``table1_results.csv`` each
+variant's final held-out success (the ``heldout_success_rate`` rows); the first row puts those beside the
+reference controllers' success on the same held-out set.
 """
 
 from __future__ import annotations
@@ -12,15 +13,31 @@ from collections.abc import Mapping
 import pandas as pd
 
 from replication.analysis.formats import csv_text, format_number
+from replication.analysis.heldout import HELDOUT_METRIC
+from replication.errors import RunFileError
 
-SUCCESS_ROW = "final_eval_success"
+SUCCESS_ROW = "heldout_success"
 REFERENCE_POLICIES = ("scripted", "straight")
 
 
-def _success_cell(table: pd.DataFrame) -> dict:
-    """Each variant's final evaluation success (mean over seeds) from a table1_results.csv."""
-    rows = table[table["metric"] == "final_eval_success_rate"].set_index("variant")
-    return {v: float(rows.loc[v, "mean"]) for v in rows.index}
+def _success_cell(regime: str, table: pd.DataFrame) -> dict:
+    """Each variant's final held-out success (mean, CI low, CI high over seeds) from a table1_results.csv."""
+    rows = table[table["metric"] == HELDOUT_METRIC].set_index("variant")
+    if rows.empty:
+        raise RunFileError(
+            f"regime {regime}: its table1_results.csv has no {HELDOUT_METRIC} rows, expected a table written with"
+            " --runs and --reference (the DAG's table rule)"
+        )
+    return {
+        v: (float(rows.loc[v, "mean"]), float(rows.loc[v, "ci_low"]), float(rows.loc[v, "ci_high"])) for v in rows.index
+    }
+
+
+def _success_text(success: dict, refs: pd.Series) -> str:
+    trained = " ".join(
+        f"{v}={format_number(m)} [{format_number(lo)}, {format_number(hi)}]" for v, (m, lo, hi) in success.items()
+    )
+    return trained + "; " + " ".join(f"{p}={format_number(float(refs[p]))}" for p in REFERENCE_POLICIES if p in refs)
 
 
 def matrix(regimes: Mapping[str, tuple[pd.DataFrame, pd.DataFrame]], references: pd.DataFrame) -> pd.DataFrame:
@@ -28,17 +45,16 @@ def matrix(regimes: Mapping[str, tuple[pd.DataFrame, pd.DataFrame]], references:
     refs = references.set_index("policy")["success_rate"]
     rows = []
     for regime, (claims, table) in regimes.items():
-        success = _success_cell(table)
+        success = _success_cell(regime, table)
+        nan = (float("nan"),) * 3
         rows.append(
             {
                 "claim": SUCCESS_ROW,
                 "regime": regime,
-                "effect": success.get("attention", float("nan")) - success.get("baseline", float("nan")),
+                "effect": success.get("attention", nan)[0] - success.get("baseline", nan)[0],
                 "ci_low": float("nan"),
                 "ci_high": float("nan"),
-                "verdict": " ".join(f"{v}={format_number(x)}" for v, x in success.items())
-                + "; "
-                + " ".join(f"{p}={format_number(float(refs[p]))}" for p in REFERENCE_POLICIES if p in refs),
+                "verdict": _success_text(success, refs),
                 "n_seeds": int(table["n_seeds"].max()),
             }
         )
@@ -70,8 +86,8 @@ def to_markdown(long: pd.DataFrame) -> str:
         "# Verdicts across regimes",
         "",
         "Each claim of paper/claims.yaml in every regime: attention − baseline [95% CI], verdict (n seeds). The "
-        f"first row is each regime's final evaluation success per variant beside the {' and '.join(REFERENCE_POLICIES)}"
-        " controllers' held-out success.",
+        f"first row is each regime's final held-out success per variant, mean [95% CI] over seeds, beside the "
+        f"{' and '.join(REFERENCE_POLICIES)} controllers' success on the same held-out set.",
         "",
         "| claim | " + " | ".join(regimes) + " |",
         "|---|" + "---|" * len(regimes),

@@ -28,12 +28,14 @@ def run(args: argparse.Namespace) -> int:
     episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
     results = table.compute(episodes, evals, cfg["stats"], cfg["variants"])
     markdown = table.to_markdown(results, cfg["stats"], cfg["train"]["eval_episodes"])
+    heldout_rows = None
     if args.reference and args.runs:
         from replication.analysis import heldout
 
         finals, references = aggregate.load_final_evals(args.runs), aggregate.load_reference(args.reference)
         markdown += "\n" + heldout.markdown_block(finals, references, cfg["stats"], cfg["variants"])
+        heldout_rows = heldout.table_rows(finals, cfg["stats"], cfg["variants"])
     write_text(args.out_md, markdown)
-    write_text(args.out_csv, table.to_csv(results))
+    write_text(args.out_csv, table.to_csv(results, heldout_rows))
     print(f"table -> {args.out_md}, {args.out_csv}")
     return 0
