@@ -12,4 +12,4 @@ record: {seeds: [0]}
 regimes: []
 # utd4 runs one seed (it costs about 4x a run). The sb_* scenarios vary one value of scout_best each; local_shaping,
 # per_agent_shaping and local_per_agent are the steps between combo_shaping and scout_best.
-scenarios: [literal, displacement, nearest, per_agent, lethal_walls, before_tanh, utd4, distance15, combo_shaping, combo_all, local_view, scout_best, sb_bonus, sb_slow, sb_progress, sb_team, sb_utd4, sb_low_progress, local_shaping, per_agent_shaping, local_per_agent]
+scenarios: [literal, displacement, nearest, per_agent, lethal_walls, before_tanh, utd4, distance15, combo_shaping, combo_all, local_view, scout_best, sb_bonus, sb_slow, sb_progress, sb_team, sb_utd4, sb_low_progress, local_shaping, per_agent_shaping, local_per_agent, sb_far_sight, sb_walls, sb_critic2, sb_every2]
