@@ -13,6 +13,7 @@ import pandas as pd
 
 from replication.analysis import stats
 from replication.analysis.formats import format_number
+from replication.analysis.table import CSV_COLUMNS as TABLE_COLUMNS
 from replication.contracts import COLLISIONS
 
 HELDOUT_METRIC = "heldout_success_rate"
@@ -54,7 +55,7 @@ def table_rows(finals: pd.DataFrame, stats_cfg: Mapping, order: Sequence[str]) -
         {"variant": v, "metric": HELDOUT_METRIC, "mean": m, "ci_low": lo, "ci_high": hi, "n_seeds": n}
         for v, m, lo, hi, n in success_by_variant(finals, stats_cfg, order)
     ]
-    return pd.DataFrame(rows, columns=["variant", "metric", "mean", "ci_low", "ci_high", "n_seeds"])
+    return pd.DataFrame(rows, columns=TABLE_COLUMNS)
 
 
 def sentence(finals: pd.DataFrame, references: pd.DataFrame, stats_cfg: Mapping, order: Sequence[str]) -> str:

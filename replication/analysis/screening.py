@@ -47,11 +47,17 @@ def reference_success(references: pd.DataFrame, policy: str) -> float:
     return float(rows["success_rate"].iloc[0])
 
 
-def first_bin_reaching(episodes: pd.DataFrame, variant: str, level: float, bin_episodes: int) -> int | None:
-    """The last episode of the first bin whose training success, mean over seeds, is at least ``level``."""
+def binned_success(episodes: pd.DataFrame, variant: str, bin_episodes: int) -> tuple[np.ndarray, np.ndarray, int]:
+    """A variant's training success per bin, mean over its seeds: (bin ends, means, number of seeds)."""
     _, values = per_run(episodes, variant, "success")
     ends, binned = stats.bin_episodes(values, bin_episodes)
-    reached = np.flatnonzero(binned.mean(axis=0) >= level)
+    return ends, binned.mean(axis=0), len(values)
+
+
+def first_bin_reaching(episodes: pd.DataFrame, variant: str, level: float, bin_episodes: int) -> int | None:
+    """The last episode of the first bin whose training success, mean over seeds, is at least ``level``."""
+    ends, means, _ = binned_success(episodes, variant, bin_episodes)
+    reached = np.flatnonzero(means >= level)
     return int(ends[reached[0]]) if reached.size else None
 
 
@@ -127,10 +133,9 @@ def render(episodes: Mapping[str, pd.DataFrame], references: pd.DataFrame, stats
             for k, (scenario, frame) in enumerate(episodes.items()):
                 if variant not in set(frame["variant"]):
                     continue
-                _, values = per_run(frame, variant, "success")
-                ends, binned = stats.bin_episodes(values, stats_cfg["bin_episodes"])
+                ends, means, n_seeds = binned_success(frame, variant, stats_cfg["bin_episodes"])
                 style = {"color": colors[k % 20], "linestyle": SCENARIO_STYLES[(k // 20) % 3]}
-                ax.plot(ends, binned.mean(axis=0), linewidth=1.4, **style, label=f"{scenario} (n={len(values)})")
+                ax.plot(ends, means, linewidth=1.4, **style, label=f"{scenario} (n={n_seeds})")
             curves.draw_references(ax, "success", references)
             ax.set_ylim(-0.02, 1.02)
             ax.set_title(f"{variant}: training success per {stats_cfg['bin_episodes']}-episode bin", fontsize=10)
