@@ -1,16 +1,28 @@
-"""Shared fixtures: real smoke-trained runs (``smoke_runs`` 2 variants x 2 seeds, ``runs`` seed 0 only) and the
-real smoke DAG run once in a copy of the repository (``smoke_dag``), with the helpers that drive snakemake."""
+"""Shared fixtures: the real smoke DAG, built once per test session in a copy of the repository (``smoke_dag``)
+together with its replay from nothing (``smoke_replay``, for the byte-for-byte comparison); its training runs
+(``smoke_runs`` 2 variants x 2 seeds, ``runs`` seed 0 only); and the helpers that drive snakemake.
+
+Both DAG builds start in the background when the first test starts and the tests that need neither run meanwhile.
+Under pytest-xdist the workers share them: the first worker starts them under a file lock in the session's
+common temporary folder, the others wait for the same folders.
+"""
 
 import os
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
+from filelock import FileLock
+
+# One torch (OpenMP) thread in every test process and in the DAG jobs they start: two xdist workers and the DAG's
+# own -j2 already share the two cores, and more threads per process only oversubscribe them. Set before any test
+# module imports torch. Training sets one thread itself (its bits depend on it), so no trained byte changes.
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 from replication import config
-from replication.learn import train
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE_CONFIGS = [str(ROOT / "config.yaml"), str(ROOT / "tests" / "smoke.yaml")]
@@ -24,29 +36,78 @@ def smoke_cfg():
     return config.load(SMOKE_CONFIGS)
 
 
-@pytest.fixture(scope="session")
-def smoke_runs(tmp_path_factory, smoke_cfg):
-    """Run directories of real smoke training, 2 variants x 2 seeds, trained once per session.
+DAG_BUILDS = ("smoke_dag", "smoke_replay")  # fixture names: the smoke DAG the tests read; a second one to compare with
+DAG_COMMAND = ("-j2", "--configfile", "tests/smoke.yaml")
 
-    They live in ``<basetemp>/smoke_runs/<variant>/seed<seed>``, the layout other test modules use for their
-    seed-0 runs, so a run already trained there (same config, same seed, same bytes) is reused.
-    Returns ``{(variant, seed): run_dir}``.
+
+def _shared_folder(tmp_path_factory, worker_id: str) -> Path:
+    """The session's temporary folder common to every xdist worker (each worker's own sits inside it)."""
+    base = tmp_path_factory.getbasetemp()
+    return base if worker_id == "master" else base.parent
+
+
+@pytest.fixture(scope="session", autouse=True)
+def dag_builds(request, tmp_path_factory, worker_id):
+    """{name: folder} of the smoke DAG builds the collected tests need, started in the background by whichever
+    worker gets here first; a session that needs none (one test file, say) starts none."""
+    shared = _shared_folder(tmp_path_factory, worker_id) / "dags"
+    shared.mkdir(exist_ok=True)
+    needed = [n for n in DAG_BUILDS if any(n in item.fixturenames for item in request.session.items)]
+    started = []
+    with FileLock(shared / "start.lock"):
+        for name in needed:
+            if not (shared / name).exists():
+                repo = copy_repo(shared / name)
+                log = (shared / f"{name}.log").open("w")
+                command = f'"{sys.executable}" -m snakemake {" ".join(DAG_COMMAND)}; echo $? > ../{name}.rc'
+                build = subprocess.Popen(["bash", "-c", command], cwd=repo, env=_env(repo), stdout=log, stderr=log)
+                started.append(build)
+    yield {name: shared / name for name in needed}
+    for build in started:  # another worker may still be waiting for it: let it finish
+        build.wait()
+
+
+def _finished(builds: dict[str, Path], name: str, timeout_s: float = 1200) -> Path:
+    """The folder of a background DAG build once it has finished; a failed build fails the test with its log."""
+    rc, log = builds[name].parent / f"{name}.rc", builds[name].parent / f"{name}.log"
+    deadline = time.monotonic() + timeout_s
+    while not (rc.exists() and rc.read_text().strip()):
+        if time.monotonic() > deadline:
+            pytest.fail(f"the {name} DAG build has not finished after {timeout_s:.0f} s; its log: {log}")
+        time.sleep(0.2)
+    if rc.read_text().strip() != "0":
+        pytest.fail(f"the {name} DAG build (snakemake {' '.join(DAG_COMMAND)}) failed:\n{log.read_text()[-5000:]}")
+    return builds[name]
+
+
+@pytest.fixture(scope="session")
+def smoke_dag(dag_builds):
+    """A copy of the repository in which the smoke DAG has run from scratch. Shared: only read it, or run dry runs
+    in it; a test that changes it works on a copy (``done_dag`` in test_dag_triggers)."""
+    return _finished(dag_builds, "smoke_dag")
+
+
+@pytest.fixture(scope="session")
+def smoke_replay(dag_builds):
+    """A second copy in which the smoke DAG ran from scratch on its own, for test_dag's byte-for-byte replay."""
+    return _finished(dag_builds, "smoke_replay")
+
+
+@pytest.fixture(scope="session")
+def smoke_runs(smoke_dag, smoke_cfg):
+    """Run directories of the smoke DAG's training runs, 2 variants x 2 seeds: ``{(variant, seed): run_dir}``.
+
+    The DAG's ``train`` jobs made them with the merged smoke config; ``train.run`` on the same config and seed
+    gives the same bytes (test_train, test_knobs), so they stand for directly trained runs. Read-only.
     """
-    return {(v, s): _trained(tmp_path_factory, smoke_cfg, v, s) for v in SMOKE_RUN_VARIANTS for s in SMOKE_RUN_SEEDS}
+    folder = smoke_dag / smoke_cfg["runs"] / config.config_hash(smoke_cfg)
+    return {(v, s): folder / v / f"seed{s}" for v in SMOKE_RUN_VARIANTS for s in SMOKE_RUN_SEEDS}
 
 
 @pytest.fixture(scope="session")
-def runs(tmp_path_factory, smoke_cfg):
+def runs(smoke_runs):
     """One smoke-trained seed-0 run per variant, ``{variant: run_dir}``, for the recording and figure tests."""
-    return {v: _trained(tmp_path_factory, smoke_cfg, v, 0) for v in SMOKE_RUN_VARIANTS}
-
-
-def _trained(tmp_path_factory, cfg, variant: str, seed: int) -> Path:
-    """``<basetemp>/smoke_runs/<variant>/seed<seed>``, trained on first use in this session."""
-    run_dir = tmp_path_factory.getbasetemp() / "smoke_runs" / variant / f"seed{seed}"
-    if not (run_dir / "provenance.json").exists():  # each file atomic, this one last: present = complete
-        train.run(cfg, variant, seed, run_dir, progress=False)
-    return run_dir
+    return {v: smoke_runs[v, 0] for v in SMOKE_RUN_VARIANTS}
 
 
 def copy_repo(dest: Path) -> Path:
@@ -70,18 +131,13 @@ def tree_bytes(root: Path) -> dict[str, bytes]:
     return {str(p.relative_to(root)): p.read_bytes() for p in root.rglob("*") if p.is_file()}
 
 
+def _env(repo: Path) -> dict[str, str]:
+    return {**os.environ, "PYTHONPATH": str(repo)}  # the copy's package, not the installed one
+
+
 def snakemake(repo: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
     cmd = [sys.executable, "-m", "snakemake", *args]
-    env = {**os.environ, "PYTHONPATH": str(repo)}  # the copy's package, not the installed one
-    result = subprocess.run(cmd, cwd=repo, capture_output=True, text=True, env=env)
+    result = subprocess.run(cmd, cwd=repo, capture_output=True, text=True, env=_env(repo))
     if check and result.returncode != 0:
         pytest.fail(f"snakemake {' '.join(args)} failed:\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}")
     return result
-
-
-@pytest.fixture(scope="session")
-def smoke_dag(tmp_path_factory):
-    """Run the smoke DAG from scratch in a copy of the repository; return the copy."""
-    repo = copy_repo(tmp_path_factory.mktemp("repo"))
-    snakemake(repo, "-j2", "--configfile", "tests/smoke.yaml")
-    return repo

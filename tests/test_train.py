@@ -66,15 +66,13 @@ def test_same_config_and_seed_give_identical_bytes(tmp_path, cfg):
     train.run(cfg, "attention", 3, tmp_path / "a", progress=False)
     train.run(cfg, "attention", 3, tmp_path / "b", progress=False)
     train.run(cfg, "attention", 4, tmp_path / "c", progress=False)
-    for name in ("episodes.csv", "eval.csv"):
+    for name in ("episodes.csv", "eval.csv", "diagnostics.csv", "model.pt"):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
     assert (tmp_path / "a" / "episodes.csv").read_bytes() != (tmp_path / "c" / "episodes.csv").read_bytes()
 
 
-def test_sigkilled_run_resumes_byte_identically(tmp_path):
-    reference = tmp_path / "reference"
-    subprocess.run(train_cli(reference), check=True, capture_output=True)
-
+def test_sigkilled_run_resumes_byte_identically(tmp_path, smoke_runs):
+    reference = smoke_runs["attention", 0]  # the smoke DAG's run of the same config and seed, never interrupted
     resumed, checkpoint = tmp_path / "resumed", tmp_path / "ck" / "run.pt"
     proc = subprocess.Popen(train_cli(resumed, checkpoint=checkpoint), stderr=subprocess.PIPE)
     deadline = time.monotonic() + 120
@@ -92,6 +90,12 @@ def test_sigkilled_run_resumes_byte_identically(tmp_path):
     for name in ("episodes.csv", "eval.csv"):
         assert (resumed / name).read_bytes() == (reference / name).read_bytes()
     assert not checkpoint.exists(), "a finished run removes its checkpoint"
+
+
+def test_a_run_trained_here_has_the_bytes_of_the_dag_s(tmp_path, cfg, smoke_runs):
+    train.run(cfg, "baseline", 0, tmp_path, progress=False)
+    for name in ("episodes.csv", "eval.csv", "diagnostics.csv"):
+        assert (tmp_path / name).read_bytes() == (smoke_runs["baseline", 0] / name).read_bytes(), name
 
 
 def _checkpoint_of(cfg, variant, path: Path) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import torch
@@ -12,7 +13,7 @@ from replication.outputs import atomic_path
 
 
 def save_model(path: str | Path, agent: SAC, config_hash: str) -> None:
-    """Atomically write the actor and critic weights with their architecture."""
+    """Atomically write the actor and critic weights with their architecture: the same weights, the same bytes."""
     payload = {
         "variant": agent.variant,
         "shape": dict(agent.shape),
@@ -22,8 +23,10 @@ def save_model(path: str | Path, agent: SAC, config_hash: str) -> None:
         "actor": agent.actor.state_dict(),
         "critic": agent.critic.state_dict(),
     }
+    buffer = io.BytesIO()  # saved to a file, torch names the archive's folder after it: a temporary, random name
+    torch.save(payload, buffer)
     with atomic_path(path) as tmp:
-        torch.save(payload, tmp)
+        tmp.write_bytes(buffer.getvalue())
 
 
 def load_model(
