@@ -5,9 +5,10 @@
 #   snakemake -j2 --configfile tests/smoke.yaml     smoke DAG, everything under results/smoke/
 #   snakemake -j2 --configfile OVERLAY.yaml         any overlay; runs it shares with others are reused
 #   snakemake -j2 scenarios                         only the scenarios named in `scenarios` (paper/scenarios/)
+#   snakemake -j2 peers                             SB3's SAC beside ours, per configuration (figures/peer.csv)
 #
 # Stages live in rules/: common.smk (config, scenarios, paths), train.smk, analysis.smk, episodes.smk,
-# screening.smk (the summary of the named scenarios).
+# screening.smk (the summary of the named scenarios), peers.smk (the imitation reference and the peer learners).
 # Every job runs `python -m replication <command>` on a config file holding exactly the sections it reads,
 # so a config change reruns exactly the jobs that read it (see rules/common.smk).
 # Lint note: `snakemake --lint` asks for a conda:/container: environment per rule; the environment is
@@ -39,6 +40,8 @@ localrules:
     reference,
     summary,
     verdicts,
+    peers,
+    peer_table,
 
 
 rule all:
@@ -53,6 +56,7 @@ rule scenarios:
         summary_targets(),
 
 
+include: "rules/peers.smk"
 include: "rules/train.smk"
 include: "rules/analysis.smk"
 include: "rules/episodes.smk"

@@ -32,6 +32,9 @@ COMMANDS = {
     "final-eval": "replication.commands.evaluate",
     "episode-figure": "replication.commands.episode_figures",
     "attention-figure": "replication.commands.episode_figures",
+    "peer": "replication.commands.peer",
+    "imitation": "replication.commands.peer",
+    "peer-table": "replication.commands.peer_table",
 }
 ERROR_STATUS = 2
 

@@ -54,3 +54,7 @@ REFERENCE_COLUMNS = [
 ]
 # provenance.json: the fields the analysis reads (the file holds more: versions, CPU, git state).
 PROVENANCE_FIELDS = ("variant", "seed", "wall_seconds", "update_rounds", "env_steps", "episodes")
+
+# The peer learners (replication.peers): stable-baselines3's SAC, centralised, with the paper's fixed entropy
+# coefficient and with SB3's automatic tuning. Their runs write final_eval.csv and provenance.json as ours do.
+PEER_LEARNERS = ("sb3_sac", "sb3_sac_auto")

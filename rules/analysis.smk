@@ -34,6 +34,7 @@ rule aggregate:
 rule reference:
     input:
         config=sliced_config("reference"),
+        imitation=lambda w: f"{BY_FIGURES[w.figures].results}/imitation/final_eval.csv",
     output:
         "{figures}/reference.csv",
     params:
@@ -41,7 +42,8 @@ rule reference:
     log:
         f"{LOGS}/{{figures}}/reference.log",
     shell:
-        "python -m replication reference --config {input.config} --out {output} > {log} 2>&1"
+        "python -m replication reference --config {input.config} --imitation {input.imitation} --out {output}"
+        " > {log} 2>&1"
 
 
 rule curve:
@@ -55,11 +57,14 @@ rule curve:
     params:
         kind=lambda w: CURVES[w.curve],
         sections_hash=sections_hash("figure"),
+        # The success curve draws the peers' held-out success from the committed peer table, when there is one.
+        peer=lambda w: peer_arguments(BY_FIGURES[w.figures]) if CURVES[w.curve] == "success" else "",
+        peer_table=lambda w: committed_peer_table() if CURVES[w.curve] == "success" else "",
     log:
         f"{LOGS}/{{figures}}/{{curve}}.log",
     shell:
         "python -m replication figure --config {input.config} --kind {params.kind} --episodes {input.episodes}"
-        " --reference {input.reference} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+        " --reference {input.reference} {params.peer} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
 
 
 rule table:

@@ -33,3 +33,32 @@ rule episode_figure:
     shell:
         "python -m replication {params.command} --config {input.config} --run {params.run}"
         " --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+
+
+# The recording committed under figures/ (outside `all`: .rrd bytes differ between identical runs, so the DAG
+# must not rewrite a committed file on every run): two evaluation episodes of the competent scenario's attention
+# run of the sample seed (the main config's when no scenario is named competent), to open without training.
+SHOWCASE = next((s for s in NAMED if s.name == "competent"), MAIN)
+SHOWCASE_RECORDING = f"{MAIN.figures}/showcase_attention.rrd"
+SHOWCASE_EPISODES = 2
+
+
+rule showcase:
+    input:
+        SHOWCASE_RECORDING,
+
+
+rule showcase_recording:
+    input:
+        config=f"{SHOWCASE.results}/config/record.yaml",
+        model=f"{RUNS}/{SHOWCASE.run_hash}/attention/seed{sample_seed(SHOWCASE)}/model.pt",
+    output:
+        SHOWCASE_RECORDING,
+    params:
+        run=lambda w, input: os.path.dirname(input.model),
+        episodes=SHOWCASE_EPISODES,
+    log:
+        f"{LOGS}/showcase_recording.log",
+    shell:
+        "python -m replication record --config {input.config} --run {params.run} --episodes {params.episodes}"
+        " --variant attention --out {output} > {log} 2>&1"

@@ -62,8 +62,9 @@ ALLOWED = {
     "analysis": set(),  # reads run files only: no learn, so no torch
     "episodes": {"world", "learn"},
     "checks": {"world", "learn"},
+    "peers": {"world", "learn", "episodes"},
 }
-LAYERS = {"world", "learn", "analysis", "episodes", "checks", "commands"}
+LAYERS = {"world", "learn", "analysis", "episodes", "checks", "peers", "commands"}
 
 
 def _imported_layers(path: Path) -> set[str]:

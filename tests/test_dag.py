@@ -82,14 +82,20 @@ def test_smoke_dag_writes_every_output_and_only_under_results_smoke(smoke_dag):
         )
         assert verify.returncode == 0, verify.stderr  # `rerun rrd verify FILE`
     assert not list(smoke.rglob("*.tmp")), "no temporary files may be left behind"
+    references = pd.read_csv(smoke / "figures" / "reference.csv")
+    assert references["policy"].tolist() == ["random", "straight", "scripted", "imitation"]
+    imitation = json.loads((smoke / "imitation" / "provenance.json").read_text())
+    baselines = [json.loads(p.read_text()) for p in run_folder.glob("baseline/seed*/provenance.json")]
+    assert len(baselines) == len(cfg["seeds"]), "the imitation budget: the mean of the baseline runs"
+    assert imitation["env_steps"] == round(sum(b["env_steps"] for b in baselines) / len(baselines))
+    assert imitation["update_rounds"] == round(sum(b["update_rounds"] for b in baselines) / len(baselines))
 
 
 @pytest.mark.slow
-def test_smoke_dag_from_scratch_again_gives_identical_bytes(smoke_dag, tmp_path):
+def test_smoke_dag_from_scratch_again_gives_identical_bytes(smoke_dag, smoke_replay):
     first = {name: (smoke_dag / SMOKE_FIGURES / name).read_bytes() for name in DETERMINISTIC}
     first["episodes.parquet"] = (smoke_dag / "results/smoke/episodes.parquet").read_bytes()
-    repo = copy_repo(tmp_path)
-    snakemake(repo, "-j2", "--configfile", "tests/smoke.yaml")
+    repo = smoke_replay  # built from nothing on its own, beside smoke_dag; this test is its only reader
     for name in DETERMINISTIC:
         assert (repo / SMOKE_FIGURES / name).read_bytes() == first[name], f"{name} differs between two runs"
     assert (repo / "results/smoke/episodes.parquet").read_bytes() == first["episodes.parquet"]
@@ -108,21 +114,19 @@ def test_report_embeds_the_figures(smoke_dag):
         assert name in html
 
 
-@pytest.mark.parametrize(
-    ("override", "message"),
-    [
-        ("variants: [attention, transformer]", "variants.1: got 'transformer', expected one of"),
-        ("seeds: []", "seeds: got [], expected at least 1 item(s)"),
-        ("sac: {episodes: 0}", "sac.episodes: got 0, expected a value >= 1"),
-        ("sac: {batch_size: many}", "sac.batch_size: got 'many', expected a value of type integer"),
-    ],
-)
-def test_bad_config_stops_the_dag_before_any_job(tmp_path, override, message):
+def test_bad_config_stops_the_dag_before_any_job_naming_every_problem(tmp_path):
     repo = copy_repo(tmp_path)
-    (repo / "bad.yaml").write_text(override + "\n")
+    bad = "variants: [attention, transformer]\nseeds: []\nsac: {episodes: 0, batch_size: many}\n"
+    (repo / "bad.yaml").write_text(bad)
     result = snakemake(repo, "-j2", "--configfile", "tests/smoke.yaml", "bad.yaml", check=False)
     assert result.returncode != 0
-    assert message in result.stdout + result.stderr
+    for message in (
+        "variants.1: got 'transformer', expected one of",
+        "seeds: got [], expected at least 1 item(s)",
+        "sac.episodes: got 0, expected a value >= 1",
+        "sac.batch_size: got 'many', expected a value of type integer",
+    ):
+        assert message in result.stdout + result.stderr
     assert not (repo / "results").exists(), "no job may run on a bad config"
 
 

@@ -10,6 +10,7 @@ import yaml
 from conftest import snakemake
 
 from replication import config
+from replication.analysis import forest
 
 SMOKE = ("--configfile", "tests/smoke.yaml")
 AFTER_RUNS = {  # everything fed by the runs
@@ -96,7 +97,9 @@ def test_a_sac_change_retrains_every_run_in_one_invocation_beside_the_old_ones(d
     (old,) = (smoke / "runs").iterdir()
     before = {p: p.read_bytes() for p in old.rglob("*.csv")}
     changed = overlay(done_dag, "sac.yaml", "sac: {batch_size: 16}")
-    snakemake(done_dag, "-j2", *SMOKE, changed)
+    # The runs and their aggregate are what a real rerun of a run section writes; the rules after them are the
+    # stats test's (a real rerun to a fixed point) and the dry-run test's (all planned in one invocation).
+    snakemake(done_dag, "-j2", "results/smoke/episodes.parquet", *SMOKE, changed)
     merged = config.load([done_dag / "config.yaml", done_dag / "tests" / "smoke.yaml", done_dag / changed])
     new = smoke / "runs" / config.config_hash(merged)
     assert len(list(new.glob("*/seed*/episodes.csv"))) == 4
@@ -104,7 +107,7 @@ def test_a_sac_change_retrains_every_run_in_one_invocation_beside_the_old_ones(d
     episodes = pd.read_parquet(smoke / "episodes.parquet")
     new_rows = pd.read_csv(new / "baseline" / "seed0" / "episodes.csv")
     assert episodes.query("variant == 'baseline' and seed == 0")["return"].tolist() == new_rows["return"].tolist()
-    assert planned(done_dag, changed) == {}
+    assert set(planned(done_dag, changed)) & {"run_config", "validate_env", "train"} == set(), "the runs are done"
 
 
 @pytest.mark.slow
@@ -176,7 +179,8 @@ def test_verdicts_put_two_smoke_regimes_side_by_side(done_dag):
         "regimes:\n  - {name: smoke, figures: results/smoke/figures}\n"
         "  - {name: tight_stats, figures: results/smoke/figures/tight_stats}\n",
     )
-    result = snakemake(done_dag, "-j2", *SMOKE, listing)
+    verdicts = [f"results/smoke/figures/verdicts.{ext}" for ext in ("md", "csv", "png", "svg")]
+    result = snakemake(done_dag, "-j2", *verdicts, *SMOKE, listing)  # targets first: --configfile takes the rest
     assert "rule train:" not in result.stdout + result.stderr, "tight_stats shares the smoke runs"
     long = pd.read_csv(done_dag / "results/smoke/figures/verdicts.csv")
     claims = pd.read_csv(done_dag / "results/smoke/figures/claims.csv")
@@ -186,6 +190,24 @@ def test_verdicts_put_two_smoke_regimes_side_by_side(done_dag):
     assert (main.loc[claims["id"], "verdict"].to_numpy() == claims["verdict"].to_numpy()).all()
     markdown = (done_dag / "results/smoke/figures/verdicts.md").read_text()
     assert "| claim | smoke | tight_stats |" in markdown
-    before = (done_dag / "results/smoke/figures/verdicts.md").read_bytes()
-    snakemake(done_dag, "-j2", *SMOKE, listing, "--forcerun", "verdicts")
-    assert (done_dag / "results/smoke/figures/verdicts.md").read_bytes() == before
+    # The forest plot's data: one row per claim, one interval per regime, every claim in one of the kinds.
+    plotted = forest.rows(long)
+    assert sorted(plotted["claim"].unique()) == sorted(claims["id"])
+    assert all(list(g) == ["smoke", "tight_stats"] for _, g in plotted.groupby("claim", sort=False)["regime"])
+    assert plotted[["prob_claimed", "prob_low", "prob_high"]].stack().between(0, 1).all()
+    assert set(plotted["kind"]) <= set(forest.KINDS)
+    assert (done_dag / "results/smoke/figures/verdicts.png").stat().st_size > 10_000
+    before = {name: (done_dag / name).read_bytes() for name in verdicts}
+    snakemake(done_dag, "-j2", *verdicts, *SMOKE, listing, "--forcerun", "verdicts")
+    assert {name: (done_dag / name).read_bytes() for name in verdicts} == before, "the forest plot's bytes included"
+
+
+@pytest.mark.slow
+def test_the_peer_and_showcase_targets_stay_outside_all(smoke_dag):
+    assert planned(smoke_dag) == {}, "all is done without a peer run or the committed recording"
+    plan = planned(smoke_dag, target="peers")
+    learners, seeds = 2, 2
+    assert plan == {"peer": learners * seeds, "peer_table": 1, "peers": 1, "config_slice": 1}
+    assert planned(smoke_dag, target="showcase") == {"showcase_recording": 1, "showcase": 1}
+    out = snakemake(smoke_dag, "-n", "showcase", *SMOKE).stdout
+    assert "--episodes 2 --variant attention --out results/smoke/figures/showcase_attention.rrd" in out

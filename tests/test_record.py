@@ -261,3 +261,36 @@ def test_bad_episode_count_is_refused(cfg, runs, tmp_path):
     with pytest.raises(record.RecordError, match="at least 1"):
         record.record(cfg, runs["attention"], tmp_path / "x.rrd", episodes=0)
     assert not (tmp_path / "x.rrd").exists()
+
+
+SHOWCASE = ROOT / "figures" / "showcase_attention.rrd"
+SHOWCASE_MAX_BYTES = 2_000_000
+
+
+def test_the_committed_recording_holds_every_entity_the_readme_lists():
+    """figures/showcase_attention.rrd (rule showcase): small, two episodes, each with the README table's entities."""
+    assert SHOWCASE.stat().st_size <= SHOWCASE_MAX_BYTES
+    readme = (ROOT / "README.md").read_text()
+    assert "figures/showcase_attention.rrd" in readme, "the README's rerun section names the committed recording"
+    _, static, rows = read_rrd(SHOWCASE)
+    entities = {*static, *rows}
+    episodes = sorted({p.split("/")[1] for p in entities})
+    assert episodes == ["episode_0", "episode_1"]
+    heads = config.load([ROOT / "config.yaml"])["sac"]["attention_heads"]
+    for e in episodes:
+        expected = [f"/{e}/world/{name}" for name in ("boundary", "obstacles", "target", "start")]
+        expected += [f"/{e}/world/uav_{i}/{part}" for i in (1, 2, 3) for part in ("position", "trail", "heading")]
+        expected += [f"/{e}/world/attention/head_{h}" for h in range(1, heads + 1)]
+        expected += [f"/{e}/reward/{name}" for name in ("team", "return")]
+        expected += [f"/{e}/reward/uav_{i}/{term}" for i in (1, 2, 3) for term in rewards.TERM_NAMES]
+        expected += [
+            f"/{e}/attention/head_{h}/uav_{i}/uav_{j}"
+            for h in range(1, heads + 1)
+            for i in (1, 2, 3)
+            for j in (1, 2, 3)
+            if i != j
+        ]
+        expected.append(f"/{e}/events")
+        assert sorted(set(expected) - entities) == []
+    for listed in ("world/uav_<i>/position", "world/attention/head_<h>", "reward/uav_<i>/<term>", "events"):
+        assert listed in readme

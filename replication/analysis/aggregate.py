@@ -342,7 +342,7 @@ def window_means(frame: pd.DataFrame, variant: str, column: str, first: int, las
 
 
 # ------------------------------------------------------------------------------------- held-out evaluations
-def _read_table(path: str | Path, columns: Sequence[str], what: str) -> pd.DataFrame:
+def read_table(path: str | Path, columns: Sequence[str], what: str) -> pd.DataFrame:
     """A CSV with exactly ``columns``, or RunFileError naming the file and what is wrong."""
     path = Path(path)
     if not path.is_file():
@@ -358,10 +358,10 @@ def _read_table(path: str | Path, columns: Sequence[str], what: str) -> pd.DataF
 
 def load_reference(path: str | Path) -> pd.DataFrame:
     """reference.csv: one row per reference controller on the held-out set."""
-    return _read_table(path, REFERENCE_COLUMNS, "reference table")
+    return read_table(path, REFERENCE_COLUMNS, "reference table")
 
 
 def load_final_evals(run_dirs: Sequence[str | Path]) -> pd.DataFrame:
     """Every run's final_eval.csv, concatenated: one row per (variant, seed, held-out episode)."""
-    frames = [_read_table(Path(d) / FINAL_EVAL_FILE, FINAL_EVAL_COLUMNS, "final evaluation") for d in run_dirs]
+    frames = [read_table(Path(d) / FINAL_EVAL_FILE, FINAL_EVAL_COLUMNS, "final evaluation") for d in run_dirs]
     return pd.concat(frames, ignore_index=True)

@@ -51,6 +51,12 @@ REFERENCE_STYLES = {
     "scripted": {"color": "#2b2b2b", "linestyle": "-."},
     "straight": {"color": "#6b6b6b", "linestyle": ":"},
     "random": {"color": "#a0a0a0", "linestyle": (0, (1, 3))},
+    "imitation": {"color": "#2ca02c", "linestyle": "-."},
+}
+# Peer learners (peer.csv) as horizontal lines of their final held-out success, in the success curve only.
+PEER_STYLES = {
+    "sb3_sac": {"color": "#ff7f0e", "linestyle": (0, (5, 2)), "label": "SB3 SAC, centralised, alpha 0.2"},
+    "sb3_sac_auto": {"color": "#e377c2", "linestyle": (0, (5, 2)), "label": "SB3 SAC, centralised, auto alpha"},
 }
 
 
@@ -95,15 +101,24 @@ def draw_references(ax, kind: str, references: pd.DataFrame) -> None:
         ax.axhline(value, linewidth=0.9, **style, label=f"{row.policy} controller ({value:.2f}, held-out)")
 
 
+def draw_peers(ax, peers: pd.DataFrame) -> None:
+    """Each peer learner's final held-out success (peer.csv) as a dashed horizontal line."""
+    for row in peers.itertuples():
+        style = PEER_STYLES[row.learner]
+        label = f"{style['label']} ({row.heldout_success:.2f}, held-out, n={row.n_seeds})"
+        ax.axhline(row.heldout_success, linewidth=1.1, color=style["color"], linestyle=style["linestyle"], label=label)
+
+
 def render(
     episodes: pd.DataFrame,
     kind: str,
     stats_cfg: Mapping,
     order: Sequence[str] = (),
     references: pd.DataFrame | None = None,
+    peers: pd.DataFrame | None = None,
 ) -> Figure:
     """The figure of ``kind`` (reward, steps or success) for every variant in ``episodes``, with the
-    reference controllers' levels (``reference.csv``) when given."""
+    reference controllers' levels (``reference.csv``) and the peers' held-out success (``peer.csv``) when given."""
     if kind not in KINDS:
         raise ValueError(f"unknown figure kind {kind!r}; expected one of {', '.join(KINDS)}")
     spec = KINDS[kind]
@@ -132,6 +147,8 @@ def render(
             )
         if references is not None:
             draw_references(ax, kind, references)
+        if peers is not None:
+            draw_peers(ax, peers)
         ax.set_xlabel(f"Training episode (end of each {stats_cfg['bin_episodes']}-episode bin)")
         ax.set_ylabel(spec.ylabel)
         ax.set_xlim(0, n_episodes)

@@ -1,6 +1,7 @@
 """``reference`` and ``final-eval``: policies on the held-out set (the seeds of eval.csv and 200 more).
 
-``reference`` evaluates the reference controllers (random, straight, scripted) into ``reference.csv``;
+``reference`` evaluates the reference controllers (random, straight, scripted) into ``reference.csv``, with the
+imitation reference's row (its run's final_eval.csv) when given;
 ``final-eval`` evaluates a trained run's final deterministic policy into its ``final_eval.csv``.
 """
 
@@ -18,6 +19,9 @@ def add_parser(subparsers) -> None:
         "reference", help="evaluate the reference controllers on the held-out set", description=__doc__
     )
     add_config_argument(p)
+    p.add_argument(
+        "--imitation", metavar="CSV", help="final_eval.csv of the imitation reference: one more row, 'imitation'"
+    )
     p.add_argument("--out", required=True, metavar="CSV", help="reference.csv to write")
     p.set_defaults(func=run_reference)
     p = subparsers.add_parser(
@@ -37,6 +41,12 @@ def run_reference(args: argparse.Namespace) -> int:
     from replication.outputs import write_text
 
     table = evaluation.reference_table(cfg)
+    if args.imitation is not None:
+        from replication.analysis import aggregate
+        from replication.contracts import FINAL_EVAL_COLUMNS
+
+        rows = aggregate.read_table(args.imitation, FINAL_EVAL_COLUMNS, "imitation final evaluation")
+        table = evaluation.with_imitation(table, rows)
     write_text(args.out, table.to_csv(index=False))
     for row in table.itertuples():
         print(f"{row.policy}: success {row.success_rate:.3f}, collision {row.collision_rate:.3f} ({row.episodes} ep.)")

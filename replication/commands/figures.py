@@ -16,6 +16,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--kind", required=True, choices=KINDS, help="reward (Fig. 3), steps (Fig. 4) or success")
     p.add_argument("--episodes", required=True, metavar="PATH", help="episodes.parquet written by aggregate")
     p.add_argument("--reference", metavar="CSV", help="reference.csv: draw the reference controllers' levels")
+    p.add_argument("--peer", metavar="CSV", help="peer.csv: draw the peer learners' held-out success (success only)")
+    p.add_argument("--configuration", metavar="NAME", help="with --peer: the configuration's rows (literal, ...)")
     p.add_argument("--out-png", required=True, metavar="PATH")
     p.add_argument("--out-svg", required=True, metavar="PATH")
     p.set_defaults(func=run)
@@ -28,7 +30,15 @@ def run(args: argparse.Namespace) -> int:
 
     episodes = aggregate.load_episodes(args.episodes)
     references = aggregate.load_reference(args.reference) if args.reference else None
-    fig = curves.render(episodes, args.kind, cfg["stats"], cfg["variants"], references)
+    peers = None
+    if args.peer is not None:
+        from replication.analysis import peers as peer_table
+        from replication.errors import ConfigError
+
+        if args.kind != "success" or not args.configuration:
+            raise ConfigError("--peer: expected --kind success and a --configuration naming the peer table's rows")
+        peers = peer_table.peer_rows(args.peer, args.configuration, curves.PEER_STYLES)
+    fig = curves.render(episodes, args.kind, cfg["stats"], cfg["variants"], references, peers)
     save_figure(fig, args.out_png, args.out_svg)
     print(f"{args.kind} figure -> {args.out_png}, {args.out_svg}")
     return 0

@@ -103,3 +103,9 @@ def reference_table(cfg: Mapping) -> pd.DataFrame:
     seeds = held_out_seeds(cfg["train"]["eval_episodes"])
     rows = [summarise(name, evaluate(policy, env, seeds)) for name, policy in reference_controllers(cfg).items()]
     return pd.DataFrame(rows, columns=REFERENCE_COLUMNS)
+
+
+def with_imitation(table: pd.DataFrame, imitation_rows: pd.DataFrame) -> pd.DataFrame:
+    """reference.csv with the imitation reference's row (from its final_eval.csv) after scripted's."""
+    row = pd.DataFrame([summarise("imitation", imitation_rows)], columns=REFERENCE_COLUMNS)
+    return pd.concat([table, row], ignore_index=True)

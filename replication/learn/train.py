@@ -370,18 +370,11 @@ class Trainer:
 
     def provenance(self) -> dict:
         """Where, when-independent, and how fast: everything about the run that is not a result."""
-        commit, dirty = _git_state()
         return {
             "variant": self.variant,
             "seed": self.seed,
             "config_hash": self.hash,
-            "git_commit": commit,
-            "git_dirty": dirty,
-            "packages": {p: _version(p) for p in ("torch", "numpy", "gymnasium", "pandas", "replication")},
-            "python": platform.python_version(),
-            "cpu": _cpu_name(),
-            "cpu_capability": torch.backends.cpu.get_cpu_capability(),
-            "torch_threads": torch.get_num_threads(),
+            **machine_provenance(),
             "wall_seconds": round(self.wall_seconds, 3),
             "episodes": self.episode,
             "env_steps": self.env_steps,
@@ -404,6 +397,21 @@ def rollout(agent: SAC, env: gym.Env, env_seed: int, on_step: Callable | None = 
             on_step(steps, obs, action, float(reward), info)
         if terminated or truncated:
             return total, steps, info
+
+
+def machine_provenance(extra_packages: tuple[str, ...] = ()) -> dict:
+    """Where a run ran: git state, package versions, Python, CPU and torch threads (provenance.json's fields)."""
+    commit, dirty = _git_state()
+    packages = ("torch", "numpy", "gymnasium", "pandas", "replication", *extra_packages)
+    return {
+        "git_commit": commit,
+        "git_dirty": dirty,
+        "packages": {p: _version(p) for p in packages},
+        "python": platform.python_version(),
+        "cpu": _cpu_name(),
+        "cpu_capability": torch.backends.cpu.get_cpu_capability(),
+        "torch_threads": torch.get_num_threads(),
+    }
 
 
 def _version(package: str) -> str | None:
