@@ -9,9 +9,9 @@ runs: results/runs                # assumed: training runs, shared by every over
 scenarios: [competent]            # assumed: paper/scenarios/NAME.yaml run beside this config (the best screened one)
 allow_resized: false              # assumed: resized budgets are refused (tests/smoke.yaml and paper/long_budget.yaml allow them)
 regimes:                          # assumed: committed figure folders whose verdicts figures/verdicts.md compares
-  - {name: literal_5_seeds, figures: figures}
+  - {name: literal_5_seeds, figures: figures, configuration: literal}      # configuration: its rows of figures/peer.csv
   - {name: literal_10_seeds, figures: figures/ten_seeds}
-  - {name: competent_5_seeds, figures: figures/competent}
+  - {name: competent_5_seeds, figures: figures/competent, configuration: competent}
 variants: [attention, baseline]   # paper §4: critic with multi-head attention vs classical double Q-network
 seeds: [0, 1, 2, 3, 4]            # assumed: the paper reports one run; 5 seeds give a 95% CI
 

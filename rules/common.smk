@@ -158,7 +158,7 @@ def summary_targets() -> list[str]:
         files += [f"{MAIN.figures}/summary.{ext}" for ext in ("csv", "md")]
         files += [f"{MAIN.figures}/summary_success.{ext}" for ext in ("png", "svg")]
     if config["regimes"]:
-        files += [f"{MAIN.figures}/verdicts.{ext}" for ext in ("md", "csv")]
+        files += [f"{MAIN.figures}/verdicts.{ext}" for ext in ("md", "csv", "png", "svg")]
     return files
 
 

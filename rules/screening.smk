@@ -30,16 +30,20 @@ rule summary:
 
 rule verdicts:
     input:
-        reference=f"{MAIN.figures}/reference.csv",
         claims=[f"{r['figures']}/claims.csv" for r in config["regimes"]],
         tables=[f"{r['figures']}/table1_results.csv" for r in config["regimes"]],
+        references=[f"{r['figures']}/reference.csv" for r in config["regimes"]],
     output:
         md=report(f"{MAIN.figures}/verdicts.md", caption="report/verdicts.rst", category="Results"),
         csv=f"{MAIN.figures}/verdicts.csv",
+        png=report(f"{MAIN.figures}/verdicts.png", caption="report/verdicts.rst", category="Results"),
+        svg=f"{MAIN.figures}/verdicts.svg",
     params:
-        regimes=[f"{r['name']}:{r['figures']}" for r in config["regimes"]],
+        regimes=[":".join([r["name"], r["figures"], r.get("configuration", "")]).rstrip(":") for r in config["regimes"]],
+        peer=lambda w: f"--peer {PEER_TABLE}" if committed_peer_table() else "",
+        peer_table=lambda w: committed_peer_table(),
     log:
         f"{LOGS}/verdicts.log",
     shell:
-        "python -m replication verdicts --regime {params.regimes} --reference {input.reference}"
-        " --out-md {output.md} --out-csv {output.csv} > {log} 2>&1"
+        "python -m replication verdicts --regime {params.regimes} {params.peer}"
+        " --out-md {output.md} --out-csv {output.csv} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"

@@ -3,7 +3,9 @@
 A regime is a committed figures folder of one configuration (e.g. the literal config with 5 and with 10 seeds,
 a configuration in which SAC learns). Its ``claims.csv`` gives the verdicts, its ``table1_results.csv`` each
 variant's final held-out success (the ``heldout_success_rate`` rows); the first row puts those beside the
-reference controllers' success on the same held-out set.
+reference controllers' success on the same held-out set (the regime's own ``reference.csv``: the imitation
+reference differs per configuration) and, where the peer table has rows of the regime's configuration, beside
+the peer learners' held-out success.
 """
 
 from __future__ import annotations
@@ -17,7 +19,23 @@ from replication.analysis.heldout import HELDOUT_METRIC
 from replication.errors import RunFileError
 
 SUCCESS_ROW = "heldout_success"
-REFERENCE_POLICIES = ("scripted", "straight")
+# verdicts.csv: effect = attention - baseline (or the trend) with its CI; prob_* = the probability that the claimed
+# order holds (claims.csv's probability of improvement, read the claimed way) with its CI: the forest plot's axis.
+COLUMNS = [
+    "claim",
+    "regime",
+    "effect",
+    "ci_low",
+    "ci_high",
+    "verdict",
+    "n_seeds",
+    "prob_claimed",
+    "prob_low",
+    "prob_high",
+]
+# A regime's tables: claims.csv, table1_results.csv, reference.csv and its configuration's rows of peer.csv.
+Regime = tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]
+REFERENCE_POLICIES = ("scripted", "imitation", "straight")
 
 
 def _success_cell(regime: str, table: pd.DataFrame) -> dict:
@@ -33,18 +51,25 @@ def _success_cell(regime: str, table: pd.DataFrame) -> dict:
     }
 
 
-def _success_text(success: dict, refs: pd.Series) -> str:
+def _success_text(success: dict, refs: pd.Series, peers: pd.DataFrame) -> str:
     trained = " ".join(
         f"{v}={format_number(m)} [{format_number(lo)}, {format_number(hi)}]" for v, (m, lo, hi) in success.items()
     )
-    return trained + "; " + " ".join(f"{p}={format_number(float(refs[p]))}" for p in REFERENCE_POLICIES if p in refs)
+    text = trained + "; " + " ".join(f"{p}={format_number(float(refs[p]))}" for p in REFERENCE_POLICIES if p in refs)
+    if not peers.empty:
+        text += "; peers " + " ".join(
+            f"{r.learner}={format_number(r.heldout_success)} [{format_number(r.heldout_success_low)}, "
+            f"{format_number(r.heldout_success_high)}]"
+            for r in peers.itertuples()
+        )
+    return text
 
 
-def matrix(regimes: Mapping[str, tuple[pd.DataFrame, pd.DataFrame]], references: pd.DataFrame) -> pd.DataFrame:
+def matrix(regimes: Mapping[str, Regime]) -> pd.DataFrame:
     """Long table: one row per (claim, regime) with effect, CI, verdict and seeds; the success row first."""
-    refs = references.set_index("policy")["success_rate"]
     rows = []
-    for regime, (claims, table) in regimes.items():
+    for regime, (claims, table, references, peers) in regimes.items():
+        refs = references.set_index("policy")["success_rate"]
         success = _success_cell(regime, table)
         nan = (float("nan"),) * 3
         rows.append(
@@ -54,7 +79,7 @@ def matrix(regimes: Mapping[str, tuple[pd.DataFrame, pd.DataFrame]], references:
                 "effect": success.get("attention", nan)[0] - success.get("baseline", nan)[0],
                 "ci_low": float("nan"),
                 "ci_high": float("nan"),
-                "verdict": _success_text(success, refs),
+                "verdict": _success_text(success, refs, peers),
                 "n_seeds": int(table["n_seeds"].max()),
             }
         )
@@ -68,9 +93,12 @@ def matrix(regimes: Mapping[str, tuple[pd.DataFrame, pd.DataFrame]], references:
                     "ci_high": float(c.ci_high),
                     "verdict": c.verdict,
                     "n_seeds": int(pd.Series([c.n_seeds_attention, c.n_seeds_baseline]).min()),  # one-variant claims
+                    "prob_claimed": float(c.prob_claimed_order),
+                    "prob_low": float(c.prob_ci_low),
+                    "prob_high": float(c.prob_ci_high),
                 }
             )
-    return pd.DataFrame(rows, columns=["claim", "regime", "effect", "ci_low", "ci_high", "verdict", "n_seeds"])
+    return pd.DataFrame(rows, columns=COLUMNS)
 
 
 def to_csv(long: pd.DataFrame) -> str:
@@ -86,8 +114,9 @@ def to_markdown(long: pd.DataFrame) -> str:
         "# Verdicts across regimes",
         "",
         "Each claim of paper/claims.yaml in every regime: attention − baseline [95% CI], verdict (n seeds). The "
-        f"first row is each regime's final held-out success per variant, mean [95% CI] over seeds, beside the "
-        f"{' and '.join(REFERENCE_POLICIES)} controllers' success on the same held-out set.",
+        "first row is each regime's final held-out success per variant, mean [95% CI] over seeds, beside the "
+        f"{', '.join(REFERENCE_POLICIES)} references' success on the same held-out set and, where run, the peer "
+        "learners' (stable-baselines3's SAC, figures/peer.csv).",
         "",
         "| claim | " + " | ".join(regimes) + " |",
         "|---|" + "---|" * len(regimes),
@@ -104,4 +133,14 @@ def to_markdown(long: pd.DataFrame) -> str:
                 ci = f"[{format_number(r.ci_low)}, {format_number(r.ci_high)}]"
                 cells.append(f"{format_number(r.effect)} {ci} **{r.verdict}** (n={r.n_seeds})")
         lines.append(f"| {claim} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def to_compact_markdown(long: pd.DataFrame) -> str:
+    """One row per claim, one column per regime, the verdict word only: the README's matrix at a glance."""
+    regimes = list(dict.fromkeys(long["regime"]))
+    cell = {(r.claim, r.regime): r.verdict for r in long.itertuples() if r.claim != SUCCESS_ROW}
+    lines = ["| claim | " + " | ".join(regimes) + " |", "|---|" + "---|" * len(regimes)]
+    for claim in dict.fromkeys(c for c, _ in cell):
+        lines.append(f"| {claim} | " + " | ".join(cell.get((claim, r), "—") for r in regimes) + " |")
     return "\n".join(lines) + "\n"

@@ -1,6 +1,8 @@
-"""``verdicts``: the claims' verdicts in several regimes side by side (verdicts.md, verdicts.csv).
+"""``verdicts``: the claims' verdicts in several regimes side by side (verdicts.md, verdicts.csv) and as a forest
+plot (verdicts.png, verdicts.svg).
 
-Each ``--regime NAME:FOLDER`` names a figures folder holding claims.csv and table1_results.csv.
+Each ``--regime NAME:FOLDER[:CONFIGURATION]`` names a figures folder holding claims.csv, table1_results.csv and
+reference.csv, and optionally the configuration whose rows of ``--peer`` (peer.csv) join its held-out row.
 """
 
 from __future__ import annotations
@@ -8,36 +10,45 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from replication.contracts import PEER_LEARNERS
 from replication.errors import ConfigError, RunFileError
 
 
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser("verdicts", help="put the claims' verdicts of several regimes side by side")
-    p.add_argument("--regime", required=True, nargs="+", metavar="NAME:FOLDER")
-    p.add_argument("--reference", required=True, metavar="CSV", help="reference.csv of the held-out set")
+    p.add_argument("--regime", required=True, nargs="+", metavar="NAME:FOLDER[:CONFIGURATION]")
+    p.add_argument("--peer", metavar="CSV", help="peer.csv: the peer learners' held-out success per configuration")
     p.add_argument("--out-md", required=True, metavar="PATH")
     p.add_argument("--out-csv", required=True, metavar="PATH")
+    p.add_argument("--out-png", metavar="PATH", help="the forest plot of the verdicts (with --out-svg)")
+    p.add_argument("--out-svg", metavar="PATH")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     import pandas as pd
 
-    from replication.analysis import aggregate, verdicts
-    from replication.outputs import write_text
+    from replication.analysis import aggregate, forest, peers, verdicts
+    from replication.outputs import save_figure, write_text
 
     regimes = {}
     for token in args.regime:
-        name, sep, folder = token.partition(":")
-        if not sep or not name:
-            raise ConfigError(f"--regime: got {token!r}, expected NAME:FOLDER")
-        files = [Path(folder) / "claims.csv", Path(folder) / "table1_results.csv"]
+        name, folder, configuration = (token.split(":") + [""])[:3]
+        if not name or not folder or token.count(":") > 2:
+            raise ConfigError(f"--regime: got {token!r}, expected NAME:FOLDER[:CONFIGURATION]")
+        files = [Path(folder) / f for f in ("claims.csv", "table1_results.csv", "reference.csv")]
         missing = [str(f) for f in files if not f.is_file()]
         if missing:
             raise RunFileError(f"regime {name}: missing {', '.join(missing)}")
-        regimes[name] = tuple(pd.read_csv(f) for f in files)
-    long = verdicts.matrix(regimes, aggregate.load_reference(args.reference))
+        claims, table = (pd.read_csv(f) for f in files[:2])
+        peer_rows = pd.DataFrame(columns=peers.COLUMNS)
+        if args.peer is not None and configuration:
+            peer_rows = peers.peer_rows(args.peer, configuration, PEER_LEARNERS)
+        regimes[name] = (claims, table, aggregate.load_reference(files[2]), peer_rows)
+    long = verdicts.matrix(regimes)
     write_text(args.out_md, verdicts.to_markdown(long))
     write_text(args.out_csv, verdicts.to_csv(long))
+    if args.out_png or args.out_svg:
+        save_figure(forest.render(long), args.out_png, args.out_svg)
     print(f"{long['claim'].nunique()} rows x {len(regimes)} regimes -> {args.out_md}")
     return 0

@@ -1,0 +1,86 @@
+"""The verdicts as a forest plot: every claim of paper/claims.yaml, one marker and 95% CI per regime.
+
+Every row reads the same way: the axis is the probability that the claimed order holds (claims.csv's probability
+of improvement read in the claimed direction: over seed pairs for a comparison, over seeds for a trend), so the
+claimed direction is always to the right and 0.5 is "no effect". Rows are grouped by kind (reward, success,
+steps, coverage, collisions, convergence, compute, trends); the verdict words of each regime sit in a column of
+their own at the right. Drawn from verdicts.csv; byte-deterministic like every figure.
+"""
+
+from __future__ import annotations
+
+import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from replication.outputs import DPI, FIGURE_RC
+
+KINDS = ("reward", "success", "steps", "coverage", "collisions", "convergence", "compute", "trends")
+REGIME_STYLES = (  # one per regime, in the order of config.yaml's regimes
+    {"color": "#1f4fbf", "marker": "o"},
+    {"color": "#6a9bd8", "marker": "s"},
+    {"color": "#d62728", "marker": "D"},
+    {"color": "#2ca02c", "marker": "^"},
+    {"color": "#9467bd", "marker": "v"},
+)
+VERDICT_WORDS = {"supported": "supported", "not supported": "not supp.", "inconclusive": "inconcl."}
+
+
+def kind(claim: str) -> str:
+    """The group of a claim id: a trend (``*_trend_*``, ``*_settles_*``) or the measure its id begins with."""
+    if "_trend_" in claim or "_settles_" in claim:
+        return "trends"
+    first = claim.split("_", 1)[0]
+    return first if first in KINDS else "trends"
+
+
+def rows(long: pd.DataFrame) -> pd.DataFrame:
+    """The plotted rows of verdicts.csv: every claim (not the held-out row) with its kind, grouped in KINDS order."""
+    data = long[long["prob_claimed"].notna()].copy()
+    data["kind"] = data["claim"].map(kind)
+    order = {c: k for k, c in enumerate(dict.fromkeys(data["claim"]))}
+    data["rank"] = data["kind"].map(KINDS.index) * 1000 + data["claim"].map(order)
+    return data.sort_values(["rank"], kind="mergesort").drop(columns="rank").reset_index(drop=True)
+
+
+def render(long: pd.DataFrame) -> Figure:
+    """The forest plot of verdicts.csv's long table."""
+    data = rows(long)
+    regimes = list(dict.fromkeys(long["regime"]))
+    claims = list(dict.fromkeys(data["claim"]))
+    y = {c: len(claims) - 1 - k for k, c in enumerate(claims)}
+    offsets = np.linspace(0.22, -0.22, len(regimes)) if len(regimes) > 1 else np.zeros(1)
+    with matplotlib.rc_context(FIGURE_RC):
+        fig = Figure(figsize=(9.0, 0.36 * len(claims) + 1.9), dpi=DPI)
+        FigureCanvasAgg(fig)
+        ax = fig.add_axes((0.25, 0.1, 0.47, 0.8))
+        for r, regime in enumerate(regimes):
+            style = REGIME_STYLES[r % len(REGIME_STYLES)]
+            part = data[data["regime"] == regime]
+            ys = np.array([y[c] for c in part["claim"]]) + offsets[r]
+            ax.hlines(ys, part["prob_low"], part["prob_high"], color=style["color"], linewidth=1.4)
+            ax.plot(part["prob_claimed"], ys, linestyle="none", markersize=5, label=regime, **style)
+            for yy, verdict in zip(ys, part["verdict"], strict=True):
+                ax.text(
+                    1.04 + 0.16 * r,
+                    yy,
+                    VERDICT_WORDS.get(verdict, verdict),
+                    color=style["color"],
+                    fontsize=6.5,
+                    va="center",
+                    transform=ax.get_yaxis_transform(),
+                )
+        ax.axvline(0.5, color="#555555", linewidth=0.9, linestyle="--")
+        ax.set_yticks([y[c] for c in claims], claims, fontsize=8)
+        for k in range(1, len(claims)):
+            if kind(claims[k]) != kind(claims[k - 1]):
+                ax.axhline(y[claims[k]] + 0.5, color="#cccccc", linewidth=0.6)
+        ax.set_xlim(-0.03, 1.03)
+        ax.set_ylim(-0.6, len(claims) - 0.4)
+        ax.set_xlabel("P(claimed order holds), 95% bootstrap CI; 0.5 = no effect, claimed direction to the right")
+        ax.grid(True, axis="x", linewidth=0.5, alpha=0.4)
+        ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=len(regimes), frameon=False, fontsize=8)
+        fig.suptitle("The paper's claims across regimes (attention vs baseline critic)", fontsize=11, y=0.995)
+    return fig
