@@ -317,13 +317,15 @@ def test_the_verdict_matrix_refuses_a_table_without_held_out_success():
     claims = pd.DataFrame(
         {"id": ["c"], "difference": [0.1], "ci_low": [0.0], "ci_high": [0.2], "verdict": ["supported"]}
         | {"n_seeds_attention": [5], "n_seeds_baseline": [5]}
+        | {"prob_claimed_order": [0.8], "prob_ci_low": [0.6], "prob_ci_high": [1.0]}
     )
+    no_peers = pd.DataFrame()
     references = pd.DataFrame({"policy": ["scripted", "straight"], "success_rate": [1.0, 0.5]})
     row = {"variant": "attention", "mean": 0.3, "ci_low": 0.2, "ci_high": 0.4, "n_seeds": 5}
     table = pd.DataFrame([row | {"metric": "heldout_success_rate"}, row | {"variant": "baseline", "mean": 0.1}])
     table.loc[1, "metric"] = "heldout_success_rate"
-    long = verdicts.matrix({"r": (claims, table)}, references)
+    long = verdicts.matrix({"r": (claims, table, references, no_peers)})
     assert long["verdict"].iloc[0] == "attention=0.3 [0.2, 0.4] baseline=0.1 [0.2, 0.4]; scripted=1 straight=0.5"
     assert long["effect"].iloc[0] == pytest.approx(0.2)
     with pytest.raises(RunFileError, match="regime r: its table1_results.csv has no heldout_success_rate rows"):
-        verdicts.matrix({"r": (claims, table.assign(metric="final_eval_success_rate"))}, references)
+        verdicts.matrix({"r": (claims, table.assign(metric="final_eval_success_rate"), references, no_peers)})

@@ -23,7 +23,8 @@ AFTER_RUNS = {  # everything fed by the runs
     "final_eval",
     "diagnostics_figure",
 }
-RETRAIN = {"run_config", "validate_env", "train", *AFTER_RUNS}
+# New runs also refit the imitation reference (its budget is the baseline runs'), so reference.csv is rewritten.
+RETRAIN = {"run_config", "validate_env", "train", "imitation", "reference", *AFTER_RUNS}
 
 
 def planned(repo: Path, *configfiles: str, target: str | None = None) -> dict[str, int]:
@@ -55,14 +56,15 @@ def done_dag(smoke_dag, tmp_path):
     ("section", "text", "expected", "slices"),
     [
         # claims, record, both episode figures and the reference controllers read env
-        ("env", "env: {reward: {v_opt: 21}}", {*RETRAIN, "reference"}, 5),
+        ("env", "env: {reward: {v_opt: 21}}", RETRAIN, 5),
         ("sac", "sac: {batch_size: 16}", RETRAIN, 1),  # claims reads sac (training FLOPs)
-        ("exploration", "exploration: {action_bias: [0.5, 0.1]}", {*RETRAIN, "reference"}, 1),
-        ("train", "train: {eval_episodes: 3}", {*RETRAIN, "reference"}, 2),  # table and reference read train
+        ("exploration", "exploration: {action_bias: [0.5, 0.1]}", RETRAIN, 1),
+        ("train", "train: {eval_episodes: 3}", RETRAIN, 2),  # table and reference read train
         (
             "seeds",
             "seeds: [0]\nrecord: {seeds: [0]}",
-            {"aggregate", "curve", "table", "claims", "diagnostics_figure"},
+            # the imitation's budget is the mean of the listed seeds' baseline runs, and reference.csv holds it
+            {"aggregate", "curve", "table", "claims", "diagnostics_figure", "imitation", "reference"},
             0,
         ),
         ("stats", "stats: {bootstrap_samples: 100}", {"curve", "table", "claims", "diagnostics_figure"}, 4),

@@ -274,7 +274,7 @@ def test_the_committed_recording_holds_every_entity_the_readme_lists():
     assert "figures/showcase_attention.rrd" in readme, "the README's rerun section names the committed recording"
     _, static, rows = read_rrd(SHOWCASE)
     entities = {*static, *rows}
-    episodes = sorted({p.split("/")[1] for p in entities})
+    episodes = sorted({p.split("/")[1] for p in entities if p.startswith("/episode_")})
     assert episodes == ["episode_0", "episode_1"]
     heads = config.load([ROOT / "config.yaml"])["sac"]["attention_heads"]
     for e in episodes:

@@ -20,7 +20,7 @@ import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from replication.analysis import stats
+from replication.analysis import heldout, stats
 from replication.analysis.aggregate import episode_count, per_run, variants_in
 from replication.outputs import DPI, FIGURE_RC
 
@@ -98,7 +98,8 @@ def draw_references(ax, kind: str, references: pd.DataFrame) -> None:
     for row in references.itertuples():
         style = REFERENCE_STYLES.get(row.policy, {"color": "#7f7f7f", "linestyle": ":"})
         value = getattr(row, column)
-        ax.axhline(value, linewidth=0.9, **style, label=f"{row.policy} controller ({value:.2f}, held-out)")
+        label = f"{heldout.reference_label(row.policy)} ({value:.2f}, held-out)"
+        ax.axhline(value, linewidth=0.9, **style, label=label)
 
 
 def draw_peers(ax, peers: pd.DataFrame) -> None:

@@ -17,6 +17,12 @@ from replication.analysis.table import CSV_COLUMNS as TABLE_COLUMNS
 from replication.contracts import COLLISIONS
 
 HELDOUT_METRIC = "heldout_success_rate"
+LEARNED_REFERENCES = {"imitation": "imitation of scripted"}  # references that are trained, not hand-written
+
+
+def reference_label(policy: str) -> str:
+    """How a reference.csv row is named in tables and legends: '<policy> controller', or what the learned one is."""
+    return LEARNED_REFERENCES.get(policy, f"{policy} controller")
 
 
 def per_seed(finals: pd.DataFrame) -> pd.DataFrame:
@@ -93,6 +99,6 @@ def markdown_block(finals: pd.DataFrame, references: pd.DataFrame, stats_cfg: Ma
             format_number(float(v))
             for v in (r.success_rate, r.collision_rate, r.timeout_rate, r.mean_return, r.mean_steps)
         )
-        lines.append(f"| {r.policy} controller | {r.episodes} | {cells} |")
+        lines.append(f"| {reference_label(r.policy)} | {r.episodes} | {cells} |")
     lines.append("")
     return "\n".join(lines)

@@ -1,0 +1,31 @@
+"""The README's result at a glance reads the committed figures: its images exist, its verdict matrix is the one
+figures/verdicts.csv gives, and its two set-up-and-go commands are the ones CI runs."""
+
+import re
+from pathlib import Path
+
+import pandas as pd
+
+from replication.analysis import verdicts
+
+ROOT = Path(__file__).resolve().parent.parent
+README = (ROOT / "README.md").read_text()
+
+
+def test_every_image_of_the_readme_is_a_committed_small_figure():
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", README)
+    for name in ("fig3_reward.png", "fig4_steps.png", "success_rate.png", "competent/success_rate.png"):
+        assert f"figures/{name}" in images
+    for image in images:
+        assert (ROOT / image).is_file() and (ROOT / image).stat().st_size < 400_000, image
+
+
+def test_the_compact_verdict_matrix_is_figures_verdicts_csv():
+    long = pd.read_csv(ROOT / "figures" / "verdicts.csv")
+    assert verdicts.to_compact_markdown(long) in README
+
+
+def test_the_readme_test_command_is_the_one_ci_runs():
+    ci = (ROOT / ".ci" / "run").read_text()
+    command = re.search(r"python -m pytest[^\n`]*", ci).group(0).replace(" -q", "")
+    assert command in README
