@@ -59,7 +59,7 @@ rule curve:
         sections_hash=sections_hash("figure"),
         # The success curve draws the peers' held-out success from the committed peer table, when there is one.
         peer=lambda w: peer_arguments(BY_FIGURES[w.figures]) if CURVES[w.curve] == "success" else "",
-        peer_table=lambda w: committed_peer_table() if CURVES[w.curve] == "success" else "",
+        peer_table=lambda w: PEER_TABLE_HASH if CURVES[w.curve] == "success" else "",
     log:
         f"{LOGS}/{{figures}}/{{curve}}.log",
     shell:

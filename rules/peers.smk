@@ -28,7 +28,7 @@ def peer_runs(s: Scenario) -> list[str]:
     return expand(f"{s.results}/peers/{{learner}}/seed{{seed}}", learner=PEER_LEARNERS, seed=s.cfg["seeds"])
 
 
-def committed_peer_table() -> str:
+def _committed_peer_table() -> str:
     """SHA-256 of the committed peer table, or empty without one: the rerun trigger of its readers."""
     if not os.path.isfile(PEER_TABLE):
         return ""
@@ -36,9 +36,22 @@ def committed_peer_table() -> str:
         return hashlib.sha256(f.read()).hexdigest()[:16]
 
 
+PEER_TABLE_HASH = _committed_peer_table()  # read once, when the DAG is built
+
+
 def peer_arguments(s: Scenario) -> str:
     """``--peer TABLE --configuration NAME`` for a reader of the committed peer table, or empty without one."""
-    return f"--peer {PEER_TABLE} --configuration {peer_label(s)}" if committed_peer_table() else ""
+    return f"--peer {PEER_TABLE} --configuration {peer_label(s)}" if PEER_TABLE_HASH else ""
+
+
+def run_config_of(w) -> str:
+    """Input function: the run config (runs/<hash>/config.yaml) of the job's scenario."""
+    return f"{RUNS}/{BY_RESULTS[w.results].run_hash}/config.yaml"
+
+
+def budget_provenance(w) -> list[str]:
+    """Input function: the provenance.json of the job's scenario's baseline runs, whose means are the budget."""
+    return [f"{d}/provenance.json" for d in baseline_runs(BY_RESULTS[w.results])]
 
 
 rule peers:
@@ -48,8 +61,8 @@ rule peers:
 
 rule imitation:
     input:
-        config=lambda w: f"{RUNS}/{BY_RESULTS[w.results].run_hash}/config.yaml",
-        budget=lambda w: [f"{d}/provenance.json" for d in baseline_runs(BY_RESULTS[w.results])],
+        config=run_config_of,
+        budget=budget_provenance,
     output:
         final="{results}/imitation/final_eval.csv",
         provenance="{results}/imitation/provenance.json",
@@ -66,8 +79,8 @@ rule imitation:
 
 rule peer:
     input:
-        config=lambda w: f"{RUNS}/{BY_RESULTS[w.results].run_hash}/config.yaml",
-        budget=lambda w: [f"{d}/provenance.json" for d in baseline_runs(BY_RESULTS[w.results])],
+        config=run_config_of,
+        budget=budget_provenance,
     output:
         final="{results}/peers/{learner}/seed{seed}/final_eval.csv",
         provenance="{results}/peers/{learner}/seed{seed}/provenance.json",

@@ -40,8 +40,8 @@ rule verdicts:
         svg=f"{MAIN.figures}/verdicts.svg",
     params:
         regimes=[":".join([r["name"], r["figures"], r.get("configuration", "")]).rstrip(":") for r in config["regimes"]],
-        peer=lambda w: f"--peer {PEER_TABLE}" if committed_peer_table() else "",
-        peer_table=lambda w: committed_peer_table(),
+        peer=f"--peer {PEER_TABLE}" if PEER_TABLE_HASH else "",
+        peer_table=PEER_TABLE_HASH,
     log:
         f"{LOGS}/verdicts.log",
     shell:

@@ -59,7 +59,7 @@ def run_final_eval(args: argparse.Namespace) -> int:
     from replication.outputs import write_text
 
     run = traces.load_run(cfg, args.run, args.variant)
-    rows = evaluation.final_eval(run.agent, cfg, args.variant, args.seed)
+    rows = evaluation.final_eval(evaluation.trained_policy(run.agent), cfg, args.variant, args.seed)
     write_text(args.out, rows.to_csv(index=False))
     print(f"{args.out}: success {(rows['outcome'] == 'success').mean():.3f} over {len(rows)} held-out episodes")
     return 0

@@ -6,6 +6,7 @@ import argparse
 
 from replication import config
 from replication.commands import add_config_argument
+from replication.contracts import PEER_LEARNERS
 
 KINDS = ("reward", "steps", "success")
 
@@ -37,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
 
         if args.kind != "success" or not args.configuration:
             raise ConfigError("--peer: expected --kind success and a --configuration naming the peer table's rows")
-        peers = peer_table.peer_rows(args.peer, args.configuration, curves.PEER_STYLES)
+        peers = peer_table.peer_rows(args.peer, args.configuration, PEER_LEARNERS)
     fig = curves.render(episodes, args.kind, cfg["stats"], cfg["variants"], references, peers)
     save_figure(fig, args.out_png, args.out_svg)
     print(f"{args.kind} figure -> {args.out_png}, {args.out_svg}")

@@ -66,10 +66,10 @@ def trained_policy(agent: SAC) -> Policy:
     return lambda obs: agent.act(torch.from_numpy(obs), deterministic=True).numpy()
 
 
-def final_eval(agent: SAC, cfg: Mapping, variant: str, seed: int) -> pd.DataFrame:
-    """final_eval.csv of a run: its final policy on the held-out set."""
+def final_eval(policy: Policy, cfg: Mapping, variant: str, seed: int) -> pd.DataFrame:
+    """final_eval.csv of a run (ours, a peer's or the imitation's): its final policy on the held-out set."""
     env = MultiUAVEnv(config=cfg["env"])
-    rows = evaluate(trained_policy(agent), env, held_out_seeds(cfg["train"]["eval_episodes"]))
+    rows = evaluate(policy, env, held_out_seeds(cfg["train"]["eval_episodes"]))
     return rows.assign(variant=variant, seed=seed)[FINAL_EVAL_COLUMNS]
 
 

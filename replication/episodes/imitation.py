@@ -6,7 +6,6 @@ Writes the run files our runs write where they apply: ``final_eval.csv`` (labell
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -14,12 +13,11 @@ from pathlib import Path
 import torch
 
 from replication.config import config_hash
-from replication.contracts import FINAL_EVAL_COLUMNS, FINAL_EVAL_FILE, PROVENANCE_FILE
+from replication.contracts import FINAL_EVAL_FILE
 from replication.episodes import evaluation
 from replication.learn import imitation
-from replication.learn.train import machine_provenance
+from replication.learn.train import machine_provenance, write_provenance
 from replication.outputs import write_text
-from replication.world.env import MultiUAVEnv
 
 NAME = "imitation"  # its policy name in final_eval.csv and reference.csv
 
@@ -31,15 +29,13 @@ def run(cfg: Mapping, seed: int, samples: int, gradient_steps: int, out_dir: str
     data = imitation.collect(cfg, seed, samples)
     actor, loss = imitation.fit(cfg, data, seed, gradient_steps)
     wall = time.perf_counter() - started
-    env = MultiUAVEnv(config=cfg["env"])
 
     @torch.no_grad()
     def policy(obs):
         return actor.deterministic(torch.from_numpy(obs)).numpy()
 
-    rows = evaluation.evaluate(policy, env, evaluation.held_out_seeds(cfg["train"]["eval_episodes"]))
     out_dir = Path(out_dir)
-    write_text(out_dir / FINAL_EVAL_FILE, rows.assign(variant=NAME, seed=seed)[FINAL_EVAL_COLUMNS].to_csv(index=False))
+    write_text(out_dir / FINAL_EVAL_FILE, evaluation.final_eval(policy, cfg, NAME, seed).to_csv(index=False))
     provenance = {
         "variant": NAME,
         "seed": seed,
@@ -51,5 +47,5 @@ def run(cfg: Mapping, seed: int, samples: int, gradient_steps: int, out_dir: str
         "final_loss": loss,
         **machine_provenance(),
     }
-    write_text(out_dir / PROVENANCE_FILE, json.dumps(provenance, indent=1, sort_keys=True) + "\n")
+    write_provenance(out_dir, provenance)
     return provenance

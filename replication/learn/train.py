@@ -366,7 +366,7 @@ class Trainer:
         write_text(out_dir / EVAL_FILE, pd.DataFrame(self.eval_rows, columns=EVAL_COLUMNS).to_csv(index=False))
         write_text(out_dir / DIAGNOSTICS_FILE, pd.DataFrame(self.diagnostic_rows).to_csv(index=False))
         save_model(out_dir / MODEL_FILE, self.agent, self.hash)
-        write_text(out_dir / PROVENANCE_FILE, json.dumps(self.provenance(), indent=1, sort_keys=True) + "\n")
+        write_provenance(out_dir, self.provenance())
 
     def provenance(self) -> dict:
         """Where, when-independent, and how fast: everything about the run that is not a result."""
@@ -397,6 +397,11 @@ def rollout(agent: SAC, env: gym.Env, env_seed: int, on_step: Callable | None = 
             on_step(steps, obs, action, float(reward), info)
         if terminated or truncated:
             return total, steps, info
+
+
+def write_provenance(out_dir: Path, provenance: Mapping) -> None:
+    """A run's provenance.json (ours, a peer's or the imitation's), written atomically with sorted keys."""
+    write_text(Path(out_dir) / PROVENANCE_FILE, json.dumps(provenance, indent=1, sort_keys=True) + "\n")
 
 
 def machine_provenance(extra_packages: tuple[str, ...] = ()) -> dict:

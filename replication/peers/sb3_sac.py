@@ -11,7 +11,6 @@ set and ``provenance.json``.
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -22,11 +21,11 @@ import torch
 from gymnasium import spaces
 
 from replication.config import config_hash
-from replication.contracts import FINAL_EVAL_COLUMNS, FINAL_EVAL_FILE, PROVENANCE_FILE
+from replication.contracts import FINAL_EVAL_FILE
 from replication.episodes import evaluation
 from replication.errors import ConfigError
 from replication.learn.seeding import derive_seed
-from replication.learn.train import machine_provenance
+from replication.learn.train import machine_provenance, write_provenance
 from replication.outputs import write_text
 from replication.world.env import MultiUAVEnv
 
@@ -98,7 +97,12 @@ def run(cfg: Mapping, learner: str, seed: int, env_steps: int, out_dir: str | Pa
     started = time.perf_counter()
     model.learn(total_timesteps=env_steps, progress_bar=False)
     wall = time.perf_counter() - started
-    rows = final_eval(model, cfg, learner, seed)
+    n_agents, act_dim = env.n_agents, env.act_dim
+
+    def policy(obs: np.ndarray) -> np.ndarray:
+        return model.predict(obs.reshape(-1), deterministic=True)[0].reshape(n_agents, act_dim)
+
+    rows = evaluation.final_eval(policy, cfg, learner, seed)
     out_dir = Path(out_dir)
     write_text(out_dir / FINAL_EVAL_FILE, rows.to_csv(index=False))
     provenance = {
@@ -112,17 +116,5 @@ def run(cfg: Mapping, learner: str, seed: int, env_steps: int, out_dir: str | Pa
         "update_rounds": int(model._n_updates),
         **machine_provenance(("stable_baselines3",)),
     }
-    write_text(out_dir / PROVENANCE_FILE, json.dumps(provenance, indent=1, sort_keys=True) + "\n")
+    write_provenance(out_dir, provenance)
     return provenance
-
-
-def final_eval(model, cfg: Mapping, learner: str, seed: int):
-    """final_eval.csv of a peer run: its deterministic policy on the held-out set, labelled by the learner."""
-    env = MultiUAVEnv(config=cfg["env"])
-    n, act_dim = env.action_space.shape
-
-    def policy(obs: np.ndarray) -> np.ndarray:
-        return model.predict(obs.reshape(-1), deterministic=True)[0].reshape(n, act_dim)
-
-    rows = evaluation.evaluate(policy, env, evaluation.held_out_seeds(cfg["train"]["eval_episodes"]))
-    return rows.assign(variant=learner, seed=seed)[FINAL_EVAL_COLUMNS]
