@@ -42,6 +42,7 @@ localrules:
     verdicts,
     peers,
     peer_table,
+    departures,
 
 
 rule all:

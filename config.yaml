@@ -12,6 +12,7 @@ regimes:                          # assumed: committed figure folders whose verd
   - {name: literal_5_seeds, figures: figures, configuration: literal}      # configuration: its rows of figures/peer.csv
   - {name: literal_10_seeds, figures: figures/ten_seeds}
   - {name: competent_5_seeds, figures: figures/competent, configuration: competent}
+departures: {}                    # assumed: none; an overlay lists each paper value it changes, key -> reason
 variants: [attention, baseline]   # paper §4: critic with multi-head attention vs classical double Q-network
 seeds: [0, 1, 2, 3, 4]            # assumed: the paper reports one run; 5 seeds give a 95% CI
 
@@ -35,6 +36,10 @@ env:
   lethal_walls: false             # assumed: walls clip the position and penalise; they do not end the episode
   # Optional, left out = world frame and gaps over the diagonal (so runs made before these keys keep their hash):
   #   observation_frame: world | heading, obstacle_gap_scale: 0 | px   (assumed, see paper/ASSUMPTIONS.md §2)
+  # Departure knobs, left out = the paper's behaviour (an overlay sets one only by listing it under `departures:`,
+  # paper/ASSUMPTIONS.md "Departures"; training only, every test runs under the paper's rules):
+  #   on_collision: terminate | push_back; reward.proximity_coef: 0 | c (with reward.proximity_distance,
+  #   reward.shaping_gamma = sac.gamma)
   reward:
     divisor: 15                   # paper §3.2 (total reward divided by 15)
     alignment_coef: 3             # paper §3.2 (3 * max(0, cos phi)^2)
@@ -69,6 +74,9 @@ sac:
   critic_updates: 1               # assumed: K_critic of Algorithm 1
   actor_updates: 1                # assumed: K_actor of Algorithm 1
   reward_assignment: team         # assumed: every agent's TD target gets the team reward (or its own r_i)
+  # Optional, left out = the paper's: n_step: 1, critic_layer_norm: false (departures, as env's knobs above; alpha
+  # may also depart as `auto`); actor_gradient: all | own (assumed: the paper does not say which actions Q_i is
+  # differentiated through).
 
 exploration:
   pulse_prob: 0.2                 # paper §4.1 (pulse exploration probability)

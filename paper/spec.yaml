@@ -50,3 +50,10 @@ variants: {value: [attention, baseline], section: "§4", note: "critic with mult
 # §4.2: evaluation and plotting cadence
 train.eval_every: {value: 20, section: "§4.2", note: "evaluated every 20 episodes", resizable: true}
 stats.bin_episodes: {value: 20, section: "§4.2", note: "curves reported per 20 episodes", resizable: true}
+
+# Behaviours the paper rules out, each a departure knob whose default is the paper's (optional: a config that
+# leaves the key out has the paper's value). An overlay changes one only by naming it under `departures:`.
+sac.n_step: {value: 1, section: "§3.4", note: "one-step TD target of Algorithm 1", optional: true}
+env.on_collision: {value: terminate, section: "§3.2", note: "a collision ends the episode (termination condition T)", optional: true}
+env.reward.proximity_coef: {value: 0, section: "§3.2", note: "the reward has no proximity shaping term", optional: true}
+sac.critic_layer_norm: {value: false, section: "§4.1", note: "the critics are plain 2 x 256 MLPs", optional: true}

@@ -35,6 +35,7 @@ COMMANDS = {
     "peer": "replication.commands.peer",
     "imitation": "replication.commands.peer",
     "peer-table": "replication.commands.peer_table",
+    "departures": "replication.commands.departures",
 }
 ERROR_STATUS = 2
 

@@ -118,6 +118,12 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
             f"env.reward.v_opt: got {v_opt!r}, expected a value in "
             f"[env.speed_min, env.speed_max] = [{env['speed_min']}, {env['speed_max']}]"
         )
+    reward, sac = env.get("reward", {}), cfg.get("sac", {})
+    if reward.get("proximity_coef", 0) and "gamma" in sac and reward.get("shaping_gamma", 0.98) != sac["gamma"]:
+        problems.append(
+            f"env.reward.shaping_gamma: got {reward.get('shaping_gamma', 0.98)!r}, expected sac.gamma "
+            f"({sac['gamma']!r}) wherever env.reward.proximity_coef is set (else the shaping is not potential-based)"
+        )
     unknown_record = sorted(set(cfg.get("record", {}).get("seeds", [])) - set(cfg.get("seeds", [])))
     if unknown_record and "seeds" in cfg:
         problems.append(f"record.seeds: got {unknown_record!r}, expected seeds listed in seeds {cfg['seeds']!r}")
@@ -181,8 +187,9 @@ SECTIONS: dict[str, tuple[str, ...]] = {
     "diagnostics-figure": ("stats", "variants"),
     "summary": ("stats",),
     "peer-table": ("stats",),
-    "table": ("stats", "train", "variants"),
-    "claims": ("env", "sac", "stats", "variants"),
+    "table": ("departures", "stats", "train", "variants"),
+    "claims": ("departures", "env", "sac", "stats", "variants"),
+    "departures": ("departures", *RUN_SECTIONS, "stats", "variants"),
     "record": ("env", "record"),
     "episode-figure": ("env",),
     "attention-figure": ("env",),

@@ -124,3 +124,19 @@ rule diagnostics_figure:
     shell:
         "python -m replication diagnostics-figure --config {input.config} --runs {params.runs}"
         " --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+
+
+rule departures:
+    input:
+        config=sliced_config("departures"),
+        spec=SPEC,
+    output:
+        md=report("{figures}/departures.md", caption="report/departures.rst", category="Results", subcategory="{figures}"),
+        csv="{figures}/departures.csv",
+    params:
+        sections_hash=sections_hash("departures"),
+    log:
+        f"{LOGS}/{{figures}}/departures.log",
+    shell:
+        "python -m replication departures --config {input.config} --spec {input.spec}"
+        " --out-md {output.md} --out-csv {output.csv} > {log} 2>&1"

@@ -44,13 +44,20 @@ class Scenario:
 
 
 def _fail_on_paper_mismatches(scenario_name: str, cfg: dict) -> None:
-    """Stop before any job when a paper value differs (resizable sizes pass where allow_resized is set)."""
-    mismatches = [
-        m for m in rv.compare(rv.load_spec(SPEC), cfg) if not (cfg["allow_resized"] and m.resizable)
-    ]
-    if mismatches:
-        lines = "\n  ".join(str(m) for m in mismatches)
-        raise WorkflowError(f"scenario {scenario_name}: {len(mismatches)} value(s) differ from the paper:\n  {lines}")
+    """Stop before any job when a paper value differs and is not listed under `departures` (resizable sizes
+    pass where allow_resized is set), or when `departures` names a key that is not a changed paper value."""
+    spec = rv.load_spec(SPEC)
+    marked, problems = rv.with_departures(spec, rv.compare(spec, cfg), cfg.get("departures", {}))
+    refused = [m for m in marked if not (m.departed or (cfg["allow_resized"] and m.resizable))]
+    if refused or problems:
+        lines = "\n  ".join([*problems, *map(str, refused)])
+        what = f"{len(refused)} value(s) differ from the paper" + (" and departures are wrong" if problems else "")
+        raise WorkflowError(f"scenario {scenario_name}: {what}:\n  {lines}")
+
+
+def run_departures(cfg: dict) -> list[str]:
+    """The keys of a config's `departures` in the run sections, sorted: what its runs' validate-env excuses."""
+    return sorted(k for k in cfg.get("departures", {}) if k.split(".")[0].split("[")[0] in rc.RUN_SECTIONS)
 
 
 def _scenario(name: str, cfg: dict) -> Scenario:
@@ -142,7 +149,18 @@ def targets(s: Scenario) -> list[str]:
     )
     if "attention" in cfg["variants"]:
         files += expand(f"{figures}/{{stem}}.{{ext}}", stem=EPISODE_FIGURES, ext=["png", "svg"])
+    if cfg["departures"]:
+        files += [f"{figures}/departures.{ext}" for ext in ("md", "csv")]
     return [f"{RUNS}/{s.run_hash}/env_spec.json", *files]
+
+
+def departures_file(figures: str) -> str | None:
+    """A figures folder's departures.csv, where the scenario writing it here departs or a committed one is there."""
+    path = f"{figures}/departures.csv"
+    scenario = BY_FIGURES.get(figures)
+    if scenario is not None:
+        return path if scenario.cfg["departures"] else None
+    return path if os.path.exists(path) else None
 
 
 def write_config(path: str, log: str, cfg: dict, sections) -> None:

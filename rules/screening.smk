@@ -20,11 +20,13 @@ rule summary:
         scenarios=[f"{s.name}:{RUNS}/{s.run_hash}/config.yaml:{s.results}/episodes.parquet" for s in NAMED],
         runs=[f"{s.name}:{os.path.dirname(f)}" for s in NAMED for f in run_files(s, "final_eval.csv")],
         sections_hash=rc.config_hash(config, rc.SECTIONS["summary"]),
+        # Scenarios that depart from the paper, with the keys they change: the summary marks their rows.
+        departures=" ".join(f"--departures {s.name}={','.join(sorted(s.cfg['departures']))}" for s in NAMED if s.cfg["departures"]),
     log:
         f"{LOGS}/summary.log",
     shell:
         "python -m replication summary --config {input.config} --reference {input.reference}"
-        " --scenario {params.scenarios} --run {params.runs}"
+        " --scenario {params.scenarios} --run {params.runs} {params.departures}"
         " --out-csv {output.csv} --out-md {output.md} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
 
 
@@ -33,6 +35,7 @@ rule verdicts:
         claims=[f"{r['figures']}/claims.csv" for r in config["regimes"]],
         tables=[f"{r['figures']}/table1_results.csv" for r in config["regimes"]],
         references=[f"{r['figures']}/reference.csv" for r in config["regimes"]],
+        departures=[departures_file(r["figures"]) for r in config["regimes"] if departures_file(r["figures"])],
     output:
         md=report(f"{MAIN.figures}/verdicts.md", caption="report/verdicts.rst", category="Results"),
         csv=f"{MAIN.figures}/verdicts.csv",

@@ -25,11 +25,13 @@ rule validate_env:
         # Reduced runs (tests/smoke.yaml) may shrink sizes and budgets; every other paper value (world,
         # dynamics, rewards, hyperparameters) must match the spec or the DAG stops here.
         allow_resized="--allow-resized" if config["allow_resized"] else "",
+        # The paper values its scenario changes on purpose (`departures`): reported in env_spec.json, not refused.
+        departures=lambda w: " ".join(f"--departure {k}" for k in run_departures(RUN_CONFIGS[w.hash])),
     log:
         f"{RUNS}/{{hash}}/logs/validate_env.log",
     shell:
         "python -m replication validate-env --config {input.config} --spec {params.spec} {params.allow_resized}"
-        " --out {output} > {log} 2>&1"
+        " {params.departures} --out {output} > {log} 2>&1"
 
 
 rule train:

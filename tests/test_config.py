@@ -89,7 +89,9 @@ def test_missing_key():
 
 def test_unknown_key():
     cfg = with_change("env.wind", 3)
-    allowed = sorted([*BASE["env"], "observation_frame", "obstacle_gap_scale"])  # with the two optional keys
+    allowed = sorted(
+        [*BASE["env"], "observation_frame", "obstacle_gap_scale", "on_collision"]
+    )  # with the optional ones
     assert problems_of(cfg) == ["env: unknown key(s) wind; expected one of " + ", ".join(allowed)]
     (line,) = problems_of(with_change("sac.learning_rate", 1e-3))
     assert line.startswith("sac: unknown key(s) learning_rate; expected one of ")

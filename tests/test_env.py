@@ -99,7 +99,8 @@ def test_check_env_passes_on_registered_env():
     assert env.unwrapped.action_space.shape == (3, 2)
 
 
-OPTIONAL_ENV_KEYS = {"observation_frame": "world", "obstacle_gap_scale": 0.0}  # left out of config.yaml
+OPTIONAL_ENV_KEYS = {"observation_frame": "world", "obstacle_gap_scale": 0.0, "on_collision": "terminate"}
+OPTIONAL_REWARD_KEYS = {"proximity_coef": 0.0, "proximity_distance": 60.0, "shaping_gamma": 0.98}  # not in config.yaml
 
 
 def _same(default, configured) -> bool:
@@ -116,9 +117,9 @@ def test_defaults_equal_config_yaml_env_section():
     for name in fields:
         assert _same(getattr(defaults, name), env_cfg.get(name, OPTIONAL_ENV_KEYS.get(name))), name
     reward_fields = {f.name for f in dataclasses.fields(RewardParams)}
-    assert reward_fields == set(env_cfg["reward"])
+    assert reward_fields == set(env_cfg["reward"]) | set(OPTIONAL_REWARD_KEYS)
     for name in reward_fields:
-        assert _same(getattr(defaults.reward, name), env_cfg["reward"][name]), name
+        assert _same(getattr(defaults.reward, name), env_cfg["reward"].get(name, OPTIONAL_REWARD_KEYS.get(name))), name
     assert EnvParams.from_config(env_cfg) == defaults
 
 
@@ -176,7 +177,7 @@ def test_info_keys_and_shapes():
     _, info = env.reset(seed=1)
     for step_info in (info, env.step(np.zeros((3, 2), np.float32))[4]):
         keys = {"reward_terms", "uav_state", "target", "obstacles", "outcome", "coverage", "agent_rewards"}
-        assert set(step_info) == keys | {"wall_contact"}
+        assert set(step_info) == keys | {"wall_contact", "collided"}
         assert step_info["agent_rewards"].shape == (3,) and step_info["wall_contact"].dtype == bool
         assert tuple(step_info["reward_terms"]) == rewards.TERM_NAMES
         assert all(v.shape == (3,) for v in step_info["reward_terms"].values())

@@ -112,9 +112,11 @@ def test_spec_matches_the_paper_tags_of_config_yaml():
         if match[3].strip():  # a leaf
             tagged[".".join(stack)] = (match[5] or "").startswith("paper")
     paper_keys = {k for k, is_paper in tagged.items() if is_paper}
-    spec_keys = {re.sub(r"\[\d+\]$", "", k) for k in SPEC}
+    spec_keys = {re.sub(r"\[\d+\]$", "", k) for k, entry in SPEC.items() if not entry.get("optional")}
     assert paper_keys == spec_keys
     assert all(k in tagged for k in spec_keys)
+    # The departure knobs are optional: config.yaml leaves them out (their paper value), so its runs keep their hash.
+    assert not {k for k, entry in SPEC.items() if entry.get("optional")} & set(tagged)
 
 
 def test_spec_values_are_the_papers():

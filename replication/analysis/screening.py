@@ -20,6 +20,7 @@ from matplotlib.figure import Figure
 from replication.analysis import curves, heldout, stats
 from replication.analysis.aggregate import episode_count, per_run
 from replication.analysis.formats import csv_text, format_number
+from replication.departures import JUDGED_UNDER_PAPER_RULES
 from replication.errors import RunFileError
 from replication.outputs import DPI, FIGURE_RC
 
@@ -86,17 +87,42 @@ def summary_rows(
     return rows
 
 
+DEPARTURES_COLUMN = "departures"  # only in a screening where some scenario departs: the keys it changes
+
+
+def with_departures(summary: pd.DataFrame, departures: Mapping[str, list[str]]) -> pd.DataFrame:
+    """The summary with a ``departures`` column (the paper values each scenario changes, space-separated), where
+    any scenario departs; unchanged otherwise."""
+    if not departures:
+        return summary
+    return summary.assign(**{DEPARTURES_COLUMN: [" ".join(sorted(departures.get(n, []))) for n in summary["scenario"]]})
+
+
+def _columns(summary: pd.DataFrame) -> list[str]:
+    return COLUMNS + ([DEPARTURES_COLUMN] if DEPARTURES_COLUMN in summary else [])
+
+
 def to_csv(summary: pd.DataFrame) -> str:
-    return csv_text(summary[COLUMNS])
+    return csv_text(summary[_columns(summary)])
 
 
 def to_markdown(summary: pd.DataFrame, references: pd.DataFrame) -> str:
     """summary.md: the table, best held-out success first, with the reference levels."""
     refs = ", ".join(f"{r.policy} {format_number(r.success_rate)}" for r in references.itertuples())
     ordered = summary.sort_values(["eval_success_rate", "scenario", "variant"], ascending=[False, True, True])
+    departs = DEPARTURES_COLUMN in summary
     lines = [
         "# Screening: final held-out performance per scenario",
         "",
+        *(
+            [
+                "**Scenarios here depart from the paper** (last column; each scenario's departures.md). "
+                + JUDGED_UNDER_PAPER_RULES,
+                "",
+            ]
+            if departs
+            else []
+        ),
         f"Final deterministic policies on the held-out set ({int(references['episodes'].iloc[0])} env seeds), mean "
         f"over seeds of each run's rates. Reference controllers on the same seeds (success): {refs}.",
         "",
@@ -104,15 +130,17 @@ def to_markdown(summary: pd.DataFrame, references: pd.DataFrame) -> str:
         " reaches the straight controller's (training episodes carry exploration noise).",
         "",
         "| scenario | variant | seeds | episodes | success | collision | return | steps | wall share | GFLOP/run "
-        "| training passes straight |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| training passes straight |" + (" departs from the paper in |" if departs else ""),
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|" + ("---|" if departs else ""),
     ]
     for r in ordered.itertuples():
         cells = (r.eval_success_rate, r.eval_collision_rate, r.eval_return, r.eval_steps, r.wall_share, r.train_gflop)
+        keys = getattr(r, DEPARTURES_COLUMN, "") if departs else ""
         lines.append(
             f"| {r.scenario} | {r.variant} | {r.n_seeds} | {r.episodes} | "
             + " | ".join(format_number(float(c)) for c in cells)
             + f" | {_episode_or_never(r.passes_straight_episode)} |"
+            + (f" {', '.join(f'`{k}`' for k in keys.split()) or 'nothing'} |" if departs else "")
         )
     return "\n".join(lines) + "\n"
 

@@ -44,6 +44,7 @@ class Mismatch:
     actual: Any
     missing: bool = False
     resizable: bool = False  # a size or budget that reduced runs may shrink (spec ``resizable: true``)
+    departed: bool = False  # listed under the config's ``departures``: a difference made on purpose, named
 
     def __str__(self) -> str:
         if self.missing:
@@ -141,8 +142,10 @@ def compare(spec: Mapping[str, Mapping], cfg: Mapping, env: MultiUAVEnv | None =
         try:
             actual = lookup(cfg, key)
         except KeyError:
-            mismatches.append(Mismatch(key, section, paper, "config", None, missing=True))
-            continue
+            if not entry.get("optional"):
+                mismatches.append(Mismatch(key, section, paper, "config", None, missing=True))
+                continue
+            actual = paper  # an optional key left out has the paper's value: the env's default says so below
         if env is not None and key.startswith("env."):
             try:
                 live = _env_value(env.params, key)
@@ -168,6 +171,30 @@ def _leaves(tree: Mapping, prefix: str) -> dict[str, Any]:
         else:
             out[key] = value
     return out
+
+
+def with_departures(
+    spec: Mapping[str, Mapping], mismatches: Sequence[Mismatch], departures: Mapping[str, str] | Sequence[str]
+) -> tuple[list[Mismatch], list[str]]:
+    """The mismatches marked ``departed`` where the config's ``departures`` list them, and what is wrong with the list.
+
+    A departure must name a key of the spec that the config does change (a paper value it keeps is no
+    departure); a difference found in the config's own env (``where == "env"``) is never excusable.
+    """
+    changed = {m.key for m in mismatches if m.where == "config" and not m.missing}
+    problems = []
+    for key in departures:
+        if key not in spec:
+            problems.append(f"departures.{key}: not a key of paper/spec.yaml; a departure names a paper value")
+        elif key not in changed:
+            problems.append(
+                f"departures.{key}: the config keeps the paper's value {_show(spec[key]['value'])}; "
+                "list only the paper values it changes"
+            )
+    marked = [
+        dataclasses.replace(m, departed=True) if m.key in departures and m.key in changed else m for m in mismatches
+    ]
+    return marked, problems
 
 
 def require_match(mismatches: Sequence[Mismatch]) -> None:
@@ -244,9 +271,13 @@ def _plain(value: Any) -> Any:
 
 
 def report(
-    cfg: Mapping, spec: Mapping[str, Mapping], resized: Sequence[Mismatch] = (), episodes: int = RANDOM_EPISODES
+    cfg: Mapping,
+    spec: Mapping[str, Mapping],
+    resized: Sequence[Mismatch] = (),
+    episodes: int = RANDOM_EPISODES,
+    departed: Sequence[Mismatch] = (),
 ) -> dict:
-    """The deterministic summary of a config whose paper values all match but the ``resized`` ones.
+    """The deterministic summary of a config whose paper values all match but the ``resized`` and ``departed`` ones.
 
     Check ``compare`` first. Runs ``check_env`` (CheckEnvError if it fails) and the random-policy episodes;
     holds no timings.
@@ -254,7 +285,11 @@ def report(
     env = MultiUAVEnv(config=cfg["env"])
     paper_values = {}
     for key, entry in sorted(spec.items()):
-        row = {"section": entry["section"], "paper": entry["value"], "config": _plain(lookup(cfg, key))}
+        try:
+            configured = lookup(cfg, key)
+        except KeyError:  # an optional key left out (compare has checked): the paper's value
+            configured = entry["value"]
+        row = {"section": entry["section"], "paper": entry["value"], "config": _plain(configured)}
         if key.startswith("env."):
             row["env"] = _plain(_env_value(env.params, key))
         paper_values[key] = row
@@ -269,6 +304,7 @@ def report(
         },
         "paper_values": paper_values,
         "resized": [str(m) for m in resized],
+        **({"departures": [str(m) for m in departed]} if departed else {}),
         "assumptions": assumptions(cfg, spec),
         "random_policy": random_rollouts(env, episodes),
     }

@@ -29,6 +29,7 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config, command="claims")
+    from replication import departures
     from replication.analysis import aggregate, claims
     from replication.outputs import write_text
 
@@ -54,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
         claims.seeds_per_variant(episodes),
         heldout_line,
     )
-    write_text(args.out_md, markdown)
+    write_text(args.out_md, departures.with_note(markdown, cfg["departures"]))
     write_text(args.out_csv, claims.to_csv(results))
     counts = results["verdict"].value_counts()
     print(f"{len(results)} claims ({', '.join(f'{n} {v}' for v, n in counts.items())}) -> {args.out_md}")

@@ -19,6 +19,13 @@ def add_parser(subparsers) -> None:
     p.add_argument("--scenario", required=True, nargs="+", metavar="NAME:RUN_CONFIG:EPISODES")
     p.add_argument("--run", required=True, nargs="+", metavar="NAME:DIR")
     p.add_argument("--reference", required=True, metavar="CSV", help="reference.csv of the held-out set")
+    p.add_argument(
+        "--departures",
+        action="append",
+        default=[],
+        metavar="NAME=KEY[,KEY...]",
+        help="a scenario that departs from the paper and the paper values it changes; repeat for each",
+    )
     p.add_argument("--out-csv", required=True, metavar="PATH")
     p.add_argument("--out-md", required=True, metavar="PATH")
     p.add_argument("--out-png", required=True, metavar="PATH")
@@ -55,7 +62,13 @@ def run(args: argparse.Namespace) -> int:
         finals = aggregate.load_final_evals(runs[name])
         rows += screening.summary_rows(name, episodes, finals, gflop, straight, cfg["stats"]["bin_episodes"])
         curves[name] = episodes
-    summary = pd.DataFrame(rows, columns=screening.COLUMNS)
+    departed = {}
+    for token in args.departures:
+        name, sep, keys = token.partition("=")
+        if not sep or not name or not keys:
+            raise ConfigError(f"--departures: got {token!r}, expected NAME=KEY[,KEY...]")
+        departed[name] = keys.split(",")
+    summary = screening.with_departures(pd.DataFrame(rows, columns=screening.COLUMNS), departed)
     write_text(args.out_csv, screening.to_csv(summary))
     write_text(args.out_md, screening.to_markdown(summary, references))
     save_figure(screening.render(curves, references, cfg["stats"]), args.out_png, args.out_svg)

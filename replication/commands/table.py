@@ -22,6 +22,7 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config, command="table")
+    from replication import departures
     from replication.analysis import aggregate, table
     from replication.outputs import write_text
 
@@ -35,7 +36,7 @@ def run(args: argparse.Namespace) -> int:
         finals, references = aggregate.load_final_evals(args.runs), aggregate.load_reference(args.reference)
         markdown += "\n" + heldout.markdown_block(finals, references, cfg["stats"], cfg["variants"])
         heldout_rows = heldout.table_rows(finals, cfg["stats"], cfg["variants"])
-    write_text(args.out_md, markdown)
+    write_text(args.out_md, departures.with_note(markdown, cfg["departures"]))
     write_text(args.out_csv, table.to_csv(results, heldout_rows))
     print(f"table -> {args.out_md}, {args.out_csv}")
     return 0

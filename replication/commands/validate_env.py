@@ -27,6 +27,14 @@ def add_parser(subparsers) -> None:
         help="report, instead of failing on, differences in sizes and budgets marked resizable in the spec "
         "(episodes, max_steps, batch, network, buffer, warm-up, cadences): for reduced runs such as tests/smoke.yaml",
     )
+    p.add_argument(
+        "--departure",
+        action="append",
+        default=[],
+        metavar="KEY",
+        help="a paper value (key of the spec) this config changes on purpose, as its `departures` list it; "
+        "repeat for each. Reported, not refused; a listed key the config does not change is refused",
+    )
     p.set_defaults(func=run)
 
 
@@ -40,17 +48,26 @@ def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config, command="validate-env")
     spec = validate.within(validate.load_spec(args.spec or validate.default_spec()), cfg)
     mismatches = validate.compare(spec, cfg, MultiUAVEnv(config=cfg["env"]))
-    resized = [m for m in mismatches if m.resizable] if args.allow_resized else []
-    mismatches = [m for m in mismatches if m not in resized]
+    mismatches, problems = validate.with_departures(spec, mismatches, args.departure)
+    if problems:
+        raise config.ConfigError("invalid --departure:\n  " + "\n  ".join(problems))
+    departed = [m for m in mismatches if m.departed]
+    resized = [m for m in mismatches if m.resizable and not m.departed] if args.allow_resized else []
+    mismatches = [m for m in mismatches if m not in resized and not m.departed]
     validate.require_match(mismatches)
-    summary = validate.report(cfg, spec, resized)
+    summary = validate.report(cfg, spec, resized, departed=departed)
     write_text(args.out, json.dumps(summary, sort_keys=True, indent=1) + "\n")
     step_us = median_step_us(MultiUAVEnv(config=cfg["env"]))
     for mismatch in resized:
         print(f"resized (allowed): {mismatch}")
+    for mismatch in departed:
+        print(f"departure (listed): {mismatch}")
     rollouts = summary["random_policy"]
     mix = ", ".join(f"{k} {v}" for k, v in rollouts["outcomes"].items())
-    print(f"config and env match the paper on {len(spec) - len(resized)} of {len(spec)} values; check_env passed")
+    print(
+        f"config and env match the paper on {len(spec) - len(resized) - len(departed)} of {len(spec)} values;"
+        " check_env passed"
+    )
     print(f"{len(summary['assumptions'])} assumed env values (not in the spec)")
     print(f"random policy, {rollouts['episodes']} episodes: {mix}; mean length {rollouts['mean_length']:.1f} steps")
     print(f"median env step: {step_us:.1f} µs")

@@ -2,7 +2,8 @@
 plot (verdicts.png, verdicts.svg).
 
 Each ``--regime NAME:FOLDER[:CONFIGURATION]`` names a figures folder holding claims.csv, table1_results.csv and
-reference.csv, and optionally the configuration whose rows of ``--peer`` (peer.csv) join its held-out row.
+reference.csv, and optionally the configuration whose rows of ``--peer`` (peer.csv) join its held-out row. A
+folder with a departures.csv departs from the paper: its column reads ``NAME (departs: N)``.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ def add_parser(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     import pandas as pd
 
+    from replication import departures
     from replication.analysis import aggregate, forest, peers, verdicts
     from replication.outputs import save_figure, write_text
 
@@ -44,7 +46,9 @@ def run(args: argparse.Namespace) -> int:
         peer_rows = pd.DataFrame(columns=peers.COLUMNS)
         if args.peer is not None and configuration:
             peer_rows = peers.peer_rows(args.peer, configuration, PEER_LEARNERS)
-        regimes[name] = (claims, table, aggregate.load_reference(files[2]), peer_rows)
+        departed = Path(folder) / f"{departures.FILE_STEM}.csv"  # a regime that departs says so in its label
+        label = departures.column_label(name, len(pd.read_csv(departed)) if departed.is_file() else 0)
+        regimes[label] = (claims, table, aggregate.load_reference(files[2]), peer_rows)
     long = verdicts.matrix(regimes)
     write_text(args.out_md, verdicts.to_markdown(long))
     write_text(args.out_csv, verdicts.to_csv(long))

@@ -18,7 +18,7 @@ from replication.learn.sac import SAC
 from replication.learn.seeding import derive_seed
 from replication.learn.train import eval_env_seeds
 from replication.world import controllers
-from replication.world.env import MultiUAVEnv
+from replication.world.env import MultiUAVEnv, judged
 
 REFERENCE_PURPOSE = "reference"
 REFERENCE_EPISODES = 200
@@ -68,14 +68,14 @@ def trained_policy(agent: SAC) -> Policy:
 
 def final_eval(policy: Policy, cfg: Mapping, variant: str, seed: int) -> pd.DataFrame:
     """final_eval.csv of a run (ours, a peer's or the imitation's): its final policy on the held-out set."""
-    env = MultiUAVEnv(config=cfg["env"])
+    env = MultiUAVEnv(config=judged(cfg["env"]))
     rows = evaluate(policy, env, held_out_seeds(cfg["train"]["eval_episodes"]))
     return rows.assign(variant=variant, seed=seed)[FINAL_EVAL_COLUMNS]
 
 
 def reference_controllers(cfg: Mapping) -> dict[str, Policy]:
     """The three reference controllers for the env of ``cfg``; ``random`` draws from its own seeded stream."""
-    params = MultiUAVEnv(config=cfg["env"]).params
+    params = MultiUAVEnv(config=judged(cfg["env"])).params
     rng = np.random.default_rng(derive_seed(0, REFERENCE_PURPOSE))
     return {
         "random": controllers.random(params, cfg["exploration"]["action_bias"], rng),
@@ -99,7 +99,7 @@ def summarise(policy: str, rows: pd.DataFrame) -> dict:
 
 def reference_table(cfg: Mapping) -> pd.DataFrame:
     """reference.csv: every reference controller on the held-out set of ``cfg``."""
-    env = MultiUAVEnv(config=cfg["env"])
+    env = MultiUAVEnv(config=judged(cfg["env"]))
     seeds = held_out_seeds(cfg["train"]["eval_episodes"])
     rows = [summarise(name, evaluate(policy, env, seeds)) for name, policy in reference_controllers(cfg).items()]
     return pd.DataFrame(rows, columns=REFERENCE_COLUMNS)

@@ -65,7 +65,7 @@ class LoadedRun:
 def load_run(cfg: Mapping, run_dir: str | Path, variant: str | None = None) -> LoadedRun:
     """The run's model checked against the env built from ``cfg`` (and against ``variant`` if given)."""
     model_path = Path(run_dir) / MODEL_FILE
-    env = uav_env_factory(cfg)()
+    env = uav_env_factory(cfg, judging=True)()
     n_agents, obs_dim = env.observation_space.shape
     agent = load_model(model_path)  # ModelError for a missing or unreadable file
     if variant is not None and agent.variant != variant:

@@ -7,7 +7,8 @@ agents sit in the batch dimension, never in a Python loop. Both critics see the 
 agent i's own observation and action and all other agents' observations and actions.
 
 A new critic is a class with that ``forward(obs, act, need_weights=False) -> (q, weights or None)``, built as
-``Class(n_agents, obs_dim, act_dim, hidden_sizes[, heads])``; register it in ``replication/variants.py``.
+``Class(n_agents, obs_dim, act_dim, hidden_sizes[, heads], layer_norm=False)``; register it in
+``replication/variants.py``.
 """
 
 from __future__ import annotations
@@ -37,6 +38,24 @@ class TwinLinear(nn.Module):
         return torch.baddbmm(self.bias, x, self.weight)
 
 
+class TwinLayerNorm(nn.Module):
+    """LayerNorm over the features of each twin, with each twin's own gain and bias: (K, rows, f) -> same."""
+
+    def __init__(self, features: int, n: int = N_TWINS):
+        super().__init__()
+        self.features = (features,)
+        self.weight = nn.Parameter(torch.ones(n, 1, features))
+        self.bias = nn.Parameter(torch.zeros(n, 1, features))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.addcmul(self.bias, F.layer_norm(x, self.features), self.weight)
+
+
+def _norms(sizes: list[int], layer_norm: bool) -> nn.ModuleList | None:
+    """One TwinLayerNorm per hidden layer (``sac.critic_layer_norm``, a departure), or None: the paper's plain MLPs."""
+    return nn.ModuleList(TwinLayerNorm(f) for f in sizes) if layer_norm else None
+
+
 def cyclic_order(n_agents: int) -> torch.Tensor:
     """(N, N) index: row i lists agents i, i+1, ..., i+N-1 (mod N); agent i's view of the team."""
     return (torch.arange(n_agents)[:, None] + torch.arange(n_agents)[None, :]) % n_agents
@@ -45,18 +64,20 @@ def cyclic_order(n_agents: int) -> torch.Tensor:
 class BaselineCritic(nn.Module):
     """Classical double Q-network: twin MLPs on [o_i, a_i, o_j, a_j for j = i+1, ... (cyclic)]."""
 
-    def __init__(self, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int]):
+    def __init__(self, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int], layer_norm: bool = False):
         super().__init__()
         self.register_buffer("order", cyclic_order(n_agents), persistent=False)
         sizes = [n_agents * (obs_dim + act_dim), *hidden_sizes]
         self.hidden = nn.ModuleList(TwinLinear(a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True))
         self.out = TwinLinear(sizes[-1], 1)
+        self.norms = _norms(list(hidden_sizes), layer_norm)
 
     def forward(self, obs: torch.Tensor, act: torch.Tensor, need_weights: bool = False) -> tuple[torch.Tensor, None]:
         batch, n = obs.shape[:2]
         x = torch.cat((obs, act), dim=-1)[:, self.order].reshape(1, batch * n, -1).expand(N_TWINS, -1, -1)
-        for layer in self.hidden:
-            x = F.relu(layer(x), inplace=True)
+        for k, layer in enumerate(self.hidden):
+            x = layer(x) if self.norms is None else self.norms[k](layer(x))
+            x = F.relu(x, inplace=True)
         return self.out(x).view(N_TWINS, batch, n), None
 
 
@@ -68,7 +89,9 @@ class AttentionCritic(nn.Module):
     With ``need_weights`` it also returns the attention weights (2, B, heads, N, N), zero on the diagonal.
     """
 
-    def __init__(self, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int], heads: int):
+    def __init__(
+        self, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int], heads: int, layer_norm: bool = False
+    ):
         super().__init__()
         if len(hidden_sizes) != 2:
             raise ConfigError(f"sac.hidden_sizes: got {hidden_sizes}, the attention critic expects two sizes")
@@ -84,13 +107,15 @@ class AttentionCritic(nn.Module):
         self.merge_attended = nn.Parameter(torch.empty(N_TWINS, embed, merged).uniform_(-bound, bound))
         self.out = TwinLinear(merged, 1)
         self.register_buffer("self_mask", torch.eye(n_agents, dtype=torch.bool), persistent=False)
+        self.norms = _norms([embed, merged], layer_norm)  # after the encoder and after the merge layer
 
     def forward(
         self, obs: torch.Tensor, act: torch.Tensor, need_weights: bool = False
     ) -> tuple[torch.Tensor, torch.Tensor | None]:
         batch, n = obs.shape[:2]
         joint = torch.cat((obs, act), dim=-1).reshape(1, batch * n, -1).expand(N_TWINS, -1, -1)
-        e = F.relu(self.encoder(joint), inplace=True)  # (2, B*N, E)
+        e = self.encoder(joint)
+        e = F.relu(e if self.norms is None else self.norms[0](e), inplace=True)  # (2, B*N, E)
         # Twins and batch share one leading dimension, heads a strided view: (2B, heads, N, d_h). In this
         # 4-d, strided form SDPA takes its fused CPU kernel, with no copies in or out.
         split = (N_TWINS * batch, n, self.heads, self.head_dim)
@@ -101,7 +126,8 @@ class AttentionCritic(nn.Module):
         else:  # a lone agent has no one to attend to
             attended = torch.zeros_like(q)
         attended = attended.transpose(1, 2).reshape(N_TWINS, batch * n, -1)  # heads concatenated
-        x = F.relu(torch.baddbmm(self.merge_own(e), attended, self.merge_attended), inplace=True)
+        x = torch.baddbmm(self.merge_own(e), attended, self.merge_attended)
+        x = F.relu(x if self.norms is None else self.norms[1](x), inplace=True)
         weights = self._weights(q, k).view(N_TWINS, batch, self.heads, n, n) if need_weights else None
         return self.out(x).view(N_TWINS, batch, n), weights
 
@@ -115,13 +141,21 @@ class AttentionCritic(nn.Module):
         return torch.softmax(scores.masked_fill(self.self_mask[:n, :n], float("-inf")), dim=-1)
 
 
-def make_critic(variant: str, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int], heads: int):
+def make_critic(
+    variant: str,
+    n_agents: int,
+    obs_dim: int,
+    act_dim: int,
+    hidden_sizes: list[int],
+    heads: int,
+    layer_norm: bool = False,
+):
     """The critic of a variant name, as ``replication.variants.VARIANTS`` registers it."""
     if variant not in VARIANTS:
         raise ConfigError(f"variant: got {variant!r}, expected one of {', '.join(VARIANTS)}")
     spec = VARIANTS[variant]
     extra = (heads,) if spec.takes_heads else ()
-    return spec.critic_class()(n_agents, obs_dim, act_dim, hidden_sizes, *extra)
+    return spec.critic_class()(n_agents, obs_dim, act_dim, hidden_sizes, *extra, layer_norm=layer_norm)
 
 
 def attention_entropy(weights: torch.Tensor) -> torch.Tensor:

@@ -19,6 +19,7 @@ def save_model(path: str | Path, agent: SAC, config_hash: str) -> None:
         "shape": dict(agent.shape),
         "hidden_sizes": list(agent.params.hidden_sizes),
         "attention_heads": agent.params.attention_heads,
+        **({"critic_layer_norm": True} if agent.params.critic_layer_norm else {}),  # only where it departs
         "config_hash": config_hash,
         "actor": agent.actor.state_dict(),
         "critic": agent.critic.state_dict(),
@@ -49,7 +50,11 @@ def load_model(
     for key, (want, got) in checks.items():
         if want is not None and want != got:
             raise ModelError(f"model file {path}: {key} is {got!r}, expected {want!r}")
-    params = SACParams(hidden_sizes=tuple(payload["hidden_sizes"]), attention_heads=payload["attention_heads"])
+    params = SACParams(
+        hidden_sizes=tuple(payload["hidden_sizes"]),
+        attention_heads=payload["attention_heads"],
+        critic_layer_norm=payload.get("critic_layer_norm", False),
+    )
     agent = SAC(payload["variant"], shape["n_agents"], shape["obs_dim"], shape["act_dim"], params)
     agent.actor.load_state_dict(payload["actor"])
     agent.critic.load_state_dict(payload["critic"])

@@ -5,12 +5,19 @@ with a' ~ pi(o') for every agent; critic loss 1/2 [MSE(Q_1, y) + MSE(Q_2, y)]; a
 mean_i(alpha * log pi(a_i | o_i) - min_k Q_k(o, a)_i) with every agent's action resampled; Polyak
 averaging of the target critic with rate tau. alpha is fixed. d is termination only: a truncated
 (step-limit) transition bootstraps.
+
+Departures from the paper, each off by default (paper/spec.yaml lists them): ``n_step`` > 1 (the target sums the
+n discounted rewards and bootstraps with gamma^k, k <= n, the steps the transition spans); ``alpha: auto`` (alpha
+learned towards the target entropy -act_dim, starting at the paper's 0.2); ``critic_layer_norm`` (see
+critics.py). And one assumption the paper leaves open, ``actor_gradient``: ``all`` differentiates Q_i through
+every agent's resampled action, ``own`` through a_i only (MADDPG/MAAC style).
 """
 
 from __future__ import annotations
 
 import copy
 import dataclasses
+import math
 from collections.abc import Mapping
 
 import torch
@@ -30,9 +37,12 @@ class SACParams:
     hidden_sizes: tuple[int, ...] = (256, 256)
     actor_lr: float = 3e-4
     critic_lr: float = 3e-4
-    alpha: float = 0.2
+    alpha: float | str = 0.2  # a number, or "auto" (a departure: learned)
     reward_scale: float = 0.25
     attention_heads: int = 2
+    n_step: int = 1
+    critic_layer_norm: bool = False
+    actor_gradient: str = "all"  # "all" or "own"
 
     @classmethod
     def from_config(cls, sac_cfg: Mapping) -> SACParams:
@@ -46,6 +56,10 @@ def _adam(params, lr: float) -> torch.optim.Adam:
     return torch.optim.Adam(params, lr=lr, fused=True)
 
 
+AUTO_ALPHA = "auto"
+INITIAL_ALPHA = 0.2  # where a learned alpha starts: the paper's fixed value
+
+
 class SAC:
     """Actor, twin critic, target critic and their optimisers, with one-step update methods."""
 
@@ -54,12 +68,26 @@ class SAC:
         self.shape = {"n_agents": n_agents, "obs_dim": obs_dim, "act_dim": act_dim}
         hidden = list(params.hidden_sizes)
         self.actor = Actor(obs_dim, act_dim, hidden)
-        self.critic = make_critic(variant, n_agents, obs_dim, act_dim, hidden, params.attention_heads)
+        self.critic = make_critic(
+            variant, n_agents, obs_dim, act_dim, hidden, params.attention_heads, params.critic_layer_norm
+        )
         self.target_critic = copy.deepcopy(self.critic).requires_grad_(False)
         self.actor_optimizer = _adam(self.actor.parameters(), params.actor_lr)
         self.critic_optimizer = _adam(self.critic.parameters(), params.critic_lr)
         self._critic_params = list(self.critic.parameters())
         self._target_params = list(self.target_critic.parameters())
+        self.learns_alpha = params.alpha == AUTO_ALPHA
+        if self.learns_alpha:
+            self.target_entropy = -float(act_dim)
+            self.log_alpha = torch.tensor(math.log(INITIAL_ALPHA), requires_grad=True)
+            self.alpha_optimizer = torch.optim.Adam([self.log_alpha], lr=params.actor_lr)
+        if params.actor_gradient == "own":
+            self._own_slot = torch.eye(n_agents, dtype=torch.bool)[None, :, :, None]  # (1, copy i, agent j, 1)
+
+    @property
+    def alpha(self) -> float:
+        """The entropy coefficient: the paper's fixed value, or the learned one."""
+        return self.log_alpha.detach().exp().item() if self.learns_alpha else self.params.alpha
 
     @torch.no_grad()
     def act(self, obs: torch.Tensor, deterministic: bool = False) -> torch.Tensor:
@@ -72,18 +100,24 @@ class SAC:
         return self.actor.sample_before_squash(obs)
 
     @torch.no_grad()
-    def td_target(self, reward, next_obs, terminated) -> torch.Tensor:
-        """y (B, N) for every agent: its reward (the team's, or its own), scaled, plus the discounted soft value."""
+    def td_target(self, reward, next_obs, terminated, discount=None) -> torch.Tensor:
+        """y (B, N) for every agent: its reward (the team's, or its own), scaled, plus the discounted soft value.
+
+        ``discount`` (B,): gamma^k of n-step transitions (k the steps each spans); None: one step, gamma.
+        """
         p = self.params
         next_action, next_log_prob = self.actor.sample(next_obs)
         target_q, _ = self.target_critic(next_obs, next_action)
-        soft_value = target_q.min(dim=0).values - p.alpha * next_log_prob  # (B, N)
+        soft_value = target_q.min(dim=0).values - self.alpha * next_log_prob  # (B, N)
         reward = reward if reward.dim() == 2 else reward[:, None]  # (B, N) per agent, or the team's (B,)
-        return p.reward_scale * reward + p.gamma * (1.0 - terminated)[:, None] * soft_value
+        bootstrap = p.gamma if discount is None else discount[:, None]
+        return p.reward_scale * reward + bootstrap * (1.0 - terminated)[:, None] * soft_value
 
-    def update_critic(self, obs, action, reward, next_obs, terminated) -> tuple[float, float | None, float]:
+    def update_critic(
+        self, obs, action, reward, next_obs, terminated, discount=None
+    ) -> tuple[float, float | None, float]:
         """One gradient step on the twin critic; returns (loss, attention entropy or None, mean Q of the batch)."""
-        y = self.td_target(reward, next_obs, terminated)
+        y = self.td_target(reward, next_obs, terminated, discount)
         q, weights = self.critic(obs, action, need_weights=True)
         loss = 0.5 * (F.mse_loss(q[0], y) + F.mse_loss(q[1], y))
         self.critic_optimizer.zero_grad(set_to_none=True)
@@ -92,18 +126,37 @@ class SAC:
         entropy = None if weights is None else float(attention_entropy(weights))
         return loss.item(), entropy, q.detach().mean().item()
 
+    def policy_q(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        """Q (2, B, N) of the actor loss: through every agent's action (``all``) or agent i's own only (``own``)."""
+        if self.params.actor_gradient != "own":
+            return self.critic(obs, action)[0]
+        batch, n = obs.shape[:2]
+        # Copy i of the joint action carries agent i's action with its gradient and the others' detached.
+        joint = torch.where(self._own_slot, action[:, None], action.detach()[:, None])  # (B, copy, agent, act)
+        copies = obs[:, None].expand(batch, n, *obs.shape[1:]).reshape(batch * n, *obs.shape[1:])
+        q = self.critic(copies, joint.reshape(batch * n, n, -1))[0].view(-1, batch, n, n)
+        return q.diagonal(dim1=2, dim2=3)  # Q_i from copy i
+
     def update_actor(self, obs) -> tuple[float, float]:
-        """One gradient step on the actor through the (frozen) critic; returns (loss, mean log-probability)."""
+        """One gradient step on the actor through the (frozen) critic; returns (loss, mean log-probability).
+
+        With a learned alpha, one step on log alpha follows, towards the target entropy.
+        """
         self.critic.requires_grad_(False)  # no weight gradients for the critic in this pass
         try:
             action, log_prob = self.actor.sample(obs)
-            q, _ = self.critic(obs, action)
-            loss = (self.params.alpha * log_prob - q.min(dim=0).values).mean()
+            q = self.policy_q(obs, action)
+            loss = (self.alpha * log_prob - q.min(dim=0).values).mean()
             self.actor_optimizer.zero_grad(set_to_none=True)
             loss.backward()
             self.actor_optimizer.step()
         finally:
             self.critic.requires_grad_(True)
+        if self.learns_alpha:
+            alpha_loss = -(self.log_alpha.exp() * (log_prob.detach() + self.target_entropy)).mean()
+            self.alpha_optimizer.zero_grad(set_to_none=True)
+            alpha_loss.backward()
+            self.alpha_optimizer.step()
         return loss.item(), log_prob.detach().mean().item()
 
     @torch.no_grad()
@@ -119,6 +172,11 @@ class SAC:
             "target_critic": self.target_critic.state_dict(),
             "actor_optimizer": self.actor_optimizer.state_dict(),
             "critic_optimizer": self.critic_optimizer.state_dict(),
+            **(
+                {"log_alpha": self.log_alpha.detach(), "alpha_optimizer": self.alpha_optimizer.state_dict()}
+                if self.learns_alpha
+                else {}
+            ),
         }
 
     def load_state_dict(self, state: dict) -> None:
@@ -127,3 +185,7 @@ class SAC:
         self.target_critic.load_state_dict(state["target_critic"])
         self.actor_optimizer.load_state_dict(state["actor_optimizer"])
         self.critic_optimizer.load_state_dict(state["critic_optimizer"])
+        if self.learns_alpha:
+            with torch.no_grad():
+                self.log_alpha.copy_(state["log_alpha"])
+            self.alpha_optimizer.load_state_dict(state["alpha_optimizer"])

@@ -38,11 +38,11 @@ from replication.contracts import (
 )
 from replication.errors import CheckpointError, ConfigError, NonFiniteLoss
 from replication.learn.model import save_model
-from replication.learn.replay import ReplayBuffer
+from replication.learn.replay import NStepWindow, ReplayBuffer
 from replication.learn.sac import SAC, SACParams
 from replication.learn.seeding import derive_seed
 from replication.outputs import atomic_path, write_text
-from replication.world.env import MultiUAVEnv
+from replication.world.env import MultiUAVEnv, judged
 
 CHECKPOINT_FORMAT = 2  # 2: diagnostics rows
 EVAL_PURPOSE = "eval"  # evaluation env seeds depend on this purpose only: the same for every run
@@ -89,9 +89,10 @@ def eval_env_seeds(count: int) -> list[int]:
     return [derive_seed(0, EVAL_PURPOSE, k) for k in range(count)]
 
 
-def uav_env_factory(cfg: Mapping) -> Callable[[], gym.Env]:
-    """The paper's environment built from the config ``env`` section."""
-    return lambda: MultiUAVEnv(config=cfg["env"])
+def uav_env_factory(cfg: Mapping, judging: bool = False) -> Callable[[], gym.Env]:
+    """The paper's environment built from the config ``env`` section; ``judging``: under the paper's episode rules."""
+    env_cfg = judged(cfg["env"]) if judging else cfg["env"]
+    return lambda: MultiUAVEnv(config=env_cfg)
 
 
 def _outcome(info: Mapping, terminated: bool, truncated: bool) -> str:
@@ -110,8 +111,8 @@ class Trainer:
         self.cfg, self.variant, self.seed = cfg, variant, int(seed)
         self.hash = config_hash(cfg)
         self.schedule = Schedule.from_config(cfg)
-        make_env = env_factory or uav_env_factory(cfg)
-        self.env, self.eval_env = make_env(), make_env()
+        self.env = (env_factory or uav_env_factory(cfg))()
+        self.eval_env = (env_factory or uav_env_factory(cfg, judging=True))()
         n, obs_dim = self.env.observation_space.shape
         self.n_agents, self.act_dim = n, self.env.action_space.shape[1]
         if len(self.schedule.action_bias) != self.act_dim:
@@ -122,7 +123,11 @@ class Trainer:
         torch.manual_seed(derive_seed(seed, "torch"))
         self.agent = SAC(variant, n, obs_dim, self.act_dim, SACParams.from_config(cfg["sac"]))
         self.per_agent_reward = cfg["sac"]["reward_assignment"] == "per_agent"
-        self.buffer = ReplayBuffer(cfg["sac"]["buffer_size"], n, obs_dim, self.act_dim, self.per_agent_reward)
+        n_step = self.agent.params.n_step
+        self.buffer = ReplayBuffer(
+            cfg["sac"]["buffer_size"], n, obs_dim, self.act_dim, self.per_agent_reward, with_discount=n_step > 1
+        )
+        self.n_step = NStepWindow(n_step, self.agent.params.gamma) if n_step > 1 else None
         self.rng = np.random.default_rng(derive_seed(seed, "exploration"))
         self.episode = 0  # episodes completed
         self.env_steps = 0
@@ -198,7 +203,7 @@ class Trainer:
         while True:
             action = self._train_action(obs)
             next_obs, reward, terminated, truncated, info = self.env.step(action)
-            self.buffer.add(obs, action, self._stored_reward(reward, info), next_obs, terminated)
+            self._store(obs, action, self._stored_reward(reward, info), next_obs, terminated, terminated or truncated)
             obs = next_obs
             total += float(reward)
             steps += 1
@@ -228,6 +233,14 @@ class Trainer:
             "actor_loss": _mean_or_nan(losses["actor"]),
             "attention_entropy": _mean_or_nan(losses["entropy"]),
         }
+
+    def _store(self, obs, action, reward, next_obs, terminated: bool, episode_over: bool) -> None:
+        """Into the replay: this step's transition, or the n-step transitions it completes (``sac.n_step`` > 1)."""
+        if self.n_step is None:
+            self.buffer.add(obs, action, reward, next_obs, terminated)
+            return
+        for transition in self.n_step.push(obs, action, reward, next_obs, terminated, episode_over):
+            self.buffer.add(*transition)
 
     def _stored_reward(self, reward: float, info: Mapping):
         """What the replay buffer keeps: the team reward, or each agent's own (``sac.reward_assignment``)."""

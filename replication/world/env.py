@@ -39,6 +39,9 @@ class RewardParams:
     boundary_coef: float = 2.0
     boundary_decay: float = 20.0
     motion_reward: str = "commanded"  # speed and movement terms on the "commanded" speed or the actual "displacement"
+    proximity_coef: float = 0.0  # departure: potential-based proximity shaping c (the paper's reward has none)
+    proximity_distance: float = 60.0  # assumed with it: d_0, the gap (px) below which the potential falls
+    shaping_gamma: float = 0.98  # the discount of the shaping term F = gamma Phi(s') - Phi(s): sac.gamma
 
 
 @dataclasses.dataclass(frozen=True)
@@ -64,6 +67,7 @@ class EnvParams:
     observation_frame: str = "world"  # offsets as world (dx/W, dy/H) or "heading" (forward/left over D)
     obstacle_gap_scale: float = 0.0  # 0: obstacle gaps over D; > 0: gap / this many px, capped at 1
     lethal_walls: bool = False  # a UAV touching a wall ends the episode as a collision (collision_wall)
+    on_collision: str = "terminate"  # the paper's: a collision ends the episode; departure: "push_back"
     reward: RewardParams = RewardParams()
 
     @classmethod
@@ -77,6 +81,23 @@ class EnvParams:
     def obs_dim(self) -> int:
         """Own state (5) + target (3) + each obstacle (3) + each other UAV (4)."""
         return 5 + 3 + 3 * self.n_obstacles + 4 * (self.n_uavs - 1)
+
+
+# Training-only behaviours, each a departure from the paper (paper/spec.yaml), and the paper's setting of each.
+TRAINING_ONLY = {"on_collision": "terminate"}
+TRAINING_ONLY_REWARD = {"proximity_coef": 0.0}
+
+
+def judged(env_cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """The env config under the paper's episode rules: the held-out test, references and recordings never depart.
+
+    A departure may change how the learners train (crash-tolerant episodes, proximity shaping), never how they
+    are judged: here the first collision ends the episode and the reward is the paper's.
+    """
+    cfg = {**env_cfg, **{k: v for k, v in TRAINING_ONLY.items() if k in env_cfg}}
+    if "reward" in cfg:
+        cfg["reward"] = {**cfg["reward"], **{k: v for k, v in TRAINING_ONLY_REWARD.items() if k in cfg["reward"]}}
+    return cfg
 
 
 class MultiUAVEnv(gym.Env):
@@ -128,7 +149,8 @@ class MultiUAVEnv(gym.Env):
     ``obstacles`` ((M, 3): x, y, r), ``outcome`` (one of running, success, collision_obstacle,
     collision_uav, collision_wall, timeout), ``coverage`` (share of ``coverage_cell``-sized grid cells visited
     so far), ``agent_rewards`` ((N,): each UAV's own terms summed and divided, r_i; they sum to the team
-    reward), ``wall_contact`` ((N,) bool: the UAV's disc touches a wall after this step).
+    reward), ``wall_contact`` ((N,) bool: the UAV's disc touches a wall after this step), ``collided`` ((N,) bool:
+    the UAVs that collided this step).
 
     ## Assumption knobs
     ``obstacle_order`` ("placement": the obstacle blocks in placement order; "nearest": each UAV sees its
@@ -138,6 +160,12 @@ class MultiUAVEnv(gym.Env):
     that matter span the whole range), ``lethal_walls`` (see episode end), ``reward.motion_reward``
     ("commanded": the speed and movement terms use the speed v; "displacement": the distance actually
     moved this step, so a UAV pushed against a wall earns less for not moving).
+
+    ## Departure knobs (training only: ``judged`` puts the paper's rules back for every test)
+    ``on_collision`` ("terminate", the paper's; "push_back": each UAV that collides takes the collision penalty
+    and returns to where it was before the step, and the episode goes on to success or timeout) and
+    ``reward.proximity_coef`` (c > 0 adds the potential-based term gamma Phi(s') - Phi(s) per UAV, Phi = -c sum
+    max(0, 1 - gap / proximity_distance) over its obstacles and other UAVs, gamma = ``reward.shaping_gamma``).
 
     ## Arguments
     ``gym.make("replication/MultiUAV-v0", params=EnvParams(...), render_mode="rgb_array")``, or
@@ -166,6 +194,9 @@ class MultiUAVEnv(gym.Env):
         self._scale_rel = np.array([1.0 / p.world_width, 1.0 / p.world_height])
         self._action_scale = np.array([p.max_speed_change, p.max_turn_rate])
         self._set_step_constants()
+        self._shaped = p.reward.proximity_coef != 0
+        self.term_names = rewards.TERM_NAMES + ((rewards.SHAPING_TERM,) if self._shaped else ())
+        self._potential = np.zeros(n)
         self._action_shape = self.action_space.shape
         speed_range = p.speed_max - p.speed_min
         self._own_scale = np.array([1.0 / p.world_width, 1.0 / p.world_height, 1.0 / speed_range])
@@ -262,8 +293,10 @@ class MultiUAVEnv(gym.Env):
         self._mark_visited()
         delta, dist, gap = self._measure()
         self._dist = dist[:, 0]
+        if self._shaped:
+            self._potential = self._proximity_potential(gap)
         obs = self._observation(delta, gap, np.cos(self._heading), np.sin(self._heading))
-        return obs, self._info(np.zeros((len(rewards.TERM_NAMES), p.n_uavs)))
+        return obs, self._info(np.zeros((len(self.term_names), p.n_uavs)))
 
     # ------------------------------------------------------------------ step
     def _check_action(self, action) -> np.ndarray:
@@ -282,7 +315,8 @@ class MultiUAVEnv(gym.Env):
         p, r = self.params, self._k
         m = p.n_obstacles
         speed, heading, pos = self._speed, self._heading, self._pos
-        start = pos.copy() if r.motion_reward == "displacement" else None
+        push_back = p.on_collision == "push_back"
+        start = pos.copy() if r.motion_reward == "displacement" or push_back else None
         np.minimum(np.maximum(speed + a[:, 0], self._speed_min), self._speed_max, out=speed)
         np.mod(heading + a[:, 1] + self._pi, self._two_pi, out=heading)
         heading -= self._pi
@@ -294,18 +328,24 @@ class MultiUAVEnv(gym.Env):
         self._mark_visited()
 
         delta, dist, gap = self._measure()
+        if push_back:
+            collided, (delta, dist, gap) = self._push_back(start, self._hits(gap))
+            no_hit = np.zeros(p.n_uavs, dtype=bool)
+            hits = (no_hit, no_hit, no_hit)
+        else:
+            hits = self._hits(gap)
         prev_dist, target_dist = self._dist, dist[:, 0]
         self._dist = target_dist
-        nearest_obstacle_gap = gap[:, 1 : 1 + m].min(axis=1) if m else np.full(p.n_uavs, np.inf)
         nearest_uav_gap = gap[:, 1 + m :].min(axis=1)
         wall_gap = np.minimum(pos - self._low, self._high - pos).min(axis=1)
-        hit_wall = wall_gap <= 0 if p.lethal_walls else np.zeros(p.n_uavs, dtype=bool)
         reached = target_dist < self._target_radius
-        collided = self._end_episode(nearest_obstacle_gap < 0, nearest_uav_gap < 0, hit_wall, reached)
+        ended_by = self._end_episode(*hits, reached)
+        if not push_back:
+            collided = ended_by
         nearest_uav = nearest_uav_gap + self._uav_diameter  # centre distance; inf for a lone UAV
         moved = speed if start is None else np.hypot(*(pos - start).T)  # px this step
 
-        terms = np.empty((len(rewards.TERM_NAMES), p.n_uavs))
+        terms = np.empty((len(self.term_names), p.n_uavs))
         terms[0] = rewards.alignment_reward(cos_h, sin_h, delta[:, 0], target_dist, r.alignment_coef)
         terms[1] = rewards.speed_reward(moved, r.v_opt, self._speed_max, r.speed_coef)
         terms[2] = rewards.movement_reward(moved, self._speed_max, r.movement_coef)
@@ -316,11 +356,49 @@ class MultiUAVEnv(gym.Env):
         terms[7] = rewards.formation_reward(nearest_uav, r.formation_distance, r.formation_coef)
         terms[8] = rewards.collision_penalty(collided, r.collision_penalty)
         terms[9] = rewards.boundary_penalty(wall_gap, r.boundary_coef, r.boundary_decay)
+        if self._shaped:
+            potential = self._proximity_potential(gap)
+            terms[10] = rewards.shaping_reward(potential, self._potential, r.shaping_gamma)
+            self._potential = potential
         reward = float(terms.sum()) / p.reward.divisor
         terminated = self._outcome in TERMINAL
         truncated = self._outcome == "timeout"
         obs = self._observation(delta, gap, cos_h, sin_h)
-        return obs, reward, terminated, truncated, self._info(terms, wall_gap <= 0)
+        return obs, reward, terminated, truncated, self._info(terms, wall_gap <= 0, collided)
+
+    def _hits(self, gap: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Which UAVs hit an obstacle, another UAV, or (with ``lethal_walls``) a wall, from the edge gaps."""
+        p, m = self.params, self.params.n_obstacles
+        hit_obstacle = gap[:, 1 : 1 + m].min(axis=1) < 0 if m else np.zeros(p.n_uavs, dtype=bool)
+        hit_uav = gap[:, 1 + m :].min(axis=1) < 0
+        if p.lethal_walls:
+            hit_wall = np.minimum(self._pos - self._low, self._high - self._pos).min(axis=1) <= 0
+        else:
+            hit_wall = np.zeros(p.n_uavs, dtype=bool)
+        return hit_obstacle, hit_uav, hit_wall
+
+    def _push_back(self, start: np.ndarray, hits) -> tuple[np.ndarray, tuple]:
+        """Crash-tolerant step (``on_collision: push_back``): every UAV that collided returns to where it was.
+
+        Returning one UAV can put it in another's new path, so this repeats until no UAV collides; the positions
+        before the step were collision-free, so it ends within N rounds. Returns which UAVs collided (each takes
+        the collision penalty once) and the measurements of the final positions.
+        """
+        collided = np.zeros(self.params.n_uavs, dtype=bool)
+        hit = hits[0] | hits[1] | hits[2]
+        measured = None
+        while np.count_nonzero(hit & ~collided):
+            collided |= hit
+            self._pos[collided] = start[collided]
+            measured = self._measure()
+            hit_obstacle, hit_uav, hit_wall = self._hits(measured[2])
+            hit = hit_obstacle | hit_uav | hit_wall
+        return collided, measured if measured is not None else self._measure()
+
+    def _proximity_potential(self, gap: np.ndarray) -> np.ndarray:
+        """Phi_i over UAV i's obstacles and other UAVs (its own column is +inf: it counts for nothing)."""
+        r = self._k
+        return rewards.proximity_potential(gap[:, 1:], r.proximity_coef, r.proximity_distance)
 
     def _end_episode(self, hit_obstacle, hit_uav, hit_wall, reached) -> np.ndarray:
         """Set the outcome (a collision beats reaching the target); return which UAVs collided."""
@@ -395,10 +473,13 @@ class MultiUAVEnv(gym.Env):
         c, s = cos_h[:, None], sin_h[:, None]
         return np.stack((c * theirs[..., 0] + s * theirs[..., 1], c * theirs[..., 1] - s * theirs[..., 0]), axis=-1)
 
-    def _info(self, terms: np.ndarray, at_wall: np.ndarray | None = None) -> dict[str, Any]:
+    def _info(
+        self, terms: np.ndarray, at_wall: np.ndarray | None = None, collided: np.ndarray | None = None
+    ) -> dict[str, Any]:
         n = self.params.n_uavs
         return {
-            "reward_terms": dict(zip(rewards.TERM_NAMES, terms)),  # noqa: B905 (lengths equal by construction)
+            "reward_terms": dict(zip(self.term_names, terms)),  # noqa: B905 (lengths equal by construction)
+            "collided": np.zeros(n, dtype=bool) if collided is None else collided,  # UAVs that collided this step
             "agent_rewards": terms.sum(axis=0) / self.params.reward.divisor,  # r_i: UAV i's terms, divided
             "wall_contact": np.zeros(n, dtype=bool) if at_wall is None else at_wall,  # disc touching a wall
             "uav_state": self._state.copy(),

@@ -77,3 +77,19 @@ TERM_NAMES = (
     "collision",
     "boundary",
 )
+
+SHAPING_TERM = "proximity"  # appended to TERM_NAMES only where env.reward.proximity_coef is set (a departure)
+
+
+def proximity_potential(gaps: np.ndarray, coef: float, distance: float) -> np.ndarray:
+    """Phi_i = -coef * sum_j max(0, 1 - gap_ij / distance) over the obstacles and other UAVs j of each UAV i.
+
+    ``gaps`` (N, bodies) are edge gaps in px (+inf where a body is not counted); the shaping term built from it,
+    gamma Phi(s') - Phi(s), is potential-based (Ng, Harada & Russell 1999), so it keeps the optimal policy.
+    """
+    return -coef * np.maximum(1.0 - gaps * (1.0 / distance), _ZERO).sum(axis=1)
+
+
+def shaping_reward(potential: np.ndarray, prev_potential: np.ndarray, gamma: float) -> np.ndarray:
+    """F_i = gamma * Phi_i(s') - Phi_i(s), per UAV: the potential-based proximity shaping term."""
+    return gamma * potential - prev_potential

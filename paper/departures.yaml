@@ -1,0 +1,22 @@
+# Screening of the departures (issue "Beyond the paper"): each scenario of paper/scenarios/dep_*.yaml switches on
+# departure knobs, each listed under its `departures:` with a reason, on top of the competent configuration,
+# baseline critic x 2 seeds, the paper's 300 episodes:
+#   snakemake -j2 scenarios --configfile paper/departures.yaml
+# The main config here is competent itself (its values below are paper/scenarios/competent.yaml's, a test keeps
+# them equal), so every scenario file names only what it changes. Outputs: results/departures/NAME/,
+# figures/departures/NAME/ and the summary figures/departures/summary.{csv,md}. Every held-out test, reference
+# and claim runs under the paper's episode rules (the first collision ends the episode, the paper's reward).
+results: results/departures
+figures: figures/departures
+variants: [baseline]
+seeds: [0, 1]
+record: {seeds: [0]}
+regimes: []
+scenarios: [competent, dep_n_step, dep_alpha_auto, dep_layer_norm, dep_proximity, dep_push_back, own_gradient]
+env:
+  obstacle_order: nearest
+  observation_frame: heading
+  obstacle_gap_scale: 100
+  reward: {distance_coef: 15, progress_coef: 60, formation_coef: 0, motion_reward: displacement}
+sac: {reward_assignment: per_agent}
+exploration: {noise_placement: before_tanh}

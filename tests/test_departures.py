@@ -1,0 +1,348 @@
+"""Departures from the paper: each knob's default is the paper's behaviour and its alternative does what it says;
+the DAG and validate-env accept exactly the listed departures; every output of a departing configuration says so;
+the test never departs (held-out episodes run under the paper's rules)."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+import yaml
+from conftest import ROOT, copy_repo, snakemake
+
+from replication import cli, config, departures
+from replication.checks import validate_env as validate
+from replication.learn import train
+from replication.learn.replay import NStepWindow
+from replication.learn.sac import INITIAL_ALPHA, SAC, SACParams
+from replication.world.env import EnvParams, MultiUAVEnv, RewardParams, judged
+
+SPEC = validate.load_spec(ROOT / "paper" / "spec.yaml")
+SMOKE = ("--configfile", "tests/smoke.yaml")
+
+
+# ---------------------------------------------------------------- n-step returns
+def test_n_step_window_sums_discounted_rewards_and_masks_only_a_termination():
+    window = NStepWindow(3, 0.5)
+    obs = [np.full((2, 1), float(t)) for t in range(6)]
+    out = []
+    for t, r in enumerate([1.0, 2.0, 4.0, 8.0]):
+        out += window.push(obs[t], t, r, obs[t + 1], terminated=t == 3, episode_over=t == 3)
+    # (action, return, next obs, terminated, discount): full windows bootstrap after 3 steps; the last two are cut
+    # by the termination at step 3, which masks the bootstrap of every transition that reaches it.
+    got = [(a, float(ret), float(nxt[0, 0]), term, disc) for _, a, ret, nxt, term, disc in out]
+    assert got == [
+        (0, 1 + 0.5 * 2 + 0.25 * 4, 3.0, False, 0.125),
+        (1, 2 + 0.5 * 4 + 0.25 * 8, 4.0, True, 0.125),
+        (2, 4 + 0.5 * 8, 4.0, True, 0.25),
+        (3, 8.0, 4.0, True, 0.5),
+    ]
+    assert not window.pending
+
+
+def test_n_step_window_bootstraps_a_truncated_episode_and_keeps_per_agent_rewards():
+    window = NStepWindow(2, 0.9)
+    first = window.push("o0", "a0", np.array([1.0, 3.0]), "o1", terminated=False, episode_over=False)
+    assert first == []
+    out = window.push("o1", "a1", np.array([2.0, 0.0]), "o2", terminated=False, episode_over=True)  # timeout
+    (o0, _, r0, n0, t0, d0), (o1, _, r1, n1, t1, d1) = out
+    np.testing.assert_allclose(r0, [1 + 0.9 * 2, 3.0])
+    assert (o0, n0, t0, d0) == ("o0", "o2", False, pytest.approx(0.81))
+    assert (o1, n1, t1, d1) == ("o1", "o2", False, pytest.approx(0.9)) and list(r1) == [2.0, 0.0]
+
+
+def test_td_target_bootstraps_with_each_transition_s_own_discount():
+    torch.manual_seed(0)
+    agent = SAC("baseline", 3, 31, 2, SACParams(hidden_sizes=(16, 16), n_step=3))
+    next_obs, reward, terminated = torch.rand(4, 3, 31), torch.rand(4), torch.tensor([0.0, 0.0, 1.0, 0.0])
+    discount = torch.tensor([0.98**3, 0.98**2, 0.98**3, 0.98])
+    torch.manual_seed(1)
+    y = agent.td_target(reward, next_obs, terminated, discount)
+    torch.manual_seed(1)  # the same next actions: the soft value is recovered from the one-step target
+    one_step = agent.td_target(reward, next_obs, terminated)
+    soft_value = (one_step - 0.25 * reward[:, None]) / 0.98
+    expected = 0.25 * reward[:, None] + discount[:, None] * (1 - terminated)[:, None] * soft_value
+    torch.testing.assert_close(y, expected)
+    torch.testing.assert_close(y[2], 0.25 * reward[2].expand(3))  # a termination never bootstraps
+
+
+def _smoke(overlay: dict) -> dict:
+    return config.validate(config.deep_merge(config.load(["config.yaml", "tests/smoke.yaml"]), overlay))
+
+
+def test_n_step_training_stores_n_step_transitions_and_runs(tmp_path):
+    trainer = train.Trainer(_smoke({"sac": {"n_step": 3, "episodes": 2}}), "baseline", 0)
+    trainer.train(progress=False)
+    size = trainer.buffer.size
+    assert size == trainer.env_steps  # every step becomes one transition once its episode ends
+    discounts = set(trainer.buffer.discount[:size].tolist())
+    allowed = {float(np.float32(0.98**k)) for k in (1, 2, 3)}
+    assert discounts <= allowed and float(np.float32(0.98**3)) in discounts
+
+
+# ---------------------------------------------------------------- crash-tolerant episodes
+def into_obstacle(**params) -> MultiUAVEnv:
+    """UAV 0 flying at full speed into an obstacle 30 px ahead; the others parked far from everything."""
+    env = MultiUAVEnv(params=EnvParams(**params))
+    env.reset(seed=0)
+    env._obstacles[:] = [[400.0, 300.0, 20.0]] + [[700.0, 80.0 + 110 * k, 20.0] for k in range(4)]
+    env._bodies[1:6] = env._obstacles[:, :2]
+    env._target[:] = [100.0, 560.0, 40.0]
+    env._bodies[0] = env._target[:2]
+    env._state[:] = [[350.0, 300.0, 30.0, 0.0], [150.0, 100.0, 5.0, 0.0], [150.0, 300.0, 5.0, math.pi]]
+    return env
+
+
+def test_push_back_returns_the_uav_outside_the_obstacle_and_penalises_it_once():
+    env = into_obstacle(on_collision="push_back")
+    before = env._state[:, :2].copy()
+    _, reward, terminated, truncated, info = env.step(np.zeros((3, 2), np.float32))
+    assert not terminated and not truncated and info["outcome"] == "running"
+    np.testing.assert_array_equal(info["uav_state"][0, :2], before[0])  # back where it was
+    gap = np.hypot(*(info["uav_state"][0, :2] - env._obstacles[0, :2])) - 20.0 - 10.0
+    assert gap >= 0
+    assert list(info["collided"]) == [True, False, False]
+    np.testing.assert_array_equal(info["reward_terms"]["collision"], [-150.0, 0.0, 0.0])
+    paper = into_obstacle()  # the paper's rule: the same step ends the episode as a collision
+    _, _, terminated, _, info = paper.step(np.zeros((3, 2), np.float32))
+    assert terminated and info["outcome"] == "collision_obstacle"
+    np.testing.assert_array_equal(info["reward_terms"]["collision"], [-150.0, 0.0, 0.0])
+
+
+def test_push_back_episodes_end_only_on_success_or_timeout():
+    env = MultiUAVEnv(params=EnvParams(on_collision="push_back", max_steps=120))
+    rng = np.random.default_rng(0)
+    collisions = 0
+    for seed in range(4):
+        env.reset(seed=seed)
+        while True:
+            _, _, terminated, truncated, info = env.step(rng.uniform(-1, 1, (3, 2)).astype(np.float32))
+            collisions += int(info["collided"].sum())
+            gaps = env._measure()[2][:, 1:]
+            assert np.all(gaps >= 0), "no UAV is ever left inside an obstacle or another UAV"
+            if terminated or truncated:
+                break
+        assert info["outcome"] in ("success", "timeout")
+    assert collisions > 0
+
+
+# ---------------------------------------------------------------- proximity shaping
+def _potential(info, coef, d0) -> np.ndarray:
+    """Phi_i from an info dict, computed here from the positions (not with the env's own code)."""
+    pos, obstacles = info["uav_state"][:, :2], info["obstacles"]
+    gaps = [np.hypot(*(pos[:, None] - obstacles[None, :, :2]).transpose(2, 0, 1)) - obstacles[None, :, 2] - 10.0]
+    uav = np.hypot(*(pos[:, None] - pos[None]).transpose(2, 0, 1)) - 20.0
+    np.fill_diagonal(uav, np.inf)
+    gaps = np.concatenate([gaps[0], uav], axis=1)
+    return -coef * np.maximum(0.0, 1.0 - gaps / d0).sum(axis=1)
+
+
+def test_proximity_shaping_telescopes_to_the_potential_difference_at_gamma_1():
+    coef, d0 = 5.0, 80.0
+    env = MultiUAVEnv(
+        params=EnvParams(reward=RewardParams(proximity_coef=coef, proximity_distance=d0, shaping_gamma=1.0))
+    )
+    rng = np.random.default_rng(3)
+    for seed in range(5):
+        _, info = env.reset(seed=seed)
+        start, total = _potential(info, coef, d0), np.zeros(3)
+        while True:
+            _, _, terminated, truncated, info = env.step(rng.uniform(-1, 1, (3, 2)).astype(np.float32))
+            total += info["reward_terms"]["proximity"]
+            if terminated or truncated:
+                break
+        np.testing.assert_allclose(total, _potential(info, coef, d0) - start, atol=1e-9)
+
+
+def test_proximity_shaping_is_off_by_default_and_per_uav_when_on():
+    plain = MultiUAVEnv()
+    plain.reset(seed=0)
+    assert "proximity" not in plain.step(np.zeros((3, 2), np.float32))[4]["reward_terms"]
+    shaped = into_obstacle(reward=RewardParams(proximity_coef=5.0, proximity_distance=60.0))
+    shaped._potential = shaped._proximity_potential(shaped._measure()[2])
+    info = shaped.step(np.full((3, 2), [-1.0, 0.0], np.float32))[4]
+    assert info["reward_terms"]["proximity"][0] < 0  # UAV 0 closes on its obstacle
+    np.testing.assert_allclose(info["agent_rewards"].sum() * 15, sum(v.sum() for v in info["reward_terms"].values()))
+
+
+def test_shaping_gamma_must_be_the_learner_s_discount():
+    with pytest.raises(config.ConfigError, match="env.reward.shaping_gamma: got 0.9, expected sac.gamma"):
+        _smoke({"env": {"reward": {"proximity_coef": 5, "shaping_gamma": 0.9}}})
+
+
+# ---------------------------------------------------------------- the test never departs
+def test_judging_puts_the_paper_s_episode_rules_back():
+    cfg = _smoke({"env": {"on_collision": "push_back", "reward": {"proximity_coef": 5}}})
+    rules = judged(cfg["env"])
+    assert rules["on_collision"] == "terminate" and rules["reward"]["proximity_coef"] == 0.0
+    assert {k: v for k, v in rules.items() if k not in ("on_collision", "reward")} == {
+        k: v for k, v in cfg["env"].items() if k not in ("on_collision", "reward")
+    }
+    trainer = train.Trainer(cfg, "baseline", 0)
+    assert trainer.env.params.on_collision == "push_back"
+    assert trainer.eval_env.params.on_collision == "terminate" and trainer.eval_env.params.reward.proximity_coef == 0
+    assert judged(config.load(["config.yaml"])["env"]) == config.load(["config.yaml"])["env"]
+
+
+# ---------------------------------------------------------------- learned alpha, critic norm, actor gradient
+def test_auto_alpha_moves_toward_the_target_entropy():
+    torch.manual_seed(0)
+    agent = SAC("baseline", 3, 31, 2, SACParams(hidden_sizes=(16, 16), alpha="auto"))
+    obs = torch.rand(64, 3, 31)
+    assert agent.alpha == pytest.approx(INITIAL_ALPHA)
+    _, log_prob = agent.update_actor(obs)
+    assert -log_prob > agent.target_entropy  # the fresh policy is more random than the target (-2 nats) ...
+    for _ in range(20):
+        agent.update_actor(obs)
+    assert agent.alpha < INITIAL_ALPHA  # ... so alpha falls
+    agent.target_entropy = 50.0  # a target above the policy's entropy: alpha rises
+    before = agent.alpha
+    for _ in range(20):
+        agent.update_actor(obs)
+    assert agent.alpha > before
+    fixed = SAC("baseline", 3, 31, 2, SACParams(hidden_sizes=(16, 16)))
+    assert fixed.alpha == 0.2 and not hasattr(fixed, "log_alpha")
+
+
+def test_auto_alpha_survives_a_checkpoint():
+    params = SACParams(hidden_sizes=(16, 16), alpha="auto")
+    agent, other = SAC("baseline", 3, 31, 2, params), SAC("baseline", 3, 31, 2, params)
+    for _ in range(5):
+        agent.update_actor(torch.rand(8, 3, 31))
+    other.load_state_dict(agent.state_dict())
+    assert other.alpha == agent.alpha != INITIAL_ALPHA
+
+
+@pytest.mark.parametrize("variant", ["baseline", "attention"])
+def test_critic_layer_norm_normalises_each_hidden_layer_and_is_off_by_default(variant):
+    torch.manual_seed(0)
+    plain = SAC(variant, 3, 31, 2, SACParams(hidden_sizes=(16, 16)))
+    normed = SAC(variant, 3, 31, 2, SACParams(hidden_sizes=(16, 16), critic_layer_norm=True))
+    extra = set(normed.critic.state_dict()) - set(plain.critic.state_dict())
+    assert extra == {f"norms.{k}.{p}" for k in (0, 1) for p in ("weight", "bias")}
+    assert not any("norm" in k for k in plain.critic.state_dict())
+    q, _ = normed.critic(torch.rand(5, 3, 31), torch.rand(5, 3, 2))
+    assert q.shape == (2, 5, 3) and torch.isfinite(q).all()
+
+
+@pytest.mark.parametrize("variant", ["baseline", "attention"])
+def test_own_actor_gradient_differentiates_q_i_through_a_i_only(variant):
+    def gradient_of_q0_wrt_a1(mode):
+        torch.manual_seed(0)
+        agent = SAC(variant, 3, 31, 2, SACParams(hidden_sizes=(16, 16), actor_gradient=mode))
+        action = torch.rand(4, 3, 2, requires_grad=True)
+        q = agent.policy_q(torch.rand(4, 3, 31), action)
+        (grad,) = torch.autograd.grad(q[:, :, 0].sum(), action)
+        return grad
+
+    own, every = gradient_of_q0_wrt_a1("own"), gradient_of_q0_wrt_a1("all")
+    assert torch.count_nonzero(own[:, 1:]) == 0 and torch.count_nonzero(own[:, 0]) > 0
+    assert torch.count_nonzero(every[:, 1]) > 0
+    torch.manual_seed(0)
+    agent = SAC(variant, 3, 31, 2, SACParams(hidden_sizes=(16, 16), actor_gradient="own"))
+    obs, action = torch.rand(4, 3, 31), torch.rand(4, 3, 2)
+    torch.testing.assert_close(agent.policy_q(obs, action), agent.critic(obs, action)[0])  # the same values
+
+
+# ---------------------------------------------------------------- the departure check
+def test_validate_env_accepts_listed_departures_and_refuses_a_key_the_config_keeps():
+    cfg = _smoke({"sac": {"n_step": 3}})
+    mismatches = validate.compare(validate.within(SPEC, cfg), cfg)
+    assert [str(m) for m in mismatches if not m.resizable] == ["sac.n_step: paper §3.4 says 1, config has 3"]
+    marked, problems = validate.with_departures(SPEC, mismatches, {"sac.n_step": "why"})
+    assert problems == [] and [m.key for m in marked if m.departed] == ["sac.n_step"]
+    _, problems = validate.with_departures(SPEC, mismatches, {"sac.n_step": "why", "sac.gamma": "why", "sac.wind": "x"})
+    assert problems == [
+        "departures.sac.gamma: the config keeps the paper's value 0.98; list only the paper values it changes",
+        "departures.sac.wind: not a key of paper/spec.yaml; a departure names a paper value",
+    ]
+
+
+@pytest.mark.parametrize(
+    ("scenario", "message"),
+    [
+        ("sac: {n_step: 3}", "sac.n_step: paper §3.4 says 1, config has 3"),
+        ("env: {on_collision: push_back}", "env.on_collision: paper §3.2 says terminate, config has push_back"),
+        (
+            "sac: {n_step: 3}\ndepartures: {sac.n_step: 'r', sac.tau: 'r'}",
+            "departures.sac.tau: the config keeps the paper's value 0.01",
+        ),
+        ("departures: {env.wind: 'r'}", "departures.env.wind: not a key of paper/spec.yaml"),
+    ],
+)
+def test_an_unlisted_or_wrongly_listed_departure_stops_the_dag_naming_it(tmp_path, scenario, message):
+    repo = copy_repo(tmp_path)
+    (repo / "paper" / "scenarios" / "bad.yaml").write_text(scenario + "\n")
+    (repo / "with_bad.yaml").write_text("scenarios: [bad]\n")
+    result = snakemake(repo, "-n", *SMOKE, "with_bad.yaml", check=False)
+    assert result.returncode != 0 and message in result.stdout + result.stderr
+
+
+def test_a_listed_departure_passes_validate_env_and_writes_departures_md(tmp_path):
+    repo = copy_repo(tmp_path)
+    scenario = {"sac": {"n_step": 3}, "departures": {"sac.n_step": "faster credit"}, "variants": ["baseline"]}
+    (repo / "paper" / "scenarios" / "deep.yaml").write_text(yaml.safe_dump(scenario))
+    (repo / "with_deep.yaml").write_text("scenarios: [deep]\nseeds: [0]\n")
+    plan = snakemake(repo, "-n", "-p", "scenarios", *SMOKE, "with_deep.yaml").stdout
+    assert "--departure sac.n_step --out" in plan
+    assert "results/smoke/figures/deep/departures.md" in plan
+    snakemake(repo, "-j2", "results/smoke/figures/deep/departures.md", *SMOKE, "with_deep.yaml")
+    text = (repo / "results/smoke/figures/deep/departures.md").read_text()
+    assert text.startswith("# Departures from the paper: 1\n")
+    assert "| `sac.n_step` | 1 (§3.4) | 3 | faster credit |" in text and departures.JUDGED_UNDER_PAPER_RULES in text
+    rows = pd.read_csv(repo / "results/smoke/figures/deep/departures.csv")
+    assert rows.to_dict("records") == [
+        {"key": "sac.n_step", "section": "§3.4", "paper": 1, "config": 3, "reason": "faster credit"}
+    ]
+
+
+def test_validate_env_reports_a_listed_departure_and_refuses_an_unlisted_one(tmp_path, capsys):
+    cfg = _smoke({"sac": {"n_step": 3}})
+    path = tmp_path / "run.yaml"
+    path.write_text(config.config_slice(cfg, config.RUN_SECTIONS))
+    base = ["validate-env", "--config", str(path), "--allow-resized", "--spec", str(ROOT / "paper/spec.yaml")]
+    assert cli.main([*base, "--out", str(tmp_path / "refused.json")]) == 2
+    assert "sac.n_step: paper §3.4 says 1, config has 3" in capsys.readouterr().err
+    assert not (tmp_path / "refused.json").exists()
+    assert cli.main([*base, "--departure", "sac.n_step", "--out", str(tmp_path / "env_spec.json")]) == 0
+    assert yaml.safe_load((tmp_path / "env_spec.json").read_text())["departures"] == [
+        "sac.n_step: paper §3.4 says 1, config has 3"
+    ]
+
+
+@pytest.mark.slow
+def test_claims_table_and_verdicts_of_a_departing_configuration_say_so(smoke_dag, tmp_path):
+    results, figures = smoke_dag / "results/smoke", smoke_dag / "results/smoke/figures"
+    runs = sorted(str(p.parent) for p in (smoke_dag / "results/smoke/runs").glob("*/*/seed*/final_eval.csv"))
+    keys = {"sac.n_step": "faster credit", "env.on_collision": "more samples"}
+    for command in ("table", "claims"):
+        sliced = yaml.safe_load((results / "config" / f"{command}.yaml").read_text())
+        path = tmp_path / f"{command}.yaml"
+        path.write_text(yaml.safe_dump({**sliced, "departures": keys}))
+        extra = ["--claims", str(ROOT / "paper/claims.yaml")] if command == "claims" else []
+        argv = [command, "--config", str(path), "--episodes", str(results / "episodes.parquet")]
+        argv += ["--eval", str(results / "eval.parquet"), "--reference", str(figures / "reference.csv"), *extra]
+        argv += [
+            "--runs",
+            *runs,
+            "--out-md",
+            str(tmp_path / f"{command}.md"),
+            "--out-csv",
+            str(tmp_path / f"{command}.csv"),
+        ]
+        assert cli.main(argv) == 0
+        title, blank, note = (tmp_path / f"{command}.md").read_text().splitlines()[:3]
+        assert title.startswith("# ") and blank == ""
+        assert note == departures.note(keys) and "Departs from the paper in 2 value(s)" in note
+        plain = (figures / f"{'table1_results' if command == 'table' else command}.md").read_text()
+        assert (tmp_path / f"{command}.md").read_text() == departures.with_note(plain, keys)
+    regime = tmp_path / "regime"
+    regime.mkdir()
+    for name in ("claims.csv", "table1_results.csv", "reference.csv"):
+        (regime / name).write_bytes((figures / name).read_bytes())
+    (regime / "departures.csv").write_text("key,section,paper,config,reason\nsac.n_step,§3.4,1,3,why\n")
+    argv = ["verdicts", "--regime", f"plain:{figures}", f"deep:{regime}"]
+    assert cli.main([*argv, "--out-md", str(tmp_path / "v.md"), "--out-csv", str(tmp_path / "v.csv")]) == 0
+    header = next(line for line in (tmp_path / "v.md").read_text().splitlines() if line.startswith("| claim"))
+    assert "| plain |" in header and "| deep (departs: 1) |" in header
