@@ -346,3 +346,14 @@ def test_claims_table_and_verdicts_of_a_departing_configuration_say_so(smoke_dag
     assert cli.main([*argv, "--out-md", str(tmp_path / "v.md"), "--out-csv", str(tmp_path / "v.csv")]) == 0
     header = next(line for line in (tmp_path / "v.md").read_text().splitlines() if line.startswith("| claim"))
     assert "| plain |" in header and "| deep (departs: 1) |" in header
+
+
+@pytest.mark.parametrize("study", ["departures.yaml", "scaling.yaml"])
+def test_the_studies_build_on_the_competent_configuration(study):
+    competent = yaml.safe_load((ROOT / "paper/scenarios/competent.yaml").read_text())
+    main = yaml.safe_load((ROOT / "paper" / study).read_text())
+    assert {k: main[k] for k in competent} == competent
+    merged = config.load(["config.yaml", f"paper/{study}"])
+    assert config.config_hash(merged) == config.config_hash(
+        config.validate(config.deep_merge(config.load(["config.yaml"]), competent))
+    ), "so the study's main runs are the competent regime's"

@@ -15,7 +15,18 @@ from replication.contracts import RUNNING, TERMINAL
 from replication.errors import ConfigError
 from replication.world import rewards
 
-UAV_COLORS = ((220, 40, 40), (235, 190, 20), (40, 90, 220))  # red, yellow, blue as in the paper's Fig. 1
+# Red, yellow, blue as in the paper's Fig. 1, then five more for teams of up to 8 (none green or grey: the target
+# and the obstacles).
+UAV_COLORS = (
+    (220, 40, 40),
+    (235, 190, 20),
+    (40, 90, 220),
+    (150, 60, 190),
+    (240, 120, 30),
+    (30, 170, 170),
+    (200, 80, 160),
+    (110, 70, 30),
+)
 TARGET_COLOR = (60, 170, 70)
 OBSTACLE_COLOR = (140, 140, 140)
 
