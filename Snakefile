@@ -39,6 +39,7 @@ localrules:
     claims,
     reference,
     summary,
+    team_size,
     verdicts,
     peers,
     peer_table,

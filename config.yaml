@@ -7,6 +7,7 @@ results: results                  # assumed: output folder of the DAG (runs, par
 figures: figures                  # assumed: folder of the committed figures and tables
 runs: results/runs                # assumed: training runs, shared by every overlay: runs/<hash>/<variant>/seed<seed>
 scenarios: [competent]            # assumed: paper/scenarios/NAME.yaml run beside this config (the best screened one)
+study: screening                  # assumed: the summary of the named scenarios is a screening (or team_size)
 allow_resized: false              # assumed: resized budgets are refused (tests/smoke.yaml and paper/long_budget.yaml allow them)
 regimes:                          # assumed: committed figure folders whose verdicts figures/verdicts.md compares
   - {name: literal_5_seeds, figures: figures, configuration: literal}      # configuration: its rows of figures/peer.csv

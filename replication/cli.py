@@ -36,6 +36,7 @@ COMMANDS = {
     "imitation": "replication.commands.peer",
     "peer-table": "replication.commands.peer_table",
     "departures": "replication.commands.departures",
+    "team-size": "replication.commands.team_size",
 }
 ERROR_STATUS = 2
 

@@ -186,6 +186,7 @@ SECTIONS: dict[str, tuple[str, ...]] = {
     "figure": ("stats", "variants"),
     "diagnostics-figure": ("stats", "variants"),
     "summary": ("stats",),
+    "team-size": ("stats",),
     "peer-table": ("stats",),
     "table": ("departures", "stats", "train", "variants"),
     "claims": ("departures", "env", "sac", "stats", "variants"),

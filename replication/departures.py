@@ -12,6 +12,7 @@ from collections.abc import Mapping
 import pandas as pd
 
 COLUMNS = ["key", "section", "paper", "config", "reason"]
+PAPER_TEAM = 3  # env.n_uavs of paper/spec.yaml (§3.1); the team-size study departs from it
 FILE_STEM = "departures"  # departures.md and departures.csv in a figures folder
 
 # Departures change how the learners train, never how they are judged.

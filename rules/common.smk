@@ -69,7 +69,7 @@ def _overlay_scenario(name: str, main: dict) -> Scenario:
     """paper/scenarios/NAME.yaml over the main config; its folders default to <results>/NAME, <figures>/NAME."""
     path = f"{SCENARIO_DIR}/{name}.yaml"
     overlay = rc.read_yaml(path, "scenario file") or {}
-    shared = sorted({"runs", "scenarios", "allow_resized", "regimes"} & set(overlay))
+    shared = sorted({"runs", "scenarios", "allow_resized", "regimes", "study"} & set(overlay))
     if shared:
         raise WorkflowError(f"{path}: sets {', '.join(shared)}; a scenario shares these with the main config")
     folders = {"results": f"{main['results']}/{name}", "figures": f"{main['figures']}/{name}", "scenarios": []}
@@ -170,11 +170,14 @@ def write_config(path: str, log: str, cfg: dict, sections) -> None:
 
 
 def summary_targets() -> list[str]:
-    """The screening summary of the named scenarios and the verdicts across regimes (each only when asked for)."""
+    """The summary of the named scenarios (a screening, or a team-size study with the main config as one team) and
+    the verdicts across regimes (each only when asked for)."""
     files = []
     if NAMED:
         files += [f"{MAIN.figures}/summary.{ext}" for ext in ("csv", "md")]
-        files += [f"{MAIN.figures}/summary_success.{ext}" for ext in ("png", "svg")]
+        figure = "summary_success" if config["study"] == "screening" else "success_vs_n"
+        files += [f"{MAIN.figures}/{figure}.{ext}" for ext in ("png", "svg")]
+        files += [f"{MAIN.figures}/effect_vs_n.csv"] if config["study"] == "team_size" else []
     if config["regimes"]:
         files += [f"{MAIN.figures}/verdicts.{ext}" for ext in ("md", "csv", "png", "svg")]
     return files

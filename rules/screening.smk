@@ -1,33 +1,63 @@
 # Comparison stage: with scenarios named in `scenarios`, one summary of all of them in the main figures
-# folder (summary.csv, summary.md and their training success curves beside the reference levels); with
+# folder: a screening (`study: screening`: summary.csv, summary.md and their training success curves beside the
+# reference levels) or a team-size study (`study: team_size`: the main config and every scenario are teams of
+# N UAVs: summary.csv and .md per N, effect_vs_n.csv, success_vs_n.png and .svg); with
 # `regimes`, the claims' verdicts of several committed figure folders side by side (verdicts.md, verdicts.csv).
 
 
-rule summary:
-    input:
-        config=f"{MAIN.results}/config/summary.yaml",
-        reference=f"{MAIN.figures}/reference.csv",
-        run_configs=[f"{RUNS}/{s.run_hash}/config.yaml" for s in NAMED],
-        episodes=[f"{s.results}/episodes.parquet" for s in NAMED],
-        finals=[f for s in NAMED for f in run_files(s, "final_eval.csv")],
-        provenance=[f for s in NAMED for f in run_files(s, "provenance.json")],
-    output:
-        csv=f"{MAIN.figures}/summary.csv",
-        md=report(f"{MAIN.figures}/summary.md", caption="report/summary.rst", category="Screening"),
-        png=report(f"{MAIN.figures}/summary_success.png", caption="report/summary.rst", category="Screening"),
-        svg=f"{MAIN.figures}/summary_success.svg",
-    params:
-        scenarios=[f"{s.name}:{RUNS}/{s.run_hash}/config.yaml:{s.results}/episodes.parquet" for s in NAMED],
-        runs=[f"{s.name}:{os.path.dirname(f)}" for s in NAMED for f in run_files(s, "final_eval.csv")],
-        sections_hash=rc.config_hash(config, rc.SECTIONS["summary"]),
-        # Scenarios that depart from the paper, with the keys they change: the summary marks their rows.
-        departures=" ".join(f"--departures {s.name}={','.join(sorted(s.cfg['departures']))}" for s in NAMED if s.cfg["departures"]),
-    log:
-        f"{LOGS}/summary.log",
-    shell:
-        "python -m replication summary --config {input.config} --reference {input.reference}"
-        " --scenario {params.scenarios} --run {params.runs} {params.departures}"
-        " --out-csv {output.csv} --out-md {output.md} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+if config["study"] == "screening":
+
+    rule summary:
+        input:
+            config=f"{MAIN.results}/config/summary.yaml",
+            reference=f"{MAIN.figures}/reference.csv",
+            run_configs=[f"{RUNS}/{s.run_hash}/config.yaml" for s in NAMED],
+            episodes=[f"{s.results}/episodes.parquet" for s in NAMED],
+            finals=[f for s in NAMED for f in run_files(s, "final_eval.csv")],
+            provenance=[f for s in NAMED for f in run_files(s, "provenance.json")],
+        output:
+            csv=f"{MAIN.figures}/summary.csv",
+            md=report(f"{MAIN.figures}/summary.md", caption="report/summary.rst", category="Screening"),
+            png=report(f"{MAIN.figures}/summary_success.png", caption="report/summary.rst", category="Screening"),
+            svg=f"{MAIN.figures}/summary_success.svg",
+        params:
+            scenarios=[f"{s.name}:{RUNS}/{s.run_hash}/config.yaml:{s.results}/episodes.parquet" for s in NAMED],
+            runs=[f"{s.name}:{os.path.dirname(f)}" for s in NAMED for f in run_files(s, "final_eval.csv")],
+            sections_hash=rc.config_hash(config, rc.SECTIONS["summary"]),
+            # Scenarios that depart from the paper, with the keys they change: the summary marks their rows.
+            departures=" ".join(f"--departures {s.name}={','.join(sorted(s.cfg['departures']))}" for s in NAMED if s.cfg["departures"]),
+        log:
+            f"{LOGS}/summary.log",
+        shell:
+            "python -m replication summary --config {input.config} --reference {input.reference}"
+            " --scenario {params.scenarios} --run {params.runs} {params.departures}"
+            " --out-csv {output.csv} --out-md {output.md} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+
+else:
+
+    rule team_size:
+        input:
+            config=f"{MAIN.results}/config/team-size.yaml",
+            run_configs=[f"{RUNS}/{s.run_hash}/config.yaml" for s in SCENARIOS],
+            references=[f"{s.figures}/reference.csv" for s in SCENARIOS],
+            finals=[f for s in SCENARIOS for f in run_files(s, "final_eval.csv")],
+            provenance=[f for s in SCENARIOS for f in run_files(s, "provenance.json")],
+        output:
+            csv=f"{MAIN.figures}/summary.csv",
+            md=report(f"{MAIN.figures}/summary.md", caption="report/team_size.rst", category="Team size"),
+            effects=f"{MAIN.figures}/effect_vs_n.csv",
+            png=report(f"{MAIN.figures}/success_vs_n.png", caption="report/team_size.rst", category="Team size"),
+            svg=f"{MAIN.figures}/success_vs_n.svg",
+        params:
+            teams=[f"{s.cfg['env']['n_uavs']}:{RUNS}/{s.run_hash}/config.yaml:{s.figures}/reference.csv" for s in SCENARIOS],
+            runs=[f"{s.cfg['env']['n_uavs']}:{os.path.dirname(f)}" for s in SCENARIOS for f in run_files(s, "final_eval.csv")],
+            sections_hash=rc.config_hash(config, rc.SECTIONS["team-size"]),
+        log:
+            f"{LOGS}/team_size.log",
+        shell:
+            "python -m replication team-size --config {input.config} --team {params.teams} --run {params.runs}"
+            " --out-csv {output.csv} --out-md {output.md} --out-effects {output.effects}"
+            " --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
 
 
 rule verdicts:

@@ -1,0 +1,229 @@
+"""The team-size study: held-out success, collisions, steps and cost per team size N and critic, the attention
+effect (attention - baseline) per N with its CI, and the verdict on "the advantage grows with N".
+
+Per (N, variant), over seeds: held-out success (final_eval.csv: the final deterministic policy on the held-out
+set at that N) with its 95% bootstrap CI, obstacle and UAV-UAV collision rates, mean steps, training GFLOP and
+wall seconds (provenance.json). The growth verdict reads the least-squares slope of the effect against N with a
+bootstrap CI in which the seeds of every (N, variant) are resampled independently, by the claims' rule
+(``analysis.claims.VERDICT_RULE``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from replication.analysis import curves, heldout, stats
+from replication.analysis.formats import csv_text, format_number
+from replication.outputs import DPI, FIGURE_RC
+from replication.variants import CONTROL, TREATMENT
+
+COLUMNS = [
+    "n_uavs",
+    "variant",
+    "n_seeds",
+    "heldout_success",
+    "heldout_success_ci_low",
+    "heldout_success_ci_high",
+    "uav_collision_rate",
+    "obstacle_collision_rate",
+    "steps",
+    "train_gflop",
+    "wall_seconds",
+]
+EFFECT_COLUMNS = ["n_uavs", "effect", "ci_low", "ci_high", "n_seeds_attention", "n_seeds_baseline"]
+GROWTH_CLAIM = "the attention critic's advantage in held-out success grows with the team size N"
+VARIANT_STYLES = {  # the colours of the learning curves (analysis.curves.STYLES)
+    TREATMENT: {"color": curves.STYLES[TREATMENT]["color"], "marker": "o"},
+    CONTROL: {"color": curves.STYLES[CONTROL]["color"], "marker": "s"},
+}
+
+
+def per_seed(finals: pd.DataFrame, provenance: pd.DataFrame) -> pd.DataFrame:
+    """One row per (variant, seed) of one team: held-out rates with the collisions split, steps and cost."""
+    seeds = heldout.per_seed(finals)
+    split = (
+        finals.assign(obstacle=finals["outcome"] == "collision_obstacle", uav=finals["outcome"] == "collision_uav")
+        .groupby(["variant", "seed"], sort=True)[["obstacle", "uav"]]
+        .mean()
+    )
+    cost = provenance.set_index(["variant", "seed"])[["train_gflop", "wall_seconds"]]
+    return seeds.join(split, on=["variant", "seed"]).join(cost, on=["variant", "seed"])
+
+
+def summary(teams: Mapping[int, pd.DataFrame], stats_cfg: Mapping) -> pd.DataFrame:
+    """summary.csv: one row per (N, variant), N ascending, the variants in the registry's order."""
+    rows = []
+    for n in sorted(teams):
+        seeds = teams[n]
+        for variant in (TREATMENT, CONTROL):
+            part = seeds[seeds["variant"] == variant]
+            if part.empty:
+                continue
+            success = part["success_rate"].to_numpy(dtype=float)
+            mean, low, high = stats.mean_ci(success, stats_cfg["bootstrap_samples"], stats_cfg["seed"])
+            rows.append(
+                {
+                    "n_uavs": n,
+                    "variant": variant,
+                    "n_seeds": len(part),
+                    "heldout_success": float(mean),
+                    "heldout_success_ci_low": float(low),
+                    "heldout_success_ci_high": float(high),
+                    "uav_collision_rate": float(part["uav"].mean()),
+                    "obstacle_collision_rate": float(part["obstacle"].mean()),
+                    "steps": float(part["mean_steps"].mean()),
+                    "train_gflop": float(part["train_gflop"].mean()),
+                    "wall_seconds": float(part["wall_seconds"].mean()),
+                }
+            )
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def _success(seeds: pd.DataFrame, variant: str) -> np.ndarray:
+    return seeds.loc[seeds["variant"] == variant, "success_rate"].to_numpy(dtype=float)
+
+
+def effects(teams: Mapping[int, pd.DataFrame], stats_cfg: Mapping) -> pd.DataFrame:
+    """attention - baseline held-out success per N, with its CI (the seeds of each critic resampled apart)."""
+    rows = []
+    for n in sorted(teams):
+        x, y = _success(teams[n], TREATMENT), _success(teams[n], CONTROL)
+        effect, low, high = stats.mean_difference_ci(x, y, stats_cfg["bootstrap_samples"], stats_cfg["seed"])
+        rows.append(
+            {"n_uavs": n, "effect": float(effect), "ci_low": float(low), "ci_high": float(high)}
+            | {"n_seeds_attention": len(x), "n_seeds_baseline": len(y)}
+        )
+    return pd.DataFrame(rows, columns=EFFECT_COLUMNS)
+
+
+def growth(teams: Mapping[int, pd.DataFrame], stats_cfg: Mapping) -> dict:
+    """The slope of the effect against N (per UAV) and its bootstrap CI, with the verdict by the claims' rule."""
+    sizes = np.array(sorted(teams), dtype=float)
+    groups = [(_success(teams[n], TREATMENT), _success(teams[n], CONTROL)) for n in sorted(teams)]
+
+    def slope(effect: np.ndarray) -> float:
+        return float(np.polyfit(sizes, effect, 1)[0])
+
+    point = slope(np.array([x.mean() - y.mean() for x, y in groups]))
+    rng = np.random.default_rng(stats_cfg["seed"])
+    boot = []
+    for _ in range(stats_cfg["bootstrap_samples"]):
+        effect = [
+            x[rng.integers(0, len(x), len(x))].mean() - y[rng.integers(0, len(y), len(y))].mean() for x, y in groups
+        ]
+        boot.append(slope(np.array(effect)))
+    low, high = np.percentile(boot, [2.5, 97.5])
+    if len(sizes) < 2 or min(min(len(x), len(y)) for x, y in groups) < 2:
+        verdict = "inconclusive"
+    elif point > 0:
+        verdict = "supported" if low > 0 else "inconclusive"
+    else:
+        verdict = "not supported"
+    contradicted = verdict == "not supported" and high < 0
+    return {
+        "slope": point,
+        "ci_low": float(low),
+        "ci_high": float(high),
+        "verdict": verdict,
+        "contradicted": contradicted,
+    }
+
+
+def to_csv(table: pd.DataFrame) -> str:
+    return csv_text(table)
+
+
+def to_markdown(
+    table: pd.DataFrame, effect: pd.DataFrame, grown: Mapping, references: Mapping[int, pd.DataFrame], note: str
+) -> str:
+    """summary.md: the table per (N, variant), the effect per N and the growth verdict."""
+    lines = [
+        "# The claims as the team grows: held-out success per team size",
+        "",
+        note,
+        "",
+        "Held-out success: the final deterministic policy of each run on the held-out set at that N, mean over seeds "
+        "[95% bootstrap CI]; collisions: share of held-out episodes that end in one, split by what was hit; steps: "
+        "mean held-out episode length; GFLOP and wall: per training run.",
+        "",
+        "| N | variant | seeds | held-out success [95% CI] | UAV–UAV collisions | obstacle collisions | steps "
+        "| GFLOP/run | wall s/run |",
+        "|---:|---|---:|---|---:|---:|---:|---:|---:|",
+    ]
+    for r in table.itertuples():
+        ci = f"{format_number(r.heldout_success)} [{format_number(r.heldout_success_ci_low)}, "
+        ci += f"{format_number(r.heldout_success_ci_high)}]"
+        cells = (r.uav_collision_rate, r.obstacle_collision_rate, r.steps, r.train_gflop, r.wall_seconds)
+        lines.append(
+            f"| {r.n_uavs} | {r.variant} | {r.n_seeds} | {ci} | " + " | ".join(map(format_number, cells)) + " |"
+        )
+    lines += ["", "Reference controllers on the same held-out seeds (success):", ""]
+    for n, refs in sorted(references.items()):
+        lines.append(
+            f"- N = {n}: " + ", ".join(f"{r.policy} {format_number(r.success_rate)}" for r in refs.itertuples())
+        )
+    lines += ["", "## The attention effect per N", "", "| N | attention − baseline [95% CI] |", "|---:|---|"]
+    for r in effect.itertuples():
+        lines.append(
+            f"| {r.n_uavs} | {format_number(r.effect)} [{format_number(r.ci_low)}, {format_number(r.ci_high)}] |"
+        )
+    word = grown["verdict"] + (" (contradicted)" if grown["contradicted"] else "")
+    lines += [
+        "",
+        f"**Claim: {GROWTH_CLAIM}. Verdict: {word}.** Slope of the effect against N: "
+        f"{format_number(grown['slope'])} per UAV [{format_number(grown['ci_low'])}, {format_number(grown['ci_high'])}] "
+        "(least squares over the team sizes; the seeds of every N and critic resampled independently; the claims' "
+        "verdict rule).",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def render(table: pd.DataFrame, references: Mapping[int, pd.DataFrame]) -> Figure:
+    """Held-out success against N for both critics (95% CI bars) with each reference controller's level per N."""
+    with matplotlib.rc_context(FIGURE_RC):
+        fig = Figure(figsize=(6.4, 4.0))
+        FigureCanvasAgg(fig)
+        ax = fig.add_subplot()
+        sizes = sorted(table["n_uavs"].unique())
+        offsets = {TREATMENT: -0.08, CONTROL: 0.08}
+        for variant, style in VARIANT_STYLES.items():
+            part = table[table["variant"] == variant]
+            if part.empty:
+                continue
+            x = part["n_uavs"].to_numpy(dtype=float) + offsets[variant]
+            y = part["heldout_success"].to_numpy()
+            err = np.vstack([y - part["heldout_success_ci_low"], part["heldout_success_ci_high"] - y])
+            ax.errorbar(x, y, yerr=err, capsize=3, linewidth=1.3, **style, label=f"{variant} critic (95% CI)")
+        for policy, style in curves.REFERENCE_STYLES.items():
+            levels = [
+                (n, float(refs.loc[refs["policy"] == policy, "success_rate"].iloc[0]))
+                for n, refs in sorted(references.items())
+                if policy in set(refs["policy"])
+            ]
+            if levels:
+                ns, values = zip(*levels, strict=True)
+                ax.plot(ns, values, linewidth=0.9, **style)
+                ax.annotate(
+                    heldout.reference_label(policy),
+                    (ns[-1], values[-1]),
+                    xytext=(4, 0),
+                    textcoords="offset points",
+                    va="center",
+                    fontsize=7,
+                    color=style["color"],
+                )
+        ax.set_xticks(sizes)
+        ax.set_xlim(min(sizes) - 0.5, max(sizes) + 2.2)
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_xlabel("team size N (UAVs)")
+        ax.set_ylabel("held-out success rate")
+        ax.set_title("Held-out success as the team grows")
+        ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.16), ncol=2, frameon=False, fontsize=8)
+        fig.subplots_adjust(bottom=0.27)
+    return fig

@@ -1,0 +1,67 @@
+"""``team-size``: the team-size study's summary (summary.csv, summary.md), the attention effect per N
+(effect_vs_n.csv) and held-out success against N (success_vs_n.png, .svg).
+
+Each ``--team N:RUN_CONFIG:REFERENCE`` names a team size, its runs' config (runs/<hash>/config.yaml) and its
+reference.csv; each ``--run N:DIR`` one of its run directories (final_eval.csv, provenance.json).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from replication.commands import add_config_argument
+from replication.errors import ConfigError
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser("team-size", help="summarise the team-size study", description=__doc__)
+    add_config_argument(p)
+    p.add_argument("--team", required=True, nargs="+", metavar="N:RUN_CONFIG:REFERENCE")
+    p.add_argument("--run", required=True, nargs="+", metavar="N:DIR")
+    for name in ("csv", "md", "effects", "png", "svg"):
+        p.add_argument(f"--out-{name}", required=True, metavar="PATH")
+    p.set_defaults(func=run)
+
+
+def _fields(token: str, parts: int, flag: str) -> list[str]:
+    fields = token.split(":")
+    if len(fields) != parts or not fields[0].isdigit():
+        raise ConfigError(f"{flag}: got {token!r}, expected {parts} fields separated by ':', the first a team size")
+    return fields
+
+
+def run(args: argparse.Namespace) -> int:
+    from replication import config, departures
+    from replication.analysis import aggregate, team_size
+    from replication.checks.bench import with_train_gflop
+    from replication.outputs import save_figure, write_text
+
+    cfg = config.load(args.config, command="team-size")
+    runs: dict[int, list[str]] = {}
+    for token in args.run:
+        n, run_dir = _fields(token, 2, "--run")
+        runs.setdefault(int(n), []).append(run_dir)
+    teams, references = {}, {}
+    for token in args.team:
+        n, run_config, reference = _fields(token, 3, "--team")
+        n = int(n)
+        run_cfg = config.load([run_config], command="train")
+        if run_cfg["env"]["n_uavs"] != n:
+            raise ConfigError(f"--team {token}: its runs' config has env.n_uavs = {run_cfg['env']['n_uavs']}, not {n}")
+        provenance = with_train_gflop(aggregate.read_provenance(runs[n]), run_cfg)
+        teams[n] = team_size.per_seed(aggregate.load_final_evals(runs[n]), provenance)
+        references[n] = aggregate.load_reference(reference)
+    table = team_size.summary(teams, cfg["stats"])
+    effect = team_size.effects(teams, cfg["stats"])
+    grown = team_size.growth(teams, cfg["stats"])
+    departing = [n for n in sorted(teams) if n != departures.PAPER_TEAM]
+    note = (
+        f"**Teams of {', '.join(map(str, departing))} UAVs depart from the paper** (`env.n_uavs`, paper §3.1: 3; each "
+        f"team's departures.md). {departures.JUDGED_UNDER_PAPER_RULES}"
+    )
+    write_text(args.out_csv, team_size.to_csv(table))
+    write_text(args.out_effects, team_size.to_csv(effect))
+    write_text(args.out_md, team_size.to_markdown(table, effect, grown, references, note))
+    save_figure(team_size.render(table, references), args.out_png, args.out_svg)
+    print(f"team sizes {sorted(teams)}: advantage grows with N: {grown['verdict']} -> {args.out_md}")
+    return 0
