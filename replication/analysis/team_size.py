@@ -20,7 +20,7 @@ from matplotlib.figure import Figure
 
 from replication.analysis import curves, heldout, stats
 from replication.analysis.formats import csv_text, format_number
-from replication.outputs import DPI, FIGURE_RC
+from replication.outputs import FIGURE_RC
 from replication.variants import CONTROL, TREATMENT
 
 COLUMNS = [
@@ -177,7 +177,8 @@ def to_markdown(
     lines += [
         "",
         f"**Claim: {GROWTH_CLAIM}. Verdict: {word}.** Slope of the effect against N: "
-        f"{format_number(grown['slope'])} per UAV [{format_number(grown['ci_low'])}, {format_number(grown['ci_high'])}] "
+        f"{format_number(grown['slope'])} per UAV "
+        f"[{format_number(grown['ci_low'])}, {format_number(grown['ci_high'])}] "
         "(least squares over the team sizes; the seeds of every N and critic resampled independently; the claims' "
         "verdict rule).",
     ]
