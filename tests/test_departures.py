@@ -357,3 +357,21 @@ def test_the_studies_build_on_the_competent_configuration(study):
     assert config.config_hash(merged) == config.config_hash(
         config.validate(config.deep_merge(config.load(["config.yaml"]), competent))
     ), "so the study's main runs are the competent regime's"
+
+
+def test_a_screening_summary_marks_the_scenarios_that_depart():
+    from replication.analysis import screening
+
+    rows = [
+        dict.fromkeys(screening.COLUMNS, 0.5) | {"scenario": name, "variant": "baseline", "n_seeds": 2, "episodes": 300}
+        for name in ("competent", "dep_n_step")
+    ]
+    summary = pd.DataFrame(rows, columns=screening.COLUMNS).assign(passes_straight_episode=None)
+    references = pd.DataFrame([{"policy": "straight", "episodes": 202, "success_rate": 0.53}])
+    assert screening.with_departures(summary, {}) is summary  # nothing departs: today's columns and bytes
+    marked = screening.with_departures(summary, {"dep_n_step": ["sac.n_step"]})
+    assert list(marked["departures"]) == ["", "sac.n_step"]
+    assert screening.to_csv(marked).splitlines()[0].endswith(",departures")
+    text = screening.to_markdown(marked, references)
+    assert "**Scenarios here depart from the paper**" in text and departures.JUDGED_UNDER_PAPER_RULES in text
+    assert "| dep_n_step | baseline |" in text and text.count("`sac.n_step` |") == 1 and "| nothing |" in text

@@ -1,4 +1,4 @@
-"""The screening summary: every scenario's final held-out performance side by side, and its success curves.
+"""The screening summary: every scenario's final held-out performance side by side, and the scenarios ranked.
 
 A scenario (``paper/scenarios/NAME.yaml``) changes only assumed values. Per (scenario, variant): the final
 deterministic policies on the held-out set (mean over seeds of each run's rates, from ``final_eval.csv``),
@@ -37,7 +37,6 @@ COLUMNS = [
     "train_gflop",
     "passes_straight_episode",
 ]
-SCENARIO_STYLES = ("-", "--", "-.")  # cycled with matplotlib's 20 tab20 colours: 60 distinct lines
 
 
 def reference_success(references: pd.DataFrame, policy: str) -> float:
@@ -149,27 +148,62 @@ def _episode_or_never(episode) -> str:
     return "never" if pd.isna(episode) else f"episode {int(episode)}"
 
 
-def render(episodes: Mapping[str, pd.DataFrame], references: pd.DataFrame, stats_cfg: Mapping) -> Figure:
-    """Training success curves (binned, mean over seeds) of every scenario, one panel per variant."""
-    variants = sorted({v for frame in episodes.values() for v in frame["variant"].unique()})
+def seed_success(scenario: str, finals: pd.DataFrame) -> pd.DataFrame:
+    """Each run's final held-out success of one scenario: (scenario, variant, seed, success_rate)."""
+    seeds = heldout.per_seed(finals)[["variant", "seed", "success_rate"]]
+    return seeds.assign(scenario=scenario)[["scenario", "variant", "seed", "success_rate"]]
+
+
+def render(seeds: pd.DataFrame, references: pd.DataFrame) -> Figure:
+    """The screening ranked: one row per scenario, best mean held-out success on top; each run's final held-out
+    success as a point, the mean over seeds as a bar tick, one colour per critic; the reference controllers as
+    vertical lines labelled at the top."""
+    means = seeds.groupby(["scenario", "variant"], sort=True)["success_rate"].mean()
+    order = means.groupby(level="scenario").max().sort_values(ascending=True, kind="mergesort").index.tolist()
+    variants = sorted(seeds["variant"].unique())
+    offsets = dict(zip(variants, np.linspace(-0.18, 0.18, len(variants)) if len(variants) > 1 else [0.0], strict=True))
+    top, bottom, left, row_height = 1.0, 0.95, 1.7, 0.3  # inches: reference labels, x label and legend, names
+    height = top + bottom + row_height * len(order)
     with matplotlib.rc_context(FIGURE_RC):
-        fig = Figure(figsize=(6.0 * len(variants) + 2.6, 4.8), dpi=DPI)
-        tab20 = matplotlib.colormaps["tab20"].colors
-        colors = tab20[0::2] + tab20[1::2]  # the ten strong colours first, then their light twins
+        fig = Figure(figsize=(7.6, height), dpi=DPI)
         FigureCanvasAgg(fig)
-        for ax, variant in zip(fig.subplots(1, len(variants), squeeze=False)[0], variants, strict=True):
-            for k, (scenario, frame) in enumerate(episodes.items()):
-                if variant not in set(frame["variant"]):
-                    continue
-                ends, means, n_seeds = binned_success(frame, variant, stats_cfg["bin_episodes"])
-                style = {"color": colors[k % 20], "linestyle": SCENARIO_STYLES[(k // 20) % 3]}
-                ax.plot(ends, means, linewidth=1.4, **style, label=f"{scenario} (n={n_seeds})")
-            curves.draw_references(ax, "success", references)
-            ax.set_ylim(-0.02, 1.02)
-            ax.set_title(f"{variant}: training success per {stats_cfg['bin_episodes']}-episode bin", fontsize=10)
-            ax.set_xlabel("training episode (end of bin)")
-            ax.grid(True, linewidth=0.5, alpha=0.4)
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, fontsize=7)
-        fig.suptitle("Screening: training success per scenario; reference controllers on the held-out set", fontsize=11)
-        fig.tight_layout()
+        ax = fig.add_subplot()
+        fig.subplots_adjust(left=left / 7.6, right=0.97, top=1 - top / height, bottom=bottom / height)
+        for variant in variants:
+            color = curves.STYLES.get(variant, {"color": "#444444"})["color"]
+            part = seeds[seeds["variant"] == variant]
+            rows = part["scenario"].map(order.index).to_numpy(dtype=float) + offsets[variant]
+            ax.scatter(part["success_rate"], rows, s=14, color=color, alpha=0.55, linewidths=0, zorder=3)
+            mean = means.xs(variant, level="variant")
+            y = np.array([order.index(name) for name in mean.index], dtype=float) + offsets[variant]
+            label = f"{variant}: mean over seeds (points: each seed)"
+            ax.scatter(mean.to_numpy(), y, marker="|", s=120, linewidths=2.0, color=color, zorder=4, label=label)
+        for row in references.itertuples():
+            style = curves.REFERENCE_STYLES.get(row.policy, {"color": "#7f7f7f", "linestyle": ":"})
+            ax.axvline(row.success_rate, linewidth=0.9, zorder=1, **style)
+            ax.annotate(
+                f"{row.policy} {row.success_rate:.2f}",
+                (row.success_rate, 1.0),
+                xycoords=("data", "axes fraction"),
+                xytext=(0, 3),
+                textcoords="offset points",
+                rotation=90,
+                ha="center",
+                va="bottom",
+                fontsize=7,
+                color=style["color"],
+            )
+        ax.set_yticks(range(len(order)), order, fontsize=8)
+        ax.set_ylim(-0.6, len(order) - 0.4)
+        ax.set_xlim(-0.02, 1.02)
+        ax.set_xlabel("final held-out success rate (the paper's episode rules)", fontsize=9)
+        ax.grid(True, axis="x", linewidth=0.5, alpha=0.4)
+        ax.legend(
+            loc="upper center",
+            bbox_to_anchor=(0.5, -0.45 / (height - top - bottom) - 0.12),
+            ncol=2,
+            frameon=False,
+            fontsize=7,
+        )
+        fig.suptitle("Screening ranked by final held-out success", fontsize=11, y=1 - 0.08 / height)
     return fig

@@ -1,4 +1,4 @@
-"""``summary``: the screening summary of several scenarios (summary.csv, summary.md, success curves).
+"""``summary``: the screening summary of several scenarios (summary.csv, summary.md, the ranked chart).
 
 Each ``--scenario NAME:RUN_CONFIG:EPISODES`` names a scenario, its runs' config file (runs/<hash>/config.yaml)
 and its episodes.parquet; each ``--run NAME:DIR`` one of its run directories (final_eval.csv, provenance.json).
@@ -54,14 +54,14 @@ def run(args: argparse.Namespace) -> int:
         runs.setdefault(name, []).append(run_dir)
     references = aggregate.load_reference(args.reference)
     straight = screening.reference_success(references, "straight")
-    rows, curves = [], {}
+    rows, seeds = [], []
     for token in args.scenario:
         name, run_config, episodes_path = _split(token, 3, "--scenario")
         episodes = aggregate.load_episodes(episodes_path)
         gflop = with_train_gflop(aggregate.read_provenance(runs[name]), config.load([run_config], command="train"))
         finals = aggregate.load_final_evals(runs[name])
         rows += screening.summary_rows(name, episodes, finals, gflop, straight, cfg["stats"]["bin_episodes"])
-        curves[name] = episodes
+        seeds.append(screening.seed_success(name, finals))
     departed = {}
     for token in args.departures:
         name, sep, keys = token.partition("=")
@@ -71,6 +71,6 @@ def run(args: argparse.Namespace) -> int:
     summary = screening.with_departures(pd.DataFrame(rows, columns=screening.COLUMNS), departed)
     write_text(args.out_csv, screening.to_csv(summary))
     write_text(args.out_md, screening.to_markdown(summary, references))
-    save_figure(screening.render(curves, references, cfg["stats"]), args.out_png, args.out_svg)
-    print(f"summary of {len(curves)} scenarios -> {args.out_csv}, {args.out_md}")
+    save_figure(screening.render(pd.concat(seeds, ignore_index=True), references), args.out_png, args.out_svg)
+    print(f"summary of {len(seeds)} scenarios -> {args.out_csv}, {args.out_md}")
     return 0
