@@ -1,4 +1,4 @@
-# Screening of the departures (issue "Beyond the paper"): each scenario of paper/scenarios/dep_*.yaml switches on
+# Screening of the departures (issue "Beyond the paper"): each scenario (paper/scenarios/dep_*.yaml, own_*.yaml) switches on
 # departure knobs, each listed under its `departures:` with a reason, on top of the competent configuration,
 # baseline critic x 2 seeds, the paper's 300 episodes:
 #   snakemake -j2 scenarios --configfile paper/departures.yaml
@@ -12,7 +12,9 @@ variants: [baseline]
 seeds: [0, 1]
 record: {seeds: [0]}
 regimes: []
-scenarios: [competent, dep_n_step, dep_alpha_auto, dep_layer_norm, dep_proximity, dep_push_back, own_gradient]
+# Single changes first; then combinations chosen from them (own_gradient was the only single change that helped).
+scenarios: [competent, dep_n_step, dep_alpha_auto, dep_layer_norm, dep_proximity, dep_push_back, own_gradient,
+  own_n_step_ln, own_ln_utd4, own_push_back, own_budget]
 env:
   obstacle_order: nearest
   observation_frame: heading

@@ -24,7 +24,7 @@ from replication.analysis import heldout, stats
 from replication.analysis.aggregate import episode_count, per_run, variants_in
 from replication.outputs import DPI, FIGURE_RC
 
-SIZE = (7.0, 4.6)  # inches
+SIZE = (9.0, 4.8)  # inches: the right third holds the labels of the held-out levels
 
 
 @dataclasses.dataclass(frozen=True)
@@ -92,22 +92,68 @@ def _seeds_phrase(found: list[Curve]) -> str:
     return ", ".join(f"{c.variant}: {c.n_runs} seeds" for c in found)
 
 
-def draw_references(ax, kind: str, references: pd.DataFrame) -> None:
-    """Each reference controller's held-out level of ``kind`` as a thin labelled horizontal line."""
+LABEL_GAP = 0.05  # least vertical distance between two right-edge labels, in axes fractions
+
+
+def reference_levels(kind: str, references: pd.DataFrame) -> list[tuple[float, str, dict]]:
+    """Each reference controller's held-out level of ``kind``: (value, label, line style)."""
     column = REFERENCE_COLUMNS[kind]
+    levels = []
     for row in references.itertuples():
         style = REFERENCE_STYLES.get(row.policy, {"color": "#7f7f7f", "linestyle": ":"})
-        value = getattr(row, column)
-        label = f"{heldout.reference_label(row.policy)} ({value:.2f}, held-out)"
-        ax.axhline(value, linewidth=0.9, **style, label=label)
+        value = float(getattr(row, column))
+        levels.append((value, f"{heldout.reference_label(row.policy)}: {value:.2f}", style))
+    return levels
 
 
-def draw_peers(ax, peers: pd.DataFrame) -> None:
-    """Each peer learner's final held-out success (peer.csv) as a dashed horizontal line."""
+def peer_levels(peers: pd.DataFrame) -> list[tuple[float, str, dict]]:
+    """Each peer learner's final held-out success (peer.csv): (value, label, line style)."""
+    levels = []
     for row in peers.itertuples():
         style = PEER_STYLES[row.learner]
-        label = f"{style['label']} ({row.heldout_success:.2f}, held-out, n={row.n_seeds})"
-        ax.axhline(row.heldout_success, linewidth=1.1, color=style["color"], linestyle=style["linestyle"], label=label)
+        levels.append(
+            (float(row.heldout_success), f"{style['label']}: {row.heldout_success:.2f} (n={row.n_seeds})", style)
+        )
+    return levels
+
+
+def spread(positions: Sequence[float], gap: float = LABEL_GAP) -> list[float]:
+    """Label positions (axes fractions, any order) moved apart by at least ``gap``, as little as possible, kept in
+    [0, 1] where they fit: each keeps its rank, so a label sits beside its own line or the nearest free place."""
+    order = np.argsort(positions, kind="stable")
+    placed = np.asarray(positions, dtype=float)[order].copy()
+    for k in range(1, len(placed)):
+        placed[k] = max(placed[k], placed[k - 1] + gap)
+    overflow = placed[-1] - 1.0 if len(placed) else 0.0
+    if overflow > 0:  # push down from the top, keeping the gaps
+        placed[-1] = 1.0
+        for k in range(len(placed) - 2, -1, -1):
+            placed[k] = min(placed[k], placed[k + 1] - gap)
+    out = np.empty_like(placed)
+    out[order] = placed
+    return out.tolist()
+
+
+def draw_levels(ax, levels: Sequence[tuple[float, str, dict]]) -> None:
+    """Horizontal held-out levels, each labelled in the right margin at its own height (not in the legend)."""
+    low, high = ax.get_ylim()
+    inside = [(v, label, style) for v, label, style in levels if low <= v <= high]
+    heights = spread([(v - low) / (high - low) for v, _, _ in inside])
+    for (value, label, style), y in zip(inside, heights, strict=True):
+        line = {k: style[k] for k in ("color", "linestyle")}
+        ax.axhline(value, linewidth=0.9, **line)
+        ax.annotate(
+            label,
+            xy=(1.0, (value - low) / (high - low)),
+            xytext=(1.02, y),
+            xycoords="axes fraction",
+            textcoords="axes fraction",
+            va="center",
+            ha="left",
+            fontsize=7,
+            color=line["color"],
+            arrowprops={"arrowstyle": "-", "color": line["color"], "linewidth": 0.5, "shrinkA": 0, "shrinkB": 0},
+        )
 
 
 def render(
@@ -146,22 +192,28 @@ def render(
                 markersize=3,
                 label=f"{style['label']} (n={curve.n_runs})",
             )
-        if references is not None:
-            draw_references(ax, kind, references)
-        if peers is not None:
-            draw_peers(ax, peers)
         ax.set_xlabel(f"Training episode (end of each {stats_cfg['bin_episodes']}-episode bin)")
         ax.set_ylabel(spec.ylabel)
         ax.set_xlim(0, n_episodes)
         if kind == "success":
             ax.set_ylim(-0.02, 1.02)
+        levels = reference_levels(kind, references) if references is not None else []
+        levels += peer_levels(peers) if peers is not None else []
+        if kind != "success":  # the curves and every level in view
+            values = [v for v, _, _ in levels]
+            low, high = ax.get_ylim()
+            ax.set_ylim(min([low, *values]), max([high, *values]))
+        draw_levels(ax, levels)
         ax.grid(True, linewidth=0.5, alpha=0.4)
-        ax.legend(loc="best", frameon=False)
+        # The learners' legend under the axes, the held-out levels labelled in the right margin: neither covers data.
+        ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.13), ncol=2, frameon=False, fontsize=8)
         fig.suptitle(spec.title, fontsize=12)
         ax.set_title(
             f"{n_episodes} episodes, {_seeds_phrase(found)}, mean \u00b1 95% bootstrap CI "
             f"({stats_cfg['bootstrap_samples']} resamples)",
             fontsize=9,
         )
-        fig.tight_layout()
+        fig.subplots_adjust(left=0.08, right=0.68, top=0.86, bottom=0.2)
+        if levels:
+            ax.text(1.02, 1.04, "held-out levels", transform=ax.transAxes, fontsize=7, color="0.3", va="bottom")
     return fig
