@@ -375,3 +375,19 @@ def test_a_screening_summary_marks_the_scenarios_that_depart():
     text = screening.to_markdown(marked, references)
     assert "**Scenarios here depart from the paper**" in text and departures.JUDGED_UNDER_PAPER_RULES in text
     assert "| dep_n_step | baseline |" in text and text.count("`sac.n_step` |") == 1 and "| nothing |" in text
+
+
+PAPER_BEHAVIOUR = {  # every departure knob and the actor-gradient assumption, set explicitly to today's default
+    "env": {"on_collision": "terminate", "reward": {"proximity_coef": 0, "proximity_distance": 60.0}},
+    "sac": {"n_step": 1, "critic_layer_norm": False, "actor_gradient": "all", "alpha": 0.2},
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", ["baseline", "attention"])
+def test_the_knobs_at_their_defaults_train_today_s_bytes(smoke_runs, smoke_cfg, tmp_path, variant):
+    cfg = config.validate(config.deep_merge(smoke_cfg, PAPER_BEHAVIOUR))
+    assert config.config_hash(cfg) != config.config_hash(smoke_cfg)  # other keys, so another run folder ...
+    train.run(cfg, variant, 0, tmp_path, progress=False)
+    for name in ("episodes.csv", "eval.csv", "diagnostics.csv"):  # ... and the very same training
+        assert (tmp_path / name).read_bytes() == (smoke_runs[variant, 0] / name).read_bytes(), name
