@@ -162,7 +162,7 @@ def render(seeds: pd.DataFrame, references: pd.DataFrame) -> Figure:
     order = means.groupby(level="scenario").max().sort_values(ascending=True, kind="mergesort").index.tolist()
     variants = sorted(seeds["variant"].unique())
     offsets = dict(zip(variants, np.linspace(-0.18, 0.18, len(variants)) if len(variants) > 1 else [0.0], strict=True))
-    top, bottom, left, row_height = 1.0, 0.95, 1.7, 0.3  # inches: reference labels, x label and legend, names
+    top, bottom, left, row_height = 1.15, 0.95, 1.7, 0.3  # inches: reference labels, x label and legend, names
     height = top + bottom + row_height * len(order)
     with matplotlib.rc_context(FIGURE_RC):
         fig = Figure(figsize=(7.6, height), dpi=DPI)
@@ -178,24 +178,30 @@ def render(seeds: pd.DataFrame, references: pd.DataFrame) -> Figure:
             y = np.array([order.index(name) for name in mean.index], dtype=float) + offsets[variant]
             label = f"{variant}: mean over seeds (points: each seed)"
             ax.scatter(mean.to_numpy(), y, marker="|", s=120, linewidths=2.0, color=color, zorder=4, label=label)
-        for row in references.itertuples():
+        ax.set_xlim(-0.02, 1.02)
+        refs = list(references.itertuples())
+        axes_width_points = 72 * (7.6 * 0.97 - left)
+        fractions = [(row.success_rate + 0.02) / 1.04 for row in refs]  # x in axes fractions (limits -0.02, 1.02)
+        for row, x in zip(refs, curves.spread(fractions, gap=0.03), strict=True):
             style = curves.REFERENCE_STYLES.get(row.policy, {"color": "#7f7f7f", "linestyle": ":"})
             ax.axvline(row.success_rate, linewidth=0.9, zorder=1, **style)
+            at = (row.success_rate + 0.02) / 1.04
             ax.annotate(
                 f"{row.policy} {row.success_rate:.2f}",
-                (row.success_rate, 1.0),
-                xycoords=("data", "axes fraction"),
-                xytext=(0, 3),
+                xy=(at, 1.0),
+                xycoords="axes fraction",
+                xytext=((x - at) * axes_width_points, 8),
                 textcoords="offset points",
                 rotation=90,
                 ha="center",
                 va="bottom",
                 fontsize=7,
                 color=style["color"],
+                bbox={"boxstyle": "square,pad=0.1", "facecolor": "none", "edgecolor": "none"},  # the line stops at it
+                arrowprops={"arrowstyle": "-", "color": style["color"], "linewidth": 0.5, "shrinkA": 0, "shrinkB": 0},
             )
         ax.set_yticks(range(len(order)), order, fontsize=8)
         ax.set_ylim(-0.6, len(order) - 0.4)
-        ax.set_xlim(-0.02, 1.02)
         ax.set_xlabel("final held-out success rate (the paper's episode rules)", fontsize=9)
         ax.grid(True, axis="x", linewidth=0.5, alpha=0.4)
         ax.legend(
