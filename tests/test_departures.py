@@ -139,6 +139,7 @@ def _potential(info, coef, d0) -> np.ndarray:
 
 
 def test_proximity_shaping_telescopes_to_the_potential_difference_at_gamma_1():
+    """Sum of F over an episode = Phi(s_T) - Phi(s_0), with Phi(s_T) = 0 at a termination (Ng et al. 1999)."""
     coef, d0 = 5.0, 80.0
     env = MultiUAVEnv(
         params=EnvParams(reward=RewardParams(proximity_coef=coef, proximity_distance=d0, shaping_gamma=1.0))
@@ -152,7 +153,8 @@ def test_proximity_shaping_telescopes_to_the_potential_difference_at_gamma_1():
             total += info["reward_terms"]["proximity"]
             if terminated or truncated:
                 break
-        np.testing.assert_allclose(total, _potential(info, coef, d0) - start, atol=1e-9)
+        end = np.zeros(3) if terminated else _potential(info, coef, d0)  # a terminal state's potential is 0
+        np.testing.assert_allclose(total, end - start, atol=1e-9)
 
 
 def test_proximity_shaping_is_off_by_default_and_per_uav_when_on():
@@ -160,6 +162,7 @@ def test_proximity_shaping_is_off_by_default_and_per_uav_when_on():
     plain.reset(seed=0)
     assert "proximity" not in plain.step(np.zeros((3, 2), np.float32))[4]["reward_terms"]
     shaped = into_obstacle(reward=RewardParams(proximity_coef=5.0, proximity_distance=60.0))
+    shaped._state[0, 0] = 320.0  # 50 px of gap; after a 25 px step, 25 px: closer, not yet a collision
     shaped._potential = shaped._proximity_potential(shaped._measure()[2])
     info = shaped.step(np.full((3, 2), [-1.0, 0.0], np.float32))[4]
     assert info["reward_terms"]["proximity"][0] < 0  # UAV 0 closes on its obstacle

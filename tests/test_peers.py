@@ -151,7 +151,7 @@ def test_the_peer_level_joins_the_success_curve_and_the_verdicts_row(peer_run, s
     assert rows["learner"].tolist() == ["sb3_sac"] and peers.peer_rows(table_path, "competent", PEER_LEARNERS).empty
     episodes, _ = aggregate.aggregate(list(smoke_runs.values()))
     fig = curves.render(episodes, "success", smoke_cfg["stats"], peers=rows)
-    labels = [line.get_label() for line in fig.axes[0].get_lines()]
+    labels = [text.get_text() for text in fig.axes[0].texts]  # the held-out levels are labelled at the right edge
     assert any(label.startswith("SB3 SAC, centralised, alpha 0.2") for label in labels)
     claims = pd.DataFrame(columns=["id", "difference", "ci_low", "ci_high", "verdict", "n_seeds_attention"])
     table = pd.DataFrame(

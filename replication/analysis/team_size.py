@@ -94,6 +94,8 @@ def effects(teams: Mapping[int, pd.DataFrame], stats_cfg: Mapping) -> pd.DataFra
     rows = []
     for n in sorted(teams):
         x, y = _success(teams[n], TREATMENT), _success(teams[n], CONTROL)
+        if not len(x) or not len(y):  # one critic only: no effect to state
+            continue
         effect, low, high = stats.mean_difference_ci(x, y, stats_cfg["bootstrap_samples"], stats_cfg["seed"])
         rows.append(
             {"n_uavs": n, "effect": float(effect), "ci_low": float(low), "ci_high": float(high)}
@@ -106,6 +108,8 @@ def growth(teams: Mapping[int, pd.DataFrame], stats_cfg: Mapping) -> dict:
     """The slope of the effect against N (per UAV) and its bootstrap CI, with the verdict by the claims' rule."""
     sizes = np.array(sorted(teams), dtype=float)
     groups = [(_success(teams[n], TREATMENT), _success(teams[n], CONTROL)) for n in sorted(teams)]
+    if len(sizes) < 2 or min(min(len(x), len(y)) for x, y in groups) < 2:  # no slope, or no CI: the claims' rule
+        return {"slope": np.nan, "ci_low": np.nan, "ci_high": np.nan, "verdict": "inconclusive", "contradicted": False}
 
     def slope(effect: np.ndarray) -> float:
         return float(np.polyfit(sizes, effect, 1)[0])
@@ -119,12 +123,7 @@ def growth(teams: Mapping[int, pd.DataFrame], stats_cfg: Mapping) -> dict:
         ]
         boot.append(slope(np.array(effect)))
     low, high = np.percentile(boot, [2.5, 97.5])
-    if len(sizes) < 2 or min(min(len(x), len(y)) for x, y in groups) < 2:
-        verdict = "inconclusive"
-    elif point > 0:
-        verdict = "supported" if low > 0 else "inconclusive"
-    else:
-        verdict = "not supported"
+    verdict = ("supported" if low > 0 else "inconclusive") if point > 0 else "not supported"
     contradicted = verdict == "not supported" and high < 0
     return {
         "slope": point,

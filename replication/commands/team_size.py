@@ -45,6 +45,10 @@ def run(args: argparse.Namespace) -> int:
     for token in args.team:
         n, run_config, reference = _fields(token, 3, "--team")
         n = int(n)
+        if n in teams:
+            raise ConfigError(f"--team {token}: team size {n} is given twice (one scenario per team size)")
+        if n not in runs:
+            raise ConfigError(f"--team {token}: no --run {n}:DIR names a run of this team")
         run_cfg = config.load([run_config], command="train")
         if run_cfg["env"]["n_uavs"] != n:
             raise ConfigError(f"--team {token}: its runs' config has env.n_uavs = {run_cfg['env']['n_uavs']}, not {n}")
@@ -58,6 +62,8 @@ def run(args: argparse.Namespace) -> int:
     note = (
         f"**Teams of {', '.join(map(str, departing))} UAVs depart from the paper** (`env.n_uavs`, paper §3.1: 3; each "
         f"team's departures.md). {departures.JUDGED_UNDER_PAPER_RULES}"
+        if departing
+        else "The paper's team of 3 UAVs only."
     )
     write_text(args.out_csv, team_size.to_csv(table))
     write_text(args.out_effects, team_size.to_csv(effect))

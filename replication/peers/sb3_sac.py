@@ -24,6 +24,7 @@ from replication.config import config_hash
 from replication.contracts import FINAL_EVAL_FILE
 from replication.episodes import evaluation
 from replication.errors import ConfigError
+from replication.learn.sac import AUTO_ALPHA, INITIAL_ALPHA
 from replication.learn.seeding import derive_seed
 from replication.learn.train import machine_provenance, write_provenance
 from replication.outputs import write_text
@@ -81,9 +82,14 @@ def sb3_arguments(cfg: Mapping, learner: str) -> dict:
         "learning_starts": sac["warmup_steps"],
         "train_freq": sac["update_every"],
         "gradient_steps": sac["critic_updates"],
-        "ent_coef": sac["alpha"] if ENTROPY[learner] == "paper" else "auto",
+        "ent_coef": _paper_entropy(sac["alpha"]) if ENTROPY[learner] == "paper" else "auto",
         "policy_kwargs": {"net_arch": list(sac["hidden_sizes"])},
     }
+
+
+def _paper_entropy(alpha) -> float | str:
+    """SB3's ``ent_coef`` for the configuration's alpha: the number, or a learned one from the same start."""
+    return f"auto_{INITIAL_ALPHA}" if alpha == AUTO_ALPHA else alpha
 
 
 def run(cfg: Mapping, learner: str, seed: int, env_steps: int, out_dir: str | Path) -> dict:

@@ -176,7 +176,8 @@ class MultiUAVEnv(gym.Env):
     ``on_collision`` ("terminate", the paper's; "push_back": each UAV that collides takes the collision penalty
     and returns to where it was before the step, and the episode goes on to success or timeout) and
     ``reward.proximity_coef`` (c > 0 adds the potential-based term gamma Phi(s') - Phi(s) per UAV, Phi = -c sum
-    max(0, 1 - gap / proximity_distance) over its obstacles and other UAVs, gamma = ``reward.shaping_gamma``).
+    max(0, 1 - gap / proximity_distance) over its obstacles and other UAVs, Phi = 0 at a terminal state,
+    gamma = ``reward.shaping_gamma``).
 
     ## Arguments
     ``gym.make("replication/MultiUAV-v0", params=EnvParams(...), render_mode="rgb_array")``, or
@@ -327,7 +328,8 @@ class MultiUAVEnv(gym.Env):
         m = p.n_obstacles
         speed, heading, pos = self._speed, self._heading, self._pos
         push_back = p.on_collision == "push_back"
-        start = pos.copy() if r.motion_reward == "displacement" or push_back else None
+        start = pos.copy() if r.motion_reward == "displacement" else None
+        before = pos.copy() if push_back else None  # where a UAV that collides returns to
         np.minimum(np.maximum(speed + a[:, 0], self._speed_min), self._speed_max, out=speed)
         np.mod(heading + a[:, 1] + self._pi, self._two_pi, out=heading)
         heading -= self._pi
@@ -340,7 +342,7 @@ class MultiUAVEnv(gym.Env):
 
         delta, dist, gap = self._measure()
         if push_back:
-            collided, (delta, dist, gap) = self._push_back(start, self._hits(gap))
+            collided, (delta, dist, gap) = self._push_back(before, self._hits(gap))
             no_hit = np.zeros(p.n_uavs, dtype=bool)
             hits = (no_hit, no_hit, no_hit)
         else:
@@ -367,12 +369,12 @@ class MultiUAVEnv(gym.Env):
         terms[7] = rewards.formation_reward(nearest_uav, r.formation_distance, r.formation_coef)
         terms[8] = rewards.collision_penalty(collided, r.collision_penalty)
         terms[9] = rewards.boundary_penalty(wall_gap, r.boundary_coef, r.boundary_decay)
-        if self._shaped:
-            potential = self._proximity_potential(gap)
+        terminated = self._outcome in TERMINAL
+        if self._shaped:  # a terminal state's potential is 0, so the shaped optimum is the paper reward's
+            potential = np.zeros(p.n_uavs) if terminated else self._proximity_potential(gap)
             terms[10] = rewards.shaping_reward(potential, self._potential, r.shaping_gamma)
             self._potential = potential
         reward = float(terms.sum()) / p.reward.divisor
-        terminated = self._outcome in TERMINAL
         truncated = self._outcome == "timeout"
         obs = self._observation(delta, gap, cos_h, sin_h)
         return obs, reward, terminated, truncated, self._info(terms, wall_gap <= 0, collided)
@@ -393,7 +395,8 @@ class MultiUAVEnv(gym.Env):
 
         Returning one UAV can put it in another's new path, so this repeats until no UAV collides; the positions
         before the step were collision-free, so it ends within N rounds. Returns which UAVs collided (each takes
-        the collision penalty once) and the measurements of the final positions.
+        the collision penalty once) and the measurements of the final positions. A returned UAV keeps its new speed
+        and heading, and the grid cell it reached before it was pushed back counts as visited.
         """
         collided = np.zeros(self.params.n_uavs, dtype=bool)
         hit = hits[0] | hits[1] | hits[2]
