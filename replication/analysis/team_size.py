@@ -200,6 +200,9 @@ def render(table: pd.DataFrame, references: Mapping[int, pd.DataFrame]) -> Figur
             y = part["heldout_success"].to_numpy()
             err = np.vstack([y - part["heldout_success_ci_low"], part["heldout_success_ci_high"] - y])
             ax.errorbar(x, y, yerr=err, capsize=3, linewidth=1.3, **style, label=f"{variant} critic (95% CI)")
+        ax.set_xlim(min(sizes) - 0.5, max(sizes) + 2.4)
+        ax.set_ylim(-0.02, 1.02)
+        ends = []  # each reference's level at the largest N, labelled beside it (spread apart, clear of the markers)
         for policy, style in curves.REFERENCE_STYLES.items():
             levels = [
                 (n, float(refs.loc[refs["policy"] == policy, "success_rate"].iloc[0]))
@@ -209,18 +212,21 @@ def render(table: pd.DataFrame, references: Mapping[int, pd.DataFrame]) -> Figur
             if levels:
                 ns, values = zip(*levels, strict=True)
                 ax.plot(ns, values, linewidth=0.9, **style)
-                ax.annotate(
-                    heldout.reference_label(policy),
-                    (ns[-1], values[-1]),
-                    xytext=(4, 0),
-                    textcoords="offset points",
-                    va="center",
-                    fontsize=7,
-                    color=style["color"],
-                )
+                ends.append((values[-1], heldout.reference_label(policy), style["color"]))
+        low, high = ax.get_xlim()
+        label_x = (max(sizes) + 0.3 - low) / (high - low)
+        heights = curves.spread([(v + 0.02) / 1.04 for v, _, _ in ends], gap=0.06)
+        for (value, label, color), y in zip(ends, heights, strict=True):
+            ax.annotate(
+                label,
+                xy=(max(sizes), value),
+                xytext=(label_x, y),
+                textcoords="axes fraction",
+                va="center",
+                fontsize=7,
+                color=color,
+            )
         ax.set_xticks(sizes)
-        ax.set_xlim(min(sizes) - 0.5, max(sizes) + 2.2)
-        ax.set_ylim(-0.02, 1.02)
         ax.set_xlabel("team size N (UAVs)")
         ax.set_ylabel("held-out success rate")
         ax.set_title("Held-out success as the team grows")
