@@ -12,9 +12,10 @@ variants: [baseline]
 seeds: [0, 1]
 record: {seeds: [0]}
 regimes: []
-# Single changes first; then combinations chosen from them (own_gradient was the only single change that helped).
+# Single changes first; then combinations chosen from them (own_gradient was the only single change that helped);
+# then, as none of those came near the target, demonstrations (alone and with own_gradient).
 scenarios: [competent, dep_n_step, dep_alpha_auto, dep_layer_norm, dep_proximity, dep_push_back, own_gradient,
-  own_n_step_ln, own_ln_utd4, own_push_back, own_budget]
+  own_n_step_ln, own_ln_utd4, own_push_back, own_budget, dep_demonstrations, own_demonstrations]
 env:
   obstacle_order: nearest
   observation_frame: heading

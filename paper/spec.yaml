@@ -57,3 +57,4 @@ sac.n_step: {value: 1, section: "§3.4", note: "one-step TD target of Algorithm 
 env.on_collision: {value: terminate, section: "§3.2", note: "a collision ends the episode (termination condition T)", optional: true}
 env.reward.proximity_coef: {value: 0, section: "§3.2", note: "the reward has no proximity shaping term", optional: true}
 sac.critic_layer_norm: {value: false, section: "§4.1", note: "the critics are plain 2 x 256 MLPs", optional: true}
+train.demonstrations: {value: 0, section: "§3.4", note: "Algorithm 1 starts from an empty replay buffer (no demonstrations)", optional: true}

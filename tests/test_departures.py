@@ -394,3 +394,23 @@ def test_the_knobs_at_their_defaults_train_today_s_bytes(smoke_runs, smoke_cfg, 
     train.run(cfg, variant, 0, tmp_path, progress=False)
     for name in ("episodes.csv", "eval.csv", "diagnostics.csv"):  # ... and the very same training
         assert (tmp_path / name).read_bytes() == (smoke_runs[variant, 0] / name).read_bytes(), name
+
+
+# ---------------------------------------------------------------- demonstrations
+def test_demonstrations_fill_the_replay_with_scripted_episodes_before_training():
+    cfg = _smoke({"train": {"demonstrations": 3}, "sac": {"episodes": 1}})
+    trainer = train.Trainer(cfg, "baseline", 0)
+    trainer.seed_replay()
+    steps = trainer.demonstration_steps
+    assert steps > 0 and trainer.buffer.size == steps and trainer.env_steps == 0  # not the run's own steps
+    # The transitions are scripted's actions with the training's noise: mostly close to the expert's clean action.
+    expert = train.controllers.scripted(trainer.env.params)
+    clean = np.stack([expert(o) for o in trainer.buffer.obs[:steps]])
+    assert np.median(np.abs(trainer.buffer.action[:steps] - clean)) < 0.35
+    again = train.Trainer(cfg, "baseline", 0)
+    again.seed_replay()
+    np.testing.assert_array_equal(again.buffer.action[:steps], trainer.buffer.action[:steps])  # seeded
+    fresh = train.Trainer(cfg, "baseline", 0)
+    fresh.train(progress=False)
+    assert fresh.provenance()["demonstration_steps"] == steps and fresh.env_steps > 0
+    assert "demonstration_steps" not in train.Trainer(_smoke({}), "baseline", 0).provenance()

@@ -34,6 +34,15 @@ class Demonstrations:
     episodes: int
 
 
+def with_training_noise(action: np.ndarray, rng: np.random.Generator, exploration: Mapping, bias) -> np.ndarray:
+    """An expert's action as the training flies it: Gaussian noise, or with the pulse probability a uniform draw
+    plus the speed bias, clipped to [-1, 1] (float32)."""
+    noisy = action + rng.normal(0.0, exploration["noise_std"], size=action.shape)
+    pulse = rng.random(len(action)) < exploration["pulse_prob"]
+    uniform = rng.uniform(-1.0, 1.0, size=action.shape) + bias
+    return np.clip(np.where(pulse[:, None], uniform, noisy), -1.0, 1.0).astype(np.float32)
+
+
 def collect(cfg: Mapping, seed: int, samples: int) -> Demonstrations:
     """``samples`` env steps of ``scripted`` flown with the training's pulse and noise, labelled with its actions."""
     env = MultiUAVEnv(config=cfg["env"])
@@ -48,10 +57,7 @@ def collect(cfg: Mapping, seed: int, samples: int) -> Demonstrations:
         done = False
         while not done and len(obs_rows) < samples:
             label = expert(obs)
-            noisy = label + rng.normal(0.0, exploration["noise_std"], size=label.shape)
-            pulse = rng.random(len(obs)) < exploration["pulse_prob"]
-            uniform = rng.uniform(-1.0, 1.0, size=label.shape) + bias
-            flown = np.clip(np.where(pulse[:, None], uniform, noisy), -1.0, 1.0).astype(np.float32)
+            flown = with_training_noise(label, rng, exploration, bias)
             obs_rows.append(obs)
             action_rows.append(label)
             obs, _, terminated, truncated, _ = env.step(flown)

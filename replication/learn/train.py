@@ -37,15 +37,18 @@ from replication.contracts import (
     PROVENANCE_FILE,
 )
 from replication.errors import CheckpointError, ConfigError, NonFiniteLoss
+from replication.learn.imitation import with_training_noise
 from replication.learn.model import save_model
 from replication.learn.replay import NStepWindow, ReplayBuffer
 from replication.learn.sac import SAC, SACParams
 from replication.learn.seeding import derive_seed
 from replication.outputs import atomic_path, write_text
+from replication.world import controllers
 from replication.world.env import MultiUAVEnv, judged
 
 CHECKPOINT_FORMAT = 2  # 2: diagnostics rows
 EVAL_PURPOSE = "eval"  # evaluation env seeds depend on this purpose only: the same for every run
+DEMONSTRATION_PURPOSE = "demonstrations"  # layouts and noise of the scripted episodes seeded into the replay
 
 
 @dataclasses.dataclass(frozen=True)
@@ -64,6 +67,7 @@ class Schedule:
     eval_every: int
     eval_episodes: int
     checkpoint_every: int
+    demonstrations: int = 0  # scripted episodes in the replay before training (a departure; the paper's: none)
 
     @classmethod
     def from_config(cls, cfg: Mapping) -> Schedule:
@@ -81,6 +85,7 @@ class Schedule:
             eval_every=train["eval_every"],
             eval_episodes=train["eval_episodes"],
             checkpoint_every=train["checkpoint_every"],
+            demonstrations=train.get("demonstrations", 0),
         )
 
 
@@ -109,6 +114,7 @@ class Trainer:
 
     def __init__(self, cfg: Mapping, variant: str, seed: int, env_factory: Callable[[], gym.Env] | None = None):
         self.cfg, self.variant, self.seed = cfg, variant, int(seed)
+        self.env_factory = env_factory
         self.hash = config_hash(cfg)
         self.schedule = Schedule.from_config(cfg)
         self.env = (env_factory or uav_env_factory(cfg))()
@@ -138,6 +144,7 @@ class Trainer:
         self.diagnostic_rows: list[dict] = []
         self.wall_seconds = 0.0
         self.resumed_from: int | None = None
+        self.demonstration_steps = 0
 
     # ------------------------------------------------------------------ acting
     def _exploration_action(self, size: int) -> np.ndarray:
@@ -234,6 +241,26 @@ class Trainer:
             "attention_entropy": _mean_or_nan(losses["entropy"]),
         }
 
+    def seed_replay(self) -> None:
+        """``train.demonstrations`` episodes of the scripted controller, flown with the training's pulse and noise
+        on their own layouts, stored as transitions (the action flown, the env's reward) before training starts."""
+        env = (self.env_factory or uav_env_factory(self.cfg))()
+        expert = controllers.scripted(env.params)
+        exploration = self.cfg["exploration"]
+        bias = np.asarray(exploration["action_bias"], dtype=np.float32)
+        rng = np.random.default_rng(derive_seed(self.seed, DEMONSTRATION_PURPOSE))
+        for k in range(self.schedule.demonstrations):
+            obs, _ = env.reset(seed=derive_seed(self.seed, DEMONSTRATION_PURPOSE, k))
+            while True:
+                action = with_training_noise(expert(obs), rng, exploration, bias)
+                next_obs, reward, terminated, truncated, info = env.step(action)
+                over = terminated or truncated
+                self._store(obs, action, self._stored_reward(reward, info), next_obs, terminated, over)
+                self.demonstration_steps += 1
+                obs = next_obs
+                if over:
+                    break
+
     def _store(self, obs, action, reward, next_obs, terminated: bool, episode_over: bool) -> None:
         """Into the replay: this step's transition, or the n-step transitions it completes (``sac.n_step`` > 1)."""
         if self.n_step is None:
@@ -302,6 +329,7 @@ class Trainer:
             "eval_rows": json.dumps(self.eval_rows),
             "diagnostic_rows": json.dumps(self.diagnostic_rows),
             "wall_seconds": self.wall_seconds + elapsed,
+            **({"demonstration_steps": self.demonstration_steps} if self.demonstration_steps else {}),
         }
 
     def save_checkpoint(self, path: Path, elapsed: float = 0.0) -> None:
@@ -335,6 +363,7 @@ class Trainer:
         self.eval_rows = json.loads(state["eval_rows"])
         self.diagnostic_rows = json.loads(state["diagnostic_rows"])
         self.wall_seconds = float(state["wall_seconds"])
+        self.demonstration_steps = int(state.get("demonstration_steps", 0))
         self.resumed_from = self.episode
 
     # ------------------------------------------------------------------ the whole run
@@ -352,6 +381,8 @@ class Trainer:
         )
         started = time.perf_counter()
         steps_at_start = self.env_steps
+        if self.episode == 0 and s.demonstrations and not self.demonstration_steps:
+            self.seed_replay()
         while self.episode < s.episodes:
             self.episode_rows.append(self.run_episode())
             if self.episode % s.eval_every == 0 or self.episode == s.episodes:
@@ -394,6 +425,7 @@ class Trainer:
             "update_rounds": self.updates,
             "seconds_per_env_step": round(self.wall_seconds / max(self.env_steps, 1), 6),
             "resumed_from_episode": self.resumed_from,
+            **({"demonstration_steps": self.demonstration_steps} if self.demonstration_steps else {}),
         }
 
 
