@@ -194,7 +194,7 @@ def test_render_rgb_array_frame():
     env.reset(seed=0)
     frame = env.render()
     assert frame.shape == (600, 800, 3) and frame.dtype == np.uint8
-    for color in (*UAV_COLORS, TARGET_COLOR):  # red, yellow, blue UAVs and the green target
+    for color in (*UAV_COLORS[:3], TARGET_COLOR):  # red, yellow, blue UAVs and the green target
         assert np.all(frame == color, axis=-1).any(), color
     assert MultiUAVEnv().render() is None
     with pytest.raises(ValueError):

@@ -89,15 +89,15 @@ def test_a_trained_team_records_and_draws_every_uav(n, tmp_path):
 
 
 def _team(tmp_path, n: int) -> tuple[str, list[str], str]:
-    """Smoke runs (2 critics x 2 seeds) of a team of n, with their final_eval.csv and the team's reference.csv."""
-    cfg = team_cfg(n)
+    """Smoke runs (2 critics x 1 seed) of a team of n, with their final_eval.csv and the team's reference.csv."""
+    cfg = config.validate(config.deep_merge(team_cfg(n), {"sac": {"warmup_steps": 20}}))  # updates in 6 episodes
     folder = tmp_path / f"n{n}"
     run_config = folder / "config.yaml"
     folder.mkdir()
     run_config.write_text(config.config_slice(cfg, config.RUN_SECTIONS))
     runs = []
     for variant in ("attention", "baseline"):
-        for seed in (0, 1):
+        for seed in (0,):  # one seed per critic: the summary's arithmetic, not its statistics, is under test
             run_dir = folder / variant / f"seed{seed}"
             train.run(cfg, variant, seed, run_dir, progress=False)
             argv = ["final-eval", "--config", str(run_config), "--run", str(run_dir), "--variant", variant]
@@ -131,7 +131,7 @@ def test_the_team_size_summary_is_recomputed_from_the_run_files(tmp_path, smoke_
     for row in summary.itertuples():
         finals = pd.concat(pd.read_csv(f"{d}/final_eval.csv") for d in teams[row.n_uavs][1] if f"/{row.variant}/" in d)
         per_seed = finals.groupby("seed")["outcome"]
-        assert row.n_seeds == 2
+        assert row.n_seeds == (2 if row.n_uavs == 3 else 1)
         assert row.heldout_success == pytest.approx(per_seed.apply(lambda o: (o == "success").mean()).mean(), abs=1e-6)
         assert row.uav_collision_rate == pytest.approx((finals["outcome"] == "collision_uav").mean(), abs=1e-6)
         assert row.obstacle_collision_rate == pytest.approx(

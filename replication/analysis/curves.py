@@ -134,6 +134,12 @@ def spread(positions: Sequence[float], gap: float = LABEL_GAP) -> list[float]:
     return out.tolist()
 
 
+def _include(ax, values: Sequence[float]) -> None:
+    """Widen the y limits so that every value is in view."""
+    low, high = ax.get_ylim()
+    ax.set_ylim(min([low, *values]), max([high, *values]))
+
+
 def draw_levels(ax, levels: Sequence[tuple[float, str, dict]]) -> None:
     """Horizontal held-out levels, each labelled in the right margin at its own height (not in the legend)."""
     low, high = ax.get_ylim()
@@ -200,9 +206,7 @@ def render(
         levels = reference_levels(kind, references) if references is not None else []
         levels += peer_levels(peers) if peers is not None else []
         if kind != "success":  # the curves and every level in view
-            values = [v for v, _, _ in levels]
-            low, high = ax.get_ylim()
-            ax.set_ylim(min([low, *values]), max([high, *values]))
+            _include(ax, [v for v, _, _ in levels])
         draw_levels(ax, levels)
         ax.grid(True, linewidth=0.5, alpha=0.4)
         # The learners' legend under the axes, the held-out levels labelled in the right margin: neither covers data.
