@@ -13,9 +13,11 @@ seeds: [0, 1]
 record: {seeds: [0]}
 regimes: []
 # Single changes first; then combinations chosen from them (own_gradient was the only single change that helped);
-# then, as none of those came near the target, demonstrations (alone and with own_gradient).
+# then, as none of those came near the target, demonstrations (alone and with own_gradient); then, from the
+# diagnostics of own_push_back (UAVs that bump their way to the target), crash tolerance with a heavier penalty.
 scenarios: [competent, dep_n_step, dep_alpha_auto, dep_layer_norm, dep_proximity, dep_push_back, own_gradient,
-  own_n_step_ln, own_ln_utd4, own_push_back, own_budget, dep_demonstrations, own_demonstrations]
+  own_n_step_ln, own_ln_utd4, own_push_back, own_budget, dep_demonstrations, own_demonstrations,
+  own_push_back_penalty]
 env:
   obstacle_order: nearest
   observation_frame: heading
