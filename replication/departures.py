@@ -12,7 +12,6 @@ from collections.abc import Mapping
 import pandas as pd
 
 COLUMNS = ["key", "section", "paper", "config", "reason"]
-PAPER_TEAM = 3  # env.n_uavs of paper/spec.yaml (§3.1); the team-size study departs from it
 FILE_STEM = "departures"  # departures.md and departures.csv in a figures folder
 
 # Departures change how the learners train, never how they are judged.
@@ -24,32 +23,9 @@ JUDGED_UNDER_PAPER_RULES = (
 )
 
 
-def _lookup(cfg: Mapping, key: str, default):
-    node = cfg
-    for part in key.split("."):
-        if not isinstance(node, Mapping) or part not in node:
-            return default
-        node = node[part]
-    return node
-
-
-def _show(value) -> str:
-    return "[" + ", ".join(map(_show, value)) + "]" if isinstance(value, list | tuple) else str(value)
-
-
-def table(cfg: Mapping, spec: Mapping[str, Mapping]) -> pd.DataFrame:
-    """One row per listed departure, in key order: the paper's value and section, the config's value, the reason."""
-    rows = [
-        {
-            "key": key,
-            "section": spec[key]["section"],
-            "paper": _show(spec[key]["value"]),
-            "config": _show(_lookup(cfg, key, spec[key]["value"])),
-            "reason": reason,
-        }
-        for key, reason in sorted(cfg.get("departures", {}).items())
-    ]
-    return pd.DataFrame(rows, columns=COLUMNS)
+def table(rows: list[Mapping]) -> pd.DataFrame:
+    """One row per listed departure (key, the paper's section and value, the config's value, the reason), by key."""
+    return pd.DataFrame(sorted(rows, key=lambda r: r["key"]), columns=COLUMNS)
 
 
 def to_csv(departures: pd.DataFrame) -> str:

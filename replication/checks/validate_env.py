@@ -48,13 +48,14 @@ class Mismatch:
 
     def __str__(self) -> str:
         if self.missing:
-            return f"{self.key}: paper {self.section} says {_show(self.paper)}, {self.where} has no such key"
-        return f"{self.key}: paper {self.section} says {_show(self.paper)}, {self.where} has {_show(self.actual)}"
+            return f"{self.key}: paper {self.section} says {show(self.paper)}, {self.where} has no such key"
+        return f"{self.key}: paper {self.section} says {show(self.paper)}, {self.where} has {show(self.actual)}"
 
 
-def _show(value: Any) -> str:
+def show(value: Any) -> str:
+    """A spec or config value as the messages and departures.md print it: lists in brackets."""
     if isinstance(value, list | tuple):
-        return "[" + ", ".join(_show(v) for v in value) + "]"
+        return "[" + ", ".join(show(v) for v in value) + "]"
     return str(value)
 
 
@@ -188,7 +189,7 @@ def with_departures(
             problems.append(f"departures.{key}: not a key of paper/spec.yaml; a departure names a paper value")
         elif key not in changed:
             problems.append(
-                f"departures.{key}: the config keeps the paper's value {_show(spec[key]['value'])}; "
+                f"departures.{key}: the config keeps the paper's value {show(spec[key]['value'])}; "
                 "list only the paper values it changes"
             )
     marked = [

@@ -25,10 +25,18 @@ def run(args: argparse.Namespace) -> int:
 
     cfg = config.load(args.config, command="departures")
     spec = validate.load_spec(args.spec or validate.default_spec())
-    _, problems = validate.with_departures(spec, validate.compare(validate.within(spec, cfg), cfg), cfg["departures"])
+    reasons = cfg["departures"]
+    marked, problems = validate.with_departures(spec, validate.compare(validate.within(spec, cfg), cfg), reasons)
     if problems:
         raise config.ConfigError("invalid departures:\n  " + "\n  ".join(problems))
-    rows = departures.table(cfg, spec)
+    rows = departures.table(
+        [
+            {"key": m.key, "section": m.section, "paper": validate.show(m.paper), "config": validate.show(m.actual)}
+            | {"reason": reasons[m.key]}
+            for m in marked
+            if m.departed
+        ]
+    )
     write_text(args.out_md, departures.to_markdown(rows))
     write_text(args.out_csv, departures.to_csv(rows))
     print(f"{len(rows)} departure(s) -> {args.out_md}, {args.out_csv}")

@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 
 from replication import config
-from replication.commands import add_config_argument
+from replication.commands import add_config_argument, fields, runs_by_name
 from replication.errors import ConfigError
 
 
@@ -33,13 +33,6 @@ def add_parser(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _split(token: str, parts: int, flag: str) -> list[str]:
-    fields = token.split(":")
-    if len(fields) != parts:
-        raise ConfigError(f"{flag}: got {token!r}, expected {parts} fields separated by ':'")
-    return fields
-
-
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config, command="summary")
     import pandas as pd
@@ -48,15 +41,12 @@ def run(args: argparse.Namespace) -> int:
     from replication.checks.bench import with_train_gflop
     from replication.outputs import save_figure, write_text
 
-    runs: dict[str, list[str]] = {}
-    for token in args.run:
-        name, run_dir = _split(token, 2, "--run")
-        runs.setdefault(name, []).append(run_dir)
+    runs = runs_by_name(args.run)
     references = aggregate.load_reference(args.reference)
     straight = screening.reference_success(references, "straight")
     rows, seeds = [], []
     for token in args.scenario:
-        name, run_config, episodes_path = _split(token, 3, "--scenario")
+        name, run_config, episodes_path = fields(token, 3, "--scenario")
         episodes = aggregate.load_episodes(episodes_path)
         gflop = with_train_gflop(aggregate.read_provenance(runs[name]), config.load([run_config], command="train"))
         finals = aggregate.load_final_evals(runs[name])

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 
-from replication.commands import add_config_argument
+from replication.commands import add_config_argument, fields, runs_by_name
 from replication.errors import ConfigError
 
 
@@ -23,28 +23,25 @@ def add_parser(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _fields(token: str, parts: int, flag: str) -> list[str]:
-    fields = token.split(":")
-    if len(fields) != parts or not fields[0].isdigit():
-        raise ConfigError(f"{flag}: got {token!r}, expected {parts} fields separated by ':', the first a team size")
-    return fields
+def _team_size(name: str, token: str, flag: str) -> int:
+    if not name.isdigit():
+        raise ConfigError(f"{flag}: got {token!r}, expected a team size (a number of UAVs) before the first ':'")
+    return int(name)
 
 
 def run(args: argparse.Namespace) -> int:
     from replication import config, departures
     from replication.analysis import aggregate, team_size
+    from replication.checks import validate_env as validate
     from replication.checks.bench import with_train_gflop
     from replication.outputs import save_figure, write_text
 
     cfg = config.load(args.config, command="team-size")
-    runs: dict[int, list[str]] = {}
-    for token in args.run:
-        n, run_dir = _fields(token, 2, "--run")
-        runs.setdefault(int(n), []).append(run_dir)
+    runs = {_team_size(name, name, "--run"): dirs for name, dirs in runs_by_name(args.run).items()}
     teams, references = {}, {}
     for token in args.team:
-        n, run_config, reference = _fields(token, 3, "--team")
-        n = int(n)
+        name, run_config, reference = fields(token, 3, "--team")
+        n = _team_size(name, token, "--team")
         if n in teams:
             raise ConfigError(f"--team {token}: team size {n} is given twice (one scenario per team size)")
         if n not in runs:
@@ -58,12 +55,13 @@ def run(args: argparse.Namespace) -> int:
     table = team_size.summary(teams, cfg["stats"])
     effect = team_size.effects(teams, cfg["stats"])
     grown = team_size.growth(teams, cfg["stats"])
-    departing = [n for n in sorted(teams) if n != departures.PAPER_TEAM]
+    paper = validate.load_spec(validate.default_spec())["env.n_uavs"]
+    departing = [n for n in sorted(teams) if n != paper["value"]]
     note = (
-        f"**Teams of {', '.join(map(str, departing))} UAVs depart from the paper** (`env.n_uavs`, paper §3.1: 3; each "
-        f"team's departures.md). {departures.JUDGED_UNDER_PAPER_RULES}"
+        f"**Teams of {', '.join(map(str, departing))} UAVs depart from the paper** (`env.n_uavs`, paper "
+        f"{paper['section']}: {paper['value']}; each team's departures.md). {departures.JUDGED_UNDER_PAPER_RULES}"
         if departing
-        else "The paper's team of 3 UAVs only."
+        else f"The paper's team of {paper['value']} UAVs only."
     )
     write_text(args.out_csv, team_size.to_csv(table))
     write_text(args.out_effects, team_size.to_csv(effect))

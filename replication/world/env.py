@@ -342,7 +342,7 @@ class MultiUAVEnv(gym.Env):
 
         delta, dist, gap = self._measure()
         if push_back:
-            collided, (delta, dist, gap) = self._push_back(before, self._hits(gap))
+            collided, (delta, dist, gap) = self._push_back(before, self._hits(gap), (delta, dist, gap))
             no_hit = np.zeros(p.n_uavs, dtype=bool)
             hits = (no_hit, no_hit, no_hit)
         else:
@@ -390,24 +390,24 @@ class MultiUAVEnv(gym.Env):
             hit_wall = np.zeros(p.n_uavs, dtype=bool)
         return hit_obstacle, hit_uav, hit_wall
 
-    def _push_back(self, start: np.ndarray, hits) -> tuple[np.ndarray, tuple]:
+    def _push_back(self, start: np.ndarray, hits, measured: tuple) -> tuple[np.ndarray, tuple]:
         """Crash-tolerant step (``on_collision: push_back``): every UAV that collided returns to where it was.
 
         Returning one UAV can put it in another's new path, so this repeats until no UAV collides; the positions
         before the step were collision-free, so it ends within N rounds. Returns which UAVs collided (each takes
         the collision penalty once) and the measurements of the final positions. A returned UAV keeps its new speed
-        and heading, and the grid cell it reached before it was pushed back counts as visited.
+        and heading, and the grid cell it reached before it was pushed back counts as visited. ``measured`` is the
+        step's ``_measure()``, returned as it is when nobody collided.
         """
         collided = np.zeros(self.params.n_uavs, dtype=bool)
         hit = hits[0] | hits[1] | hits[2]
-        measured = None
         while np.count_nonzero(hit & ~collided):
             collided |= hit
             self._pos[collided] = start[collided]
             measured = self._measure()
             hit_obstacle, hit_uav, hit_wall = self._hits(measured[2])
             hit = hit_obstacle | hit_uav | hit_wall
-        return collided, measured if measured is not None else self._measure()
+        return collided, measured
 
     def _proximity_potential(self, gap: np.ndarray) -> np.ndarray:
         """Phi_i over UAV i's obstacles and other UAVs (its own column is +inf: it counts for nothing)."""
