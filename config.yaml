@@ -13,6 +13,7 @@ regimes:                          # assumed: committed figure folders whose verd
   - {name: literal_5_seeds, figures: figures, configuration: literal}      # configuration: its rows of figures/peer.csv
   - {name: literal_10_seeds, figures: figures/ten_seeds}
   - {name: competent_5_seeds, figures: figures/competent, configuration: competent}
+  - {name: learned_5_seeds, figures: figures/learned}                     # paper/learned.yaml (departs)
 departures: {}                    # assumed: none; an overlay lists each paper value it changes, key -> reason
 variants: [attention, baseline]   # paper §4: critic with multi-head attention vs classical double Q-network
 seeds: [0, 1, 2, 3, 4]            # assumed: the paper reports one run; 5 seeds give a 95% CI
@@ -75,9 +76,9 @@ sac:
   critic_updates: 1               # assumed: K_critic of Algorithm 1
   actor_updates: 1                # assumed: K_actor of Algorithm 1
   reward_assignment: team         # assumed: every agent's TD target gets the team reward (or its own r_i)
-  # Optional, left out = the paper's: n_step: 1, critic_layer_norm: false (departures, as env's knobs above; alpha
-  # may also depart as `auto`); actor_gradient: all | own (assumed: the paper does not say which actions Q_i is
-  # differentiated through).
+  # Optional, left out = the paper's: n_step: 1, critic_layer_norm: false, demonstration_bc: 0 (departures, as env's
+  # knobs above; alpha may also depart as `auto`); actor_gradient: all | own (assumed: the paper does not say which
+  # actions Q_i is differentiated through).
 
 exploration:
   pulse_prob: 0.2                 # paper §4.1 (pulse exploration probability)
@@ -89,6 +90,7 @@ train:
   eval_every: 20                  # paper §4.2 (evaluated every 20 episodes)
   eval_episodes: 5                # assumed: held-out env seeds per evaluation
   checkpoint_every: 10            # assumed: episodes between resumable checkpoints
+  # Optional, left out = the paper's empty replay: demonstrations: 0 (a departure: scripted episodes seeded first)
 
 record:
   seeds: [0]                      # assumed: which training seeds get .rrd recordings

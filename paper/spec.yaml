@@ -58,3 +58,4 @@ env.on_collision: {value: terminate, section: "§3.2", note: "a collision ends t
 env.reward.proximity_coef: {value: 0, section: "§3.2", note: "the reward has no proximity shaping term", optional: true}
 sac.critic_layer_norm: {value: false, section: "§4.1", note: "the critics are plain 2 x 256 MLPs", optional: true}
 train.demonstrations: {value: 0, section: "§3.4", note: "Algorithm 1 starts from an empty replay buffer (no demonstrations)", optional: true}
+sac.demonstration_bc: {value: 0, section: "§3.4", note: "the actor loss is SAC's alone (no behaviour-cloning term)", optional: true}

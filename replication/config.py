@@ -124,6 +124,12 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
             f"env.reward.shaping_gamma: got {reward.get('shaping_gamma', 0.98)!r}, expected sac.gamma "
             f"({sac['gamma']!r}) wherever env.reward.proximity_coef is set (else the shaping is not potential-based)"
         )
+    bc, train = sac.get("demonstration_bc", 0), cfg.get("train")
+    if bc and train is not None and not train.get("demonstrations", 0):  # a job's slice may hold sac without train
+        problems.append(
+            f"sac.demonstration_bc: got {bc!r}, expected 0 unless train.demonstrations > 0 (the behaviour-cloning term "
+            f"needs demonstrations; train.demonstrations is {train.get('demonstrations', 0)!r})"
+        )
     unknown_record = sorted(set(cfg.get("record", {}).get("seeds", [])) - set(cfg.get("seeds", [])))
     if unknown_record and "seeds" in cfg:
         problems.append(f"record.seeds: got {unknown_record!r}, expected seeds listed in seeds {cfg['seeds']!r}")

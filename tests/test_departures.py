@@ -362,6 +362,21 @@ def test_the_studies_build_on_the_competent_configuration(study):
     ), "so the study's main runs are the competent regime's"
 
 
+def test_the_learned_regime_is_competent_plus_its_listed_departures_and_shares_the_screening_s_runs():
+    competent = config.validate(config.load(["config.yaml", "paper/scenarios/competent.yaml"]))
+    learned = config.load(["config.yaml", "paper/scenarios/learned.yaml", "paper/learned.yaml"])
+    changed = {
+        f"{section}.{key}"
+        for section in ("env", "sac", "exploration", "train")
+        for key, value in learned[section].items()
+        if competent[section].get(key) != value
+    }
+    assert changed == set(learned["departures"]) | {"sac.actor_gradient"}  # own: an assumption, not a departure
+    screened = config.load(["config.yaml", "paper/departures.yaml", "paper/scenarios/learned.yaml"])
+    assert "learned" in screened["scenarios"]
+    assert config.config_hash(config.validate(learned)) == config.config_hash(config.validate(screened))
+
+
 def test_a_screening_summary_marks_the_scenarios_that_depart():
     from replication.analysis import screening
 
@@ -382,7 +397,8 @@ def test_a_screening_summary_marks_the_scenarios_that_depart():
 
 PAPER_BEHAVIOUR = {  # every departure knob and the actor-gradient assumption, set explicitly to today's default
     "env": {"on_collision": "terminate", "reward": {"proximity_coef": 0, "proximity_distance": 60.0}},
-    "sac": {"n_step": 1, "critic_layer_norm": False, "actor_gradient": "all", "alpha": 0.2},
+    "sac": {"n_step": 1, "critic_layer_norm": False, "actor_gradient": "all", "alpha": 0.2, "demonstration_bc": 0},
+    "train": {"demonstrations": 0},
 }
 
 
@@ -414,3 +430,46 @@ def test_demonstrations_fill_the_replay_with_scripted_episodes_before_training()
     fresh.train(progress=False)
     assert fresh.provenance()["demonstration_steps"] == steps and fresh.env_steps > 0
     assert "demonstration_steps" not in train.Trainer(_smoke({}), "baseline", 0).provenance()
+
+
+# ---------------------------------------------------------------- behaviour cloning on the demonstrations
+def test_the_bc_term_pulls_the_actor_to_the_demonstrated_actions_and_is_off_by_default():
+    def distance_after_updates(bc):
+        torch.manual_seed(0)
+        agent = SAC("baseline", 3, 31, 2, SACParams(hidden_sizes=(16, 16), demonstration_bc=bc))
+        demo = torch.rand(32, 3, 31), torch.full((32, 3, 2), 0.5)
+        for _ in range(100):
+            agent.update_actor(torch.rand(32, 3, 31), demo if bc else None)
+        return (agent.actor.deterministic(demo[0]) - demo[1]).abs().mean().item()
+
+    assert distance_after_updates(10.0) < 0.5 * distance_after_updates(0.0)
+    assert SACParams().demonstration_bc == 0
+
+
+def test_the_bc_term_labels_the_seeded_states_with_scripted_s_clean_actions_and_survives_a_checkpoint(tmp_path):
+    cfg = _smoke({"train": {"demonstrations": 2}, "sac": {"episodes": 6, "demonstration_bc": 1.0}})
+    trainer = train.Trainer(cfg, "baseline", 0)
+    trainer.seed_replay()
+    demos = trainer.demonstrations
+    assert len(demos.obs) == trainer.demonstration_steps == trainer.buffer.size
+    np.testing.assert_array_equal(demos.obs, trainer.buffer.obs[: len(demos.obs)])
+    expert = train.controllers.scripted(trainer.env.params)
+    np.testing.assert_array_equal(demos.actions, np.stack([expert(o) for o in demos.obs]))  # clean, not flown
+    assert train.Trainer(_smoke({"train": {"demonstrations": 2}}), "baseline", 0).demonstrations is None
+    # Resumed from the checkpoint of episode 4 (checkpoint_every), the run goes on as the run trained through.
+    whole = train.Trainer(cfg, "baseline", 0)
+    whole.train(checkpoint=tmp_path / "ckpt.pt", progress=False)
+    resumed = train.Trainer(cfg, "baseline", 0)
+    resumed.load_checkpoint(tmp_path / "ckpt.pt")
+    assert resumed.episode == 4
+    np.testing.assert_array_equal(resumed.demonstrations.actions, demos.actions)
+    resumed.train(progress=False)
+    pd.testing.assert_frame_equal(pd.DataFrame(resumed.episode_rows), pd.DataFrame(whole.episode_rows))
+
+
+def test_the_bc_term_without_demonstrations_is_refused_naming_both_keys():
+    cfg = config.deep_merge(config.load(["config.yaml", "tests/smoke.yaml"]), {"sac": {"demonstration_bc": 1.0}})
+    with pytest.raises(config.ConfigError, match=r"sac.demonstration_bc: got 1.0.*train.demonstrations"):
+        config.validate(cfg)
+    learned = config.load(["config.yaml", "paper/scenarios/learned.yaml"])
+    config.validate({"sac": learned["sac"]}, sections=["sac"])  # a job's slice without train is not refused

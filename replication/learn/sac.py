@@ -9,7 +9,9 @@ averaging of the target critic with rate tau. alpha is fixed. d is termination o
 Departures from the paper, each off by default (paper/spec.yaml lists them): ``n_step`` > 1 (the target sums the
 n discounted rewards and bootstraps with gamma^k, k <= n, the steps the transition spans); ``alpha: auto`` (alpha
 learned towards the target entropy -act_dim, starting at the paper's 0.2); ``critic_layer_norm`` (see
-critics.py). And one assumption the paper leaves open, ``actor_gradient``: ``all`` differentiates Q_i through
+critics.py); ``demonstration_bc`` > 0 (the actor loss adds that weight times MSE(tanh(mean(o_d)), a_d) on a batch
+of the scripted controller's demonstrations, as SAC/DDPG from demonstrations do: Nair et al. 2018). And one
+assumption the paper leaves open, ``actor_gradient``: ``all`` differentiates Q_i through
 every agent's resampled action, ``own`` through a_i only (MADDPG/MAAC style).
 """
 
@@ -43,6 +45,7 @@ class SACParams:
     n_step: int = 1
     critic_layer_norm: bool = False
     actor_gradient: str = "all"  # "all" or "own"
+    demonstration_bc: float = 0.0  # weight of the behaviour-cloning term on demonstrations (a departure; paper: 0)
 
     @classmethod
     def from_config(cls, sac_cfg: Mapping) -> SACParams:
@@ -137,16 +140,21 @@ class SAC:
         q = self.critic(copies, joint.reshape(batch * n, n, -1))[0].view(-1, batch, n, n)
         return q.diagonal(dim1=2, dim2=3)  # Q_i from copy i
 
-    def update_actor(self, obs) -> tuple[float, float]:
+    def update_actor(self, obs, demonstration: tuple[torch.Tensor, torch.Tensor] | None = None) -> tuple[float, float]:
         """One gradient step on the actor through the (frozen) critic; returns (loss, mean log-probability).
 
-        With a learned alpha, one step on log alpha follows, towards the target entropy.
+        ``demonstration`` (observations (B, N, obs_dim), the expert's actions there): with ``demonstration_bc`` the
+        loss adds the behaviour-cloning term on them. With a learned alpha, one step on log alpha follows, towards
+        the target entropy.
         """
         self.critic.requires_grad_(False)  # no weight gradients for the critic in this pass
         try:
             action, log_prob = self.actor.sample(obs)
             q = self.policy_q(obs, action)
             loss = (self.alpha * log_prob - q.min(dim=0).values).mean()
+            if demonstration is not None:
+                demo_obs, demo_action = demonstration
+                loss = loss + self.params.demonstration_bc * F.mse_loss(self.actor.deterministic(demo_obs), demo_action)
             self.actor_optimizer.zero_grad(set_to_none=True)
             loss.backward()
             self.actor_optimizer.step()

@@ -37,7 +37,7 @@ from replication.contracts import (
     PROVENANCE_FILE,
 )
 from replication.errors import CheckpointError, ConfigError, NonFiniteLoss
-from replication.learn.imitation import with_training_noise
+from replication.learn.imitation import Demonstrations, with_training_noise
 from replication.learn.model import save_model
 from replication.learn.replay import NStepWindow, ReplayBuffer
 from replication.learn.sac import SAC, SACParams
@@ -145,6 +145,8 @@ class Trainer:
         self.wall_seconds = 0.0
         self.resumed_from: int | None = None
         self.demonstration_steps = 0
+        # With sac.demonstration_bc: the seeded episodes' observations and scripted clean actions, for the BC term.
+        self.demonstrations: Demonstrations | None = None
 
     # ------------------------------------------------------------------ acting
     def _exploration_action(self, size: int) -> np.ndarray:
@@ -179,12 +181,19 @@ class Trainer:
                 losses["entropy"].append(entropy)
         for _ in range(s.actor_updates):
             obs = self.buffer.sample(self.rng, self.agent.params.batch_size)[0]
-            actor_loss, log_prob = self.agent.update_actor(obs)
+            actor_loss, log_prob = self.agent.update_actor(obs, self._demonstration_batch())
             self._guard("actor", actor_loss)
             losses["actor"].append(actor_loss)
             losses["log_prob"].append(log_prob)
         self.agent.update_target()
         self.updates += 1
+
+    def _demonstration_batch(self) -> tuple[torch.Tensor, torch.Tensor] | None:
+        """A uniform batch of (observations, scripted clean actions) for the BC term; None without it."""
+        if self.demonstrations is None:
+            return None
+        idx = self.rng.integers(0, len(self.demonstrations.obs), size=self.agent.params.batch_size)
+        return torch.from_numpy(self.demonstrations.obs[idx]), torch.from_numpy(self.demonstrations.actions[idx])
 
     def _guard(self, which: str, loss: float) -> None:
         if not math.isfinite(loss):
@@ -243,16 +252,23 @@ class Trainer:
 
     def seed_replay(self) -> None:
         """``train.demonstrations`` episodes of the scripted controller, flown with the training's pulse and noise
-        on their own layouts, stored as transitions (the action flown, the env's reward) before training starts."""
+        on their own layouts, stored as transitions (the action flown, the env's reward) before training starts.
+
+        With ``sac.demonstration_bc`` each visited observation is also kept with the controller's clean action
+        there (the label, as the imitation reference's), for the actor's behaviour-cloning term."""
         env = (self.env_factory or uav_env_factory(self.cfg))()
         expert = controllers.scripted(env.params)
         exploration = self.cfg["exploration"]
         bias = np.asarray(exploration["action_bias"], dtype=np.float32)
         rng = np.random.default_rng(derive_seed(self.seed, DEMONSTRATION_PURPOSE))
+        seen, labels = [], []
         for k in range(self.schedule.demonstrations):
             obs, _ = env.reset(seed=derive_seed(self.seed, DEMONSTRATION_PURPOSE, k))
             while True:
-                action = with_training_noise(expert(obs), rng, exploration, bias)
+                label = expert(obs)
+                seen.append(obs)
+                labels.append(label)
+                action = with_training_noise(label, rng, exploration, bias)
                 next_obs, reward, terminated, truncated, info = env.step(action)
                 over = terminated or truncated
                 self._store(obs, action, self._stored_reward(reward, info), next_obs, terminated, over)
@@ -260,6 +276,8 @@ class Trainer:
                 obs = next_obs
                 if over:
                     break
+        if self.agent.params.demonstration_bc:
+            self.demonstrations = Demonstrations(np.stack(seen), np.stack(labels), self.schedule.demonstrations)
 
     def _store(self, obs, action, reward, next_obs, terminated: bool, episode_over: bool) -> None:
         """Into the replay: this step's transition, or the n-step transitions it completes (``sac.n_step`` > 1)."""
@@ -330,6 +348,14 @@ class Trainer:
             "diagnostic_rows": json.dumps(self.diagnostic_rows),
             "wall_seconds": self.wall_seconds + elapsed,
             **({"demonstration_steps": self.demonstration_steps} if self.demonstration_steps else {}),
+            **(
+                {
+                    "demonstration_obs": torch.from_numpy(self.demonstrations.obs),
+                    "demonstration_actions": torch.from_numpy(self.demonstrations.actions),
+                }
+                if self.demonstrations is not None
+                else {}
+            ),
         }
 
     def save_checkpoint(self, path: Path, elapsed: float = 0.0) -> None:
@@ -364,6 +390,9 @@ class Trainer:
         self.diagnostic_rows = json.loads(state["diagnostic_rows"])
         self.wall_seconds = float(state["wall_seconds"])
         self.demonstration_steps = int(state.get("demonstration_steps", 0))
+        if "demonstration_obs" in state:
+            obs, actions = state["demonstration_obs"].numpy(), state["demonstration_actions"].numpy()
+            self.demonstrations = Demonstrations(obs, actions, self.schedule.demonstrations)
         self.resumed_from = self.episode
 
     # ------------------------------------------------------------------ the whole run
