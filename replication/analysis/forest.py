@@ -18,6 +18,8 @@ from matplotlib.figure import Figure
 from replication.outputs import DPI, FIGURE_RC
 
 KINDS = ("reward", "success", "steps", "coverage", "collisions", "convergence", "compute", "trends")
+BASE_WIDTH = 9.0  # inches, for up to three regimes
+VERDICT_COLUMN = 0.16  # width of one regime's column of verdict words right of the axes, in axes widths
 REGIME_STYLES = (  # one per regime, in the order of config.yaml's regimes
     {"color": "#1f4fbf", "marker": "o"},
     {"color": "#6a9bd8", "marker": "s"},
@@ -53,9 +55,11 @@ def render(long: pd.DataFrame) -> Figure:
     y = {c: len(claims) - 1 - k for k, c in enumerate(claims)}
     offsets = np.linspace(0.22, -0.22, len(regimes)) if len(regimes) > 1 else np.zeros(1)
     with matplotlib.rc_context(FIGURE_RC):
-        fig = Figure(figsize=(9.0, 0.36 * len(claims) + 1.9), dpi=DPI)
+        # The axes keep their size in inches; each regime past the third widens the figure by one verdict column.
+        width = BASE_WIDTH + VERDICT_COLUMN * 0.47 * BASE_WIDTH * max(0, len(regimes) - 3)
+        fig = Figure(figsize=(width, 0.36 * len(claims) + 1.9), dpi=DPI)
         FigureCanvasAgg(fig)
-        ax = fig.add_axes((0.25, 0.1, 0.47, 0.8))
+        ax = fig.add_axes((0.25 * BASE_WIDTH / width, 0.1, 0.47 * BASE_WIDTH / width, 0.8))
         for r, regime in enumerate(regimes):
             style = REGIME_STYLES[r % len(REGIME_STYLES)]
             part = data[data["regime"] == regime]
@@ -64,7 +68,7 @@ def render(long: pd.DataFrame) -> Figure:
             ax.plot(part["prob_claimed"], ys, linestyle="none", markersize=5, label=regime, **style)
             for yy, verdict in zip(ys, part["verdict"], strict=True):
                 ax.text(
-                    1.04 + 0.16 * r,
+                    1.04 + VERDICT_COLUMN * r,
                     yy,
                     VERDICT_WORDS.get(verdict, verdict),
                     color=style["color"],
