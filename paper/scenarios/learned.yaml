@@ -2,7 +2,7 @@
 # passes 80% at the paper's 300 episodes (paper/REPLICATION.md, "Where SAC learns the task"). Over config.yaml it
 # is the competent configuration (the first block, a test keeps it equal to paper/scenarios/competent.yaml) plus
 # the actor-gradient assumption `own` and two departures: 200 scripted demonstration episodes in the replay and
-# a behaviour-cloning term of weight 10 on them in the actor loss. Weight 1 reaches 62%, demonstrations without
+# a behaviour-cloning term of weight 10 on them in the actor loss. Weight 1 reaches 64%, demonstrations without
 # the term 39% (figures/departures/summary.md). Both critics x 5 seeds, judged under the paper's episode rules:
 #   snakemake -j2 --configfile paper/scenarios/learned.yaml paper/learned.yaml
 env:
