@@ -19,6 +19,7 @@ from replication.outputs import DPI, FIGURE_RC
 
 KINDS = ("reward", "success", "steps", "coverage", "collisions", "convergence", "compute", "trends")
 BASE_WIDTH = 9.0  # inches, for up to three regimes
+AXES_LEFT, AXES_WIDTH = 0.25, 0.47  # the axes' left edge and width, in widths of the base figure
 VERDICT_COLUMN = 0.16  # width of one regime's column of verdict words right of the axes, in axes widths
 REGIME_STYLES = (  # one per regime, in the order of config.yaml's regimes
     {"color": "#1f4fbf", "marker": "o"},
@@ -56,10 +57,10 @@ def render(long: pd.DataFrame) -> Figure:
     offsets = np.linspace(0.22, -0.22, len(regimes)) if len(regimes) > 1 else np.zeros(1)
     with matplotlib.rc_context(FIGURE_RC):
         # The axes keep their size in inches; each regime past the third widens the figure by one verdict column.
-        width = BASE_WIDTH + VERDICT_COLUMN * 0.47 * BASE_WIDTH * max(0, len(regimes) - 3)
+        width = BASE_WIDTH + VERDICT_COLUMN * AXES_WIDTH * BASE_WIDTH * max(0, len(regimes) - 3)
         fig = Figure(figsize=(width, 0.36 * len(claims) + 1.9), dpi=DPI)
         FigureCanvasAgg(fig)
-        ax = fig.add_axes((0.25 * BASE_WIDTH / width, 0.1, 0.47 * BASE_WIDTH / width, 0.8))
+        ax = fig.add_axes((AXES_LEFT * BASE_WIDTH / width, 0.1, AXES_WIDTH * BASE_WIDTH / width, 0.8))
         for r, regime in enumerate(regimes):
             style = REGIME_STYLES[r % len(REGIME_STYLES)]
             part = data[data["regime"] == regime]
