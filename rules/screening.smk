@@ -1,8 +1,9 @@
 # Comparison stage: with scenarios named in `scenarios`, one summary of all of them in the main figures
-# folder: a screening (`study: screening`: summary.csv, summary.md and their training success curves beside the
-# reference levels) or a team-size study (`study: team_size`: the main config and every scenario are teams of
-# N UAVs: summary.csv and .md per N, effect_vs_n.csv, success_vs_n.png and .svg); with
-# `regimes`, the claims' verdicts of several committed figure folders side by side (verdicts.md, verdicts.csv).
+# folder: a screening (`study: screening`: summary.csv, summary.md, and summary_success.png and .svg, the
+# scenarios ranked by final held-out success beside the reference levels) or a team-size study (`study:
+# team_size`: the main config and every scenario are teams of N UAVs: summary.csv and .md per N,
+# effect_vs_n.csv, success_vs_n.png and .svg); with `regimes`, the claims' verdicts of several committed figure
+# folders side by side (verdicts.md, verdicts.csv, and the forest plot verdicts.png and .svg).
 
 
 if config["study"] == "screening":

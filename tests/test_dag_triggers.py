@@ -140,6 +140,28 @@ def test_scenarios_run_beside_the_main_config_and_share_its_runs(done_dag):
     assert "results/smoke/figures/summary.csv" in out, "the screening summary of the named scenarios"
 
 
+@pytest.mark.slow
+def test_the_screening_summary_has_a_row_per_scenario_and_critic_and_redraws_its_chart_byte_for_byte(done_dag):
+    scenarios = done_dag / "paper" / "scenarios"
+    scenarios.mkdir(exist_ok=True)
+    (scenarios / "tight_stats.yaml").write_text("stats: {bootstrap_samples: 100}\n")
+    (scenarios / "other_seed.yaml").write_text("stats: {seed: 54321}\n")
+    listing = overlay(done_dag, "screening.yaml", "scenarios: [tight_stats, other_seed]\n")
+    names = ("summary.csv", "summary.md", "summary_success.png", "summary_success.svg")
+    outputs = [f"results/smoke/figures/{name}" for name in names]
+    result = snakemake(done_dag, "-j2", *outputs, *SMOKE, listing)  # targets first: --configfile takes the rest
+    assert "rule train:" not in result.stdout + result.stderr, "both scenarios share the smoke runs"
+    summary = pd.read_csv(done_dag / "results/smoke/figures/summary.csv")
+    smoke = config.load([done_dag / "config.yaml", done_dag / "tests/smoke.yaml"])
+    rows = sorted(zip(summary["scenario"], summary["variant"], strict=True))
+    assert rows == sorted((s, v) for s in ("tight_stats", "other_seed") for v in smoke["variants"])
+    assert (summary["n_seeds"] == len(smoke["seeds"])).all() and summary["eval_success_rate"].between(0, 1).all()
+    assert (done_dag / "results/smoke/figures/summary_success.png").stat().st_size > 10_000
+    before = {name: (done_dag / name).read_bytes() for name in outputs}
+    snakemake(done_dag, "-j2", *outputs, *SMOKE, listing, "--forcerun", "summary")
+    assert {name: (done_dag / name).read_bytes() for name in outputs} == before, "the ranked chart's bytes included"
+
+
 @pytest.mark.parametrize(
     ("scenario", "message"),
     [

@@ -29,3 +29,15 @@ def test_reference_success_names_the_missing_policy():
     assert screening.reference_success(references, "scripted") == 1.0
     with pytest.raises(RunFileError, match="no row for policy 'straight' \\(found random, scripted\\)"):
         screening.reference_success(references, "straight")
+
+
+def test_the_chart_ranks_scenarios_by_their_best_critic_with_ties_alphabetical():
+    means = pd.Series(
+        [0.2, 0.6, 0.5, 0.4, 0.5],
+        index=pd.MultiIndex.from_tuples(
+            [("a", "attention"), ("a", "baseline"), ("b", "baseline"), ("c", "attention"), ("d", "baseline")],
+            names=["scenario", "variant"],
+        ),
+    )
+    # bottom row to top: c (0.4), then b and d tied at 0.5 in name order, then a (its baseline's 0.6)
+    assert screening.ranked(means) == ["c", "b", "d", "a"]

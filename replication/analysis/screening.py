@@ -154,12 +154,19 @@ def seed_success(scenario: str, finals: pd.DataFrame) -> pd.DataFrame:
     return seeds.assign(scenario=scenario)[["scenario", "variant", "seed", "success_rate"]]
 
 
+def ranked(means: pd.Series) -> list[str]:
+    """The scenarios from the bottom row of the chart to the top: ascending by their best critic's mean held-out
+    success (``means`` indexed by scenario and variant); ties keep alphabetical order."""
+    best = means.groupby(level="scenario").max()
+    return best.sort_values(ascending=True, kind="mergesort").index.tolist()
+
+
 def render(seeds: pd.DataFrame, references: pd.DataFrame) -> Figure:
     """The screening ranked: one row per scenario, best mean held-out success on top; each run's final held-out
     success as a point, the mean over seeds as a bar tick, one colour per critic; the reference controllers as
     vertical lines labelled at the top."""
     means = seeds.groupby(["scenario", "variant"], sort=True)["success_rate"].mean()
-    order = means.groupby(level="scenario").max().sort_values(ascending=True, kind="mergesort").index.tolist()
+    order = ranked(means)
     variants = sorted(seeds["variant"].unique())
     offsets = dict(zip(variants, np.linspace(-0.18, 0.18, len(variants)) if len(variants) > 1 else [0.0], strict=True))
     top, bottom, left, row_height = 1.15, 0.95, 1.7, 0.3  # inches: reference labels, x label and legend, names
