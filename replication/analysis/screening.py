@@ -9,6 +9,7 @@ reaches straight's held-out success (empty when it never does).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 
 import matplotlib
@@ -169,13 +170,21 @@ def render(seeds: pd.DataFrame, references: pd.DataFrame) -> Figure:
     order = ranked(means)
     variants = sorted(seeds["variant"].unique())
     offsets = dict(zip(variants, np.linspace(-0.18, 0.18, len(variants)) if len(variants) > 1 else [0.0], strict=True))
-    top, bottom, left, row_height = 1.15, 0.95, 1.7, 0.3  # inches: reference labels, x label and legend, names
+    top, bottom, row_height, axes_width, right = 1.15, 0.95, 0.3, 5.67, 0.23  # inches: labels, x label, legend
     height = top + bottom + row_height * len(order)
+    axes_height = height - top - bottom
     with matplotlib.rc_context(FIGURE_RC):
-        fig = Figure(figsize=(7.6, height), dpi=DPI)
+        fig = Figure(figsize=(axes_width + right, height), dpi=DPI)  # widened once the names are measured
         FigureCanvasAgg(fig)
         ax = fig.add_subplot()
-        fig.subplots_adjust(left=left / 7.6, right=0.97, top=1 - top / height, bottom=bottom / height)
+        ax.set_yticks(range(len(order)), order, fontsize=8)
+        # The left margin fits the longest scenario name, measured as drawn, so no name is cut at the edge.
+        renderer = fig.canvas.get_renderer()
+        names = max(label.get_window_extent(renderer).width for label in ax.get_yticklabels()) / DPI
+        left = math.ceil((names + 0.2) * 20) / 20
+        width = left + axes_width + right
+        fig.set_size_inches(width, height)
+        fig.subplots_adjust(left=left / width, right=1 - right / width, top=1 - top / height, bottom=bottom / height)
         for variant in variants:
             color = curves.STYLES.get(variant, {"color": "#444444"})["color"]
             part = seeds[seeds["variant"] == variant]
@@ -187,7 +196,7 @@ def render(seeds: pd.DataFrame, references: pd.DataFrame) -> Figure:
             ax.scatter(mean.to_numpy(), y, marker="|", s=120, linewidths=2.0, color=color, zorder=4, label=label)
         ax.set_xlim(-0.02, 1.02)
         refs = list(references.itertuples())
-        axes_width_points = 72 * (7.6 * 0.97 - left)
+        axes_width_points = 72 * axes_width
         fractions = [(row.success_rate + 0.02) / 1.04 for row in refs]  # x in axes fractions (limits -0.02, 1.02)
         for row, x in zip(refs, curves.spread(fractions, gap=0.03), strict=True):
             style = curves.REFERENCE_STYLES.get(row.policy, {"color": "#7f7f7f", "linestyle": ":"})
@@ -207,13 +216,12 @@ def render(seeds: pd.DataFrame, references: pd.DataFrame) -> Figure:
                 bbox={"boxstyle": "square,pad=0.1", "facecolor": "none", "edgecolor": "none"},  # the line stops at it
                 arrowprops={"arrowstyle": "-", "color": style["color"], "linewidth": 0.5, "shrinkA": 0, "shrinkB": 0},
             )
-        ax.set_yticks(range(len(order)), order, fontsize=8)
         ax.set_ylim(-0.6, len(order) - 0.4)
         ax.set_xlabel("final held-out success rate (the paper's episode rules)", fontsize=9)
         ax.grid(True, axis="x", linewidth=0.5, alpha=0.4)
         ax.legend(
             loc="upper center",
-            bbox_to_anchor=(0.5, -0.45 / (height - top - bottom) - 0.12),
+            bbox_to_anchor=(0.5, -0.5 / axes_height),  # under the x label, in inches below the axes
             ncol=2,
             frameon=False,
             fontsize=7,
