@@ -3,8 +3,9 @@
 Every row reads the same way: the axis is the probability that the claimed order holds (claims.csv's probability
 of improvement read in the claimed direction: over seed pairs for a comparison, over seeds for a trend), so the
 claimed direction is always to the right and 0.5 is "no effect". Rows are grouped by kind (reward, success,
-steps, coverage, collisions, convergence, compute, trends); the verdict words of each regime sit in a column of
-their own at the right. Drawn from verdicts.csv; byte-deterministic like every figure.
+steps, coverage, collisions, convergence, compute, trends), each group named at the left; the verdict words of
+each regime sit in a column of their own at the right. Drawn from verdicts.csv; byte-deterministic like every
+figure.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.transforms import blended_transform_factory
 
 from replication.outputs import DPI, FIGURE_RC
 
@@ -82,6 +84,12 @@ def render(long: pd.DataFrame) -> Figure:
         for k in range(1, len(claims)):
             if kind(claims[k]) != kind(claims[k - 1]):
                 ax.axhline(y[claims[k]] + 0.5, color="#cccccc", linewidth=0.6)
+        # Each group's kind at the figure's left edge, level with the middle of its rows.
+        at_left = blended_transform_factory(fig.transFigure, ax.transData)
+        for group in dict.fromkeys(kind(c) for c in claims):
+            members = [y[c] for c in claims if kind(c) == group]
+            middle = (min(members) + max(members)) / 2
+            ax.text(0.012, middle, group, transform=at_left, fontsize=7.5, style="italic", color="#555555", va="center")
         ax.set_xlim(-0.03, 1.03)
         ax.set_ylim(-0.6, len(claims) - 0.4)
         ax.set_xlabel("P(claimed order holds), 95% bootstrap CI; 0.5 = no effect, claimed direction to the right")
