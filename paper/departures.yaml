@@ -16,12 +16,12 @@ regimes: []
 # then, as none of those came near the target, demonstrations (alone and with own_gradient); then, from the
 # diagnostics of own_push_back (UAVs that bump their way to the target), crash tolerance with a heavier penalty;
 # then a dearer crash under the paper's rules (own_penalty) and SAC's own exploration (own_sac_exploration); last,
-# a behaviour-cloning term on the demonstrations, weight 1 and 10 (learned: the learned regime's configuration),
-# and the learned values with 400 demonstrations.
+# a behaviour-cloning term on the demonstrations, weight 1 and 10 on 200 of them (learned_demonstrations200), and
+# weight 10 on 400 (learned: the learned regime's configuration).
 scenarios: [competent, dep_n_step, dep_alpha_auto, dep_layer_norm, dep_proximity, dep_push_back, own_gradient,
   own_n_step_ln, own_ln_utd4, own_push_back, own_budget, dep_demonstrations, own_demonstrations,
-  own_push_back_penalty, own_penalty, own_sac_exploration, own_demonstrations_bc1, learned,
-  learned_demonstrations400]
+  own_push_back_penalty, own_penalty, own_sac_exploration, own_demonstrations_bc1,
+  learned_demonstrations200, learned]
 env:
   obstacle_order: nearest
   observation_frame: heading
