@@ -195,27 +195,7 @@ def render(seeds: pd.DataFrame, references: pd.DataFrame) -> Figure:
             label = f"{variant}: mean over seeds (points: each seed)"
             ax.scatter(mean.to_numpy(), y, marker="|", s=120, linewidths=2.0, color=color, zorder=4, label=label)
         ax.set_xlim(-0.02, 1.02)
-        refs = list(references.itertuples())
-        axes_width_points = 72 * axes_width
-        fractions = [(row.success_rate + 0.02) / 1.04 for row in refs]  # x in axes fractions (limits -0.02, 1.02)
-        for row, x in zip(refs, curves.spread(fractions, gap=0.03), strict=True):
-            style = curves.REFERENCE_STYLES.get(row.policy, {"color": "#7f7f7f", "linestyle": ":"})
-            ax.axvline(row.success_rate, linewidth=0.9, zorder=1, **style)
-            at = (row.success_rate + 0.02) / 1.04
-            ax.annotate(
-                f"{row.policy} {row.success_rate:.2f}",
-                xy=(at, 1.0),
-                xycoords="axes fraction",
-                xytext=((x - at) * axes_width_points, 8),
-                textcoords="offset points",
-                rotation=90,
-                ha="center",
-                va="bottom",
-                fontsize=7,
-                color=style["color"],
-                bbox={"boxstyle": "square,pad=0.1", "facecolor": "none", "edgecolor": "none"},  # the line stops at it
-                arrowprops={"arrowstyle": "-", "color": style["color"], "linewidth": 0.5, "shrinkA": 0, "shrinkB": 0},
-            )
+        _draw_references(ax, references, axes_width)
         ax.set_ylim(-0.6, len(order) - 0.4)
         ax.set_xlabel("final held-out success rate (the paper's episode rules)", fontsize=9)
         ax.grid(True, axis="x", linewidth=0.5, alpha=0.4)
@@ -228,3 +208,29 @@ def render(seeds: pd.DataFrame, references: pd.DataFrame) -> Figure:
         )
         fig.suptitle("Screening ranked by final held-out success", fontsize=11, y=1 - 0.08 / height)
     return fig
+
+
+def _draw_references(ax, references: pd.DataFrame, axes_width: float) -> None:
+    """Each reference controller as a vertical line, labelled above the axes; labels closer than 3% of the axes
+    width (``axes_width`` inches) are spread apart and joined to their line by a short leader."""
+    refs = list(references.itertuples())
+    axes_width_points = 72 * axes_width
+    fractions = [(row.success_rate + 0.02) / 1.04 for row in refs]  # x in axes fractions (limits -0.02, 1.02)
+    for row, x in zip(refs, curves.spread(fractions, gap=0.03), strict=True):
+        style = curves.REFERENCE_STYLES.get(row.policy, {"color": "#7f7f7f", "linestyle": ":"})
+        ax.axvline(row.success_rate, linewidth=0.9, zorder=1, **style)
+        at = (row.success_rate + 0.02) / 1.04
+        ax.annotate(
+            f"{row.policy} {row.success_rate:.2f}",
+            xy=(at, 1.0),
+            xycoords="axes fraction",
+            xytext=((x - at) * axes_width_points, 8),
+            textcoords="offset points",
+            rotation=90,
+            ha="center",
+            va="bottom",
+            fontsize=7,
+            color=style["color"],
+            bbox={"boxstyle": "square,pad=0.1", "facecolor": "none", "edgecolor": "none"},  # the line stops at it
+            arrowprops={"arrowstyle": "-", "color": style["color"], "linewidth": 0.5, "shrinkA": 0, "shrinkB": 0},
+        )
