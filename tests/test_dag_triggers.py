@@ -43,6 +43,14 @@ def overlay(repo: Path, name: str, text: str) -> str:
     return name
 
 
+def write_scenarios(repo: Path, **scenarios: str) -> None:
+    """paper/scenarios/NAME.yaml in ``repo`` for each NAME=text."""
+    folder = repo / "paper" / "scenarios"
+    folder.mkdir(exist_ok=True)
+    for name, text in scenarios.items():
+        (folder / f"{name}.yaml").write_text(text)
+
+
 @pytest.fixture
 def done_dag(smoke_dag, tmp_path):
     """A private copy of the completed smoke DAG (outputs, checkpoints and snakemake's metadata), free to change."""
@@ -126,10 +134,7 @@ def test_an_overlay_that_adds_seeds_trains_only_the_new_ones(smoke_dag):
 
 @pytest.mark.slow
 def test_scenarios_run_beside_the_main_config_and_share_its_runs(done_dag):
-    scenarios = done_dag / "paper" / "scenarios"
-    scenarios.mkdir(exist_ok=True)
-    (scenarios / "tight_stats.yaml").write_text("stats: {bootstrap_samples: 100}\n")
-    (scenarios / "cruise.yaml").write_text("env: {reward: {v_opt: 22}}\n")
+    write_scenarios(done_dag, tight_stats="stats: {bootstrap_samples: 100}\n", cruise="env: {reward: {v_opt: 22}}\n")
     listing = overlay(done_dag, "with_scenarios.yaml", "scenarios: [tight_stats, cruise]\n")
     plan = planned(done_dag, listing, target="scenarios")
     assert plan["train"] == 4, "only cruise changes a run section; tight_stats reuses the smoke runs"
@@ -142,10 +147,7 @@ def test_scenarios_run_beside_the_main_config_and_share_its_runs(done_dag):
 
 @pytest.mark.slow
 def test_the_screening_summary_has_a_row_per_scenario_and_critic_and_redraws_its_chart_byte_for_byte(done_dag):
-    scenarios = done_dag / "paper" / "scenarios"
-    scenarios.mkdir(exist_ok=True)
-    (scenarios / "tight_stats.yaml").write_text("stats: {bootstrap_samples: 100}\n")
-    (scenarios / "other_seed.yaml").write_text("stats: {seed: 54321}\n")
+    write_scenarios(done_dag, tight_stats="stats: {bootstrap_samples: 100}\n", other_seed="stats: {seed: 54321}\n")
     listing = overlay(done_dag, "screening.yaml", "scenarios: [tight_stats, other_seed]\n")
     names = ("summary.csv", "summary.md", "summary_success.png", "summary_success.svg")
     outputs = [f"results/smoke/figures/{name}" for name in names]
@@ -174,8 +176,7 @@ def test_a_scenario_that_changes_a_paper_value_stops_the_dag_before_any_job(tmp_
     from conftest import copy_repo
 
     repo = copy_repo(tmp_path)
-    (repo / "paper" / "scenarios").mkdir(exist_ok=True)
-    (repo / "paper" / "scenarios" / "bad.yaml").write_text(scenario + "\n")
+    write_scenarios(repo, bad=scenario + "\n")
     listing = overlay(repo, "with_bad.yaml", "scenarios: [bad]\n")
     result = snakemake(repo, "-j2", *SMOKE, listing, check=False)
     assert result.returncode != 0 and message in result.stdout + result.stderr
@@ -193,9 +194,7 @@ def test_every_command_declares_the_sections_it_reads():
 
 @pytest.mark.slow
 def test_verdicts_put_two_smoke_regimes_side_by_side(done_dag):
-    scenarios = done_dag / "paper" / "scenarios"
-    scenarios.mkdir(exist_ok=True)
-    (scenarios / "tight_stats.yaml").write_text("stats: {bootstrap_samples: 100}\n")
+    write_scenarios(done_dag, tight_stats="stats: {bootstrap_samples: 100}\n")
     listing = overlay(
         done_dag,
         "regimes.yaml",

@@ -216,10 +216,9 @@ def _draw_references(ax, references: pd.DataFrame, axes_width: float) -> None:
     refs = list(references.itertuples())
     axes_width_points = 72 * axes_width
     fractions = [(row.success_rate + 0.02) / 1.04 for row in refs]  # x in axes fractions (limits -0.02, 1.02)
-    for row, x in zip(refs, curves.spread(fractions, gap=0.03), strict=True):
+    for row, at, x in zip(refs, fractions, curves.spread(fractions, gap=0.03), strict=True):
         style = curves.REFERENCE_STYLES.get(row.policy, {"color": "#7f7f7f", "linestyle": ":"})
         ax.axvline(row.success_rate, linewidth=0.9, zorder=1, **style)
-        at = (row.success_rate + 0.02) / 1.04
         ax.annotate(
             f"{row.policy} {row.success_rate:.2f}",
             xy=(at, 1.0),
