@@ -139,7 +139,8 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
 def schema_problems(data: Any, against: Mapping, key: Callable[[list], str] = _key_path) -> list[str]:
     """Every way ``data`` breaks the schema ``against``, one line each; ``key`` names a location from its path."""
     errors = sorted(_Validator(against).iter_errors(data), key=lambda e: (list(map(str, e.absolute_path)), e.validator))
-    return [_describe(e, key(list(e.absolute_path))) for e in errors]
+    # jsonschema reports each missing required key as its own error; one line already names them all
+    return list(dict.fromkeys(_describe(e, key(list(e.absolute_path))) for e in errors))
 
 
 def validate(cfg: Mapping, sections: Iterable[str] | None = None) -> dict:

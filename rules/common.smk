@@ -22,9 +22,11 @@ from snakemake.utils import validate
 
 import replication.config as rc
 import replication.checks.validate_env as rv
+import replication.spec as rs
 from replication.outputs import write_text
 
 SPEC = "paper/spec.yaml"
+SPEC_ENTRIES = rs.load_spec(SPEC)
 SCENARIO_DIR = "paper/scenarios"
 CURVES = {"fig3_reward": "reward", "fig4_steps": "steps", "success_rate": "success"}  # file stem -> --kind
 EPISODE_FIGURES = {"fig1_episode": "episode-figure", "attention_weights": "attention-figure"}  # stem -> command
@@ -46,7 +48,7 @@ class Scenario:
 def _fail_on_paper_mismatches(scenario_name: str, cfg: dict) -> None:
     """Stop before any job when a paper value differs and is not listed under `departures` (resizable sizes
     pass where allow_resized is set), or when `departures` names a key that is not a changed paper value."""
-    spec = rv.load_spec(SPEC)
+    spec = SPEC_ENTRIES
     marked, problems = rv.with_departures(spec, rv.compare(spec, cfg), cfg.get("departures", {}))
     refused = [m for m in marked if not (m.departed or (cfg["allow_resized"] and m.resizable))]
     if refused or problems:
@@ -111,8 +113,10 @@ BY_FIGURES = _unique(SCENARIOS, "figures")
 RUN_CONFIGS = {s.run_hash: s.cfg for s in SCENARIOS}
 VARIANTS = sorted({v for s in SCENARIOS for v in s.cfg["variants"]})
 RUN = f"{RUNS}/{{hash}}/{{variant}}/seed{{seed}}"  # one training run's folder
+# The spec entries of the run sections, without their scope: the scope acts on a run only through its judged env
+# (run_spec_entries), so declaring it retrained nothing.
 RUN_SPEC_HASH = hashlib.sha256(
-    json.dumps(rv.within(rv.load_spec(SPEC), dict.fromkeys(rc.RUN_SECTIONS)), sort_keys=True).encode()
+    json.dumps(rv.within(rs.without_scope(SPEC_ENTRIES), dict.fromkeys(rc.RUN_SECTIONS)), sort_keys=True).encode()
 ).hexdigest()[:16]
 LOGS = f"{MAIN.results}/logs"  # logs of the rules that write into a figures folder (committed: no logs there)
 
@@ -195,6 +199,21 @@ def sliced_config(command: str):
     return lambda w: f"{scenario_of(w).results}/config/{command}.yaml"
 
 
+def judged_config(cfg: dict) -> dict:
+    """``cfg`` with the env its held-out test is judged in (paper/spec.yaml's training-scoped values put back)."""
+    return {**cfg, "env": rs.judged(cfg["env"], SPEC_ENTRIES)}
+
+
+def run_spec_entries(wildcards) -> str:
+    """Param function of validate_env: RUN_SPEC_HASH, plus the judged env's hash where it is not the run's own env
+    (a training-scoped departure), so that a change of what the test puts back reruns exactly those runs."""
+    cfg = RUN_CONFIGS[wildcards.hash]
+    if judged_config(cfg) == cfg:
+        return RUN_SPEC_HASH
+    return f"{RUN_SPEC_HASH} judged {rc.config_hash(judged_config(cfg), ['env'])}"
+
+
 def sections_hash(command: str):
-    """Param function: the hash of the config sections ``command`` reads (the job's rerun trigger)."""
-    return lambda w: rc.config_hash(scenario_of(w).cfg, rc.SECTIONS[command])
+    """Param function: the hash of the config sections ``command`` reads (the job's rerun trigger), its env the
+    judged one: the same as the config's own wherever the configuration departs on no training-scoped value."""
+    return lambda w: rc.config_hash(judged_config(scenario_of(w).cfg), rc.SECTIONS[command])

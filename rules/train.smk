@@ -20,8 +20,9 @@ rule validate_env:
         f"{RUNS}/{{hash}}/env_spec.json",
     params:
         spec=SPEC,
-        # The spec is a param, not an input: only its entries in the run sections trigger a rerun (notes do not).
-        spec_entries=RUN_SPEC_HASH,
+        # The spec is a param, not an input: only its entries in the run sections trigger a rerun (entries of other
+        # sections do not), and what the test puts back where the run departs on a training-scoped value.
+        spec_entries=run_spec_entries,
         # Reduced runs (tests/smoke.yaml) may shrink sizes and budgets; every other paper value (world,
         # dynamics, rewards, hyperparameters) must match the spec or the DAG stops here.
         allow_resized="--allow-resized" if config["allow_resized"] else "",

@@ -102,6 +102,24 @@ def test_a_stats_change_rewrites_the_table_and_retrains_nothing(done_dag):
 
 
 @pytest.mark.slow
+def test_a_spec_scope_reruns_exactly_the_runs_whose_judged_env_it_changes(done_dag):
+    """A spec entry's scope reaches a run only through its judged env: the main runs depart on nothing and stay done
+    (so declaring the field retrained none of the runs that existed); a scenario departing on the key reruns."""
+    write_scenarios(done_dag, dearer="env: {reward: {collision_penalty: 600}}\n"
+                    "departures: {env.reward.collision_penalty: a dearer crash}\n")
+    dearer = overlay(done_dag, "dearer.yaml", "scenarios: [dearer]")
+    snakemake(done_dag, "-j2", *SMOKE, dearer)
+    assert planned(done_dag, dearer) == {}
+    spec_file = done_dag / "paper" / "spec.yaml"
+    spec = yaml.safe_load(spec_file.read_text())
+    everything_world = {k: {**e, "scope": "world"} for k, e in spec.items()}
+    spec_file.write_text(yaml.safe_dump(everything_world, allow_unicode=True))
+    assert planned(done_dag) == {}, "the main runs depart on no training-scoped value"
+    plan = planned(done_dag, dearer)
+    assert plan["validate_env"] == 1 and plan["train"] == 4, "only the dearer scenario's runs are judged otherwise"
+
+
+@pytest.mark.slow
 def test_a_sac_change_retrains_every_run_in_one_invocation_beside_the_old_ones(done_dag):
     smoke = done_dag / "results" / "smoke"
     (old,) = (smoke / "runs").iterdir()

@@ -16,9 +16,10 @@ from replication.checks import validate_env as validate
 from replication.learn import train
 from replication.learn.replay import NStepWindow
 from replication.learn.sac import INITIAL_ALPHA, SAC, SACParams
-from replication.world.env import EnvParams, MultiUAVEnv, RewardParams, judged
+from replication.spec import judged, load_spec
+from replication.world.env import EnvParams, MultiUAVEnv, RewardParams
 
-SPEC = validate.load_spec(ROOT / "paper" / "spec.yaml")
+SPEC = load_spec(ROOT / "paper" / "spec.yaml")
 SMOKE = ("--configfile", "tests/smoke.yaml")
 
 
@@ -186,6 +187,50 @@ def test_judging_puts_the_paper_s_episode_rules_back():
     assert trainer.env.params.on_collision == "push_back"
     assert trainer.eval_env.params.on_collision == "terminate" and trainer.eval_env.params.reward.proximity_coef == 0
     assert judged(config.load(["config.yaml"])["env"]) == config.load(["config.yaml"])["env"]
+
+
+def test_every_spec_entry_has_a_scope_and_only_env_values_are_the_test_s_world():
+    assert all(entry["scope"] in ("world", "training") for entry in SPEC.values())
+    assert all(key.startswith("env.") for key, entry in SPEC.items() if entry["scope"] == "world")
+
+
+def _departing(tree: dict, key: str, value) -> dict:
+    """``tree`` with the dotted ``key`` set to ``value`` (added where absent)."""
+    head, _, rest = key.partition(".")
+    return {**tree, head: _departing(tree.get(head, {}), rest, value) if rest else value}
+
+
+def _departed_value(paper):
+    """A value other than the paper's, of the same kind."""
+    if isinstance(paper, str):
+        return {"terminate": "push_back"}[paper]
+    if isinstance(paper, bool):
+        return not paper
+    return paper * 4 + 1
+
+
+@pytest.mark.parametrize("key", sorted(k for k, e in SPEC.items() if k.startswith("env.") and e["scope"] == "training"))
+def test_a_departure_of_a_training_scoped_env_value_leaves_the_judged_env_the_paper_s(key):
+    paper_env = config.load(["config.yaml"])["env"]
+    departed = _departing(paper_env, key[len("env.") :], _departed_value(SPEC[key]["value"]))
+    assert departed != paper_env
+    assert EnvParams.from_config(judged(departed, SPEC)) == EnvParams.from_config(paper_env)
+
+
+@pytest.mark.parametrize("key", sorted(k for k, e in SPEC.items() if e["scope"] == "world"))
+def test_a_departure_of_a_world_scoped_value_is_the_test_s_own_condition(key):
+    paper_env = config.load(["config.yaml"])["env"]
+    departed = _departing(paper_env, key[len("env.") :], _departed_value(SPEC[key]["value"]))
+    assert judged(departed, SPEC) == departed
+
+
+def test_the_dearer_crash_scenarios_are_judged_under_the_paper_s_collision_penalty():
+    for name in ("own_penalty", "own_push_back_penalty"):
+        env = config.load(["config.yaml", "paper/scenarios/competent.yaml", f"paper/scenarios/{name}.yaml"])["env"]
+        assert env["reward"]["collision_penalty"] == 600
+        judged_env = judged(env, SPEC)
+        assert judged_env["reward"]["collision_penalty"] == 150
+        assert judged_env.get("on_collision", "terminate") == "terminate"
 
 
 # ---------------------------------------------------------------- learned alpha, critic norm, actor gradient

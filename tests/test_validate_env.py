@@ -13,12 +13,13 @@ import pytest
 import yaml
 
 from replication import config
+from replication import spec as spec_module
 from replication.checks import validate_env as validate
 from replication.contracts import OUTCOMES
 from replication.world.env import EnvParams, MultiUAVEnv
 
 ROOT = Path(__file__).resolve().parent.parent
-SPEC = validate.load_spec(ROOT / "paper" / "spec.yaml")
+SPEC = spec_module.load_spec(ROOT / "paper" / "spec.yaml")
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:
@@ -143,12 +144,12 @@ def test_compare_with_config_and_live_env():
 
 
 def test_same_value_and_lookup():
-    assert validate.same_value(0.5235987755982988, math.pi / 6)
-    assert validate.same_value(800, 800.0)
-    assert not validate.same_value(0.98, 0.99)
-    assert validate.same_value([256, 256], (256, 256))
-    assert not validate.same_value([256, 256], [256])
-    assert not validate.same_value(True, 1)
+    assert spec_module.same_value(0.5235987755982988, math.pi / 6)
+    assert spec_module.same_value(800, 800.0)
+    assert not spec_module.same_value(0.98, 0.99)
+    assert spec_module.same_value([256, 256], (256, 256))
+    assert not spec_module.same_value([256, 256], [256])
+    assert not spec_module.same_value(True, 1)
     tree = {"a": {"b": [1, 2]}}
     assert validate.lookup(tree, "a.b[1]") == 2
     for key in ("a.c", "a.b[2]", "a.b.c", "x"):
@@ -158,9 +159,14 @@ def test_same_value_and_lookup():
 
 def test_malformed_spec_is_a_config_error(tmp_path):
     spec = tmp_path / "spec.yaml"
-    spec.write_text(yaml.safe_dump({"env.world_width": {"value": 800}, "bad key!": {"value": 1, "section": "§1"}}))
+    bad = {"env.world_width": {"value": 800}, "bad key!": {"value": 1, "section": "§1", "scope": "world"}}
+    spec.write_text(yaml.safe_dump(bad))
     with pytest.raises(config.ConfigError) as excinfo:
-        validate.load_spec(spec)
+        spec_module.load_spec(spec)
     assert len(str(excinfo.value).splitlines()) == 3
     with pytest.raises(config.ConfigError, match="cannot read paper spec"):
-        validate.load_spec(tmp_path / "missing.yaml")
+        spec_module.load_spec(tmp_path / "missing.yaml")
+    spec.write_text(yaml.safe_dump({"env.n_uavs": {"value": 3, "section": "§3.1", "scope": "test"}}))
+    expected = r"env.n_uavs.scope: got 'test', expected one of \['world', 'training'\]"
+    with pytest.raises(config.ConfigError, match=expected):
+        spec_module.load_spec(spec)

@@ -21,7 +21,7 @@ from matplotlib.figure import Figure
 from replication.analysis import curves, heldout, stats
 from replication.analysis.aggregate import episode_count, per_run
 from replication.analysis.formats import csv_text, format_number
-from replication.departures import JUDGED_UNDER_PAPER_RULES
+from replication.departures import judged_note
 from replication.errors import RunFileError
 from replication.outputs import DPI, FIGURE_RC
 
@@ -117,7 +117,7 @@ def to_markdown(summary: pd.DataFrame, references: pd.DataFrame) -> str:
         *(
             [
                 "**Scenarios here depart from the paper** (last column; each scenario's departures.md). "
-                + JUDGED_UNDER_PAPER_RULES,
+                + judged_note(k for keys in summary[DEPARTURES_COLUMN] for k in keys.split()),
                 "",
             ]
             if departs

@@ -10,24 +10,21 @@ never written.
 from __future__ import annotations
 
 import dataclasses
-import math
 import re
 import warnings
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 from gymnasium.utils.env_checker import check_env
 from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
-from replication.config import config_hash, read_yaml, schema, schema_problems
+from replication.config import config_hash
 from replication.contracts import OUTCOMES
-from replication.errors import CheckEnvError, SpecError, SpecMismatch
+from replication.errors import CheckEnvError, SpecMismatch
+from replication.spec import same_value
 from replication.world.env import EnvParams, MultiUAVEnv
 
-SPEC_PATH = Path("paper") / "spec.yaml"
-SPEC_SCHEMA = "spec.schema.json"
 RANDOM_EPISODES = 100
 ACTION_SEED = 0  # seed of the numpy Generator drawing the random policy's actions
 _KEY = re.compile(r"^(?P<path>[A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*)(?:\[(?P<index>\d+)\])?$")
@@ -60,31 +57,6 @@ def show(value: Any) -> str:
 
 
 # ---------------------------------------------------------------------- the spec
-def default_spec() -> Path:
-    """``paper/spec.yaml`` of the repository the command runs in (the current directory); SpecError if absent.
-
-    The spec is the paper's data, not the package's: it is found from where the DAG runs, never from where the
-    package is installed. Pass ``--spec`` to name another file.
-    """
-    path = Path.cwd() / SPEC_PATH
-    if not path.is_file():
-        raise SpecError(f"paper spec {SPEC_PATH} not found in {Path.cwd()}: run in the repository or pass --spec")
-    return path
-
-
-def load_spec(path: str | Path) -> dict[str, dict[str, Any]]:
-    """Read ``paper/spec.yaml``: {config key: {"value": ..., "section": "§x", ...}}; SpecError if malformed.
-
-    The shape of the file is ``spec.schema.json`` (beside ``config.schema.json``).
-    """
-    path = Path(path)
-    data = read_yaml(path, "paper spec", SpecError)
-    problems = schema_problems(data, schema(SPEC_SCHEMA))
-    if problems:
-        raise SpecError(f"invalid paper spec {path}:\n  " + "\n  ".join(problems))
-    return data
-
-
 def within(spec: Mapping[str, Mapping], cfg: Mapping) -> dict[str, Mapping]:
     """The spec entries whose top-level section ``cfg`` holds: a job's config slice is checked on its own keys."""
     return {k: v for k, v in spec.items() if _KEY.match(k)["path"].split(".")[0] in cfg}
@@ -106,17 +78,6 @@ def lookup(tree: Mapping, key: str) -> Any:
             raise KeyError(key)
         node = node[index]
     return node
-
-
-def same_value(paper: Any, actual: Any) -> bool:
-    """Equal as the paper means it: numbers with ``math.isclose``, lists element by element, the rest with ==."""
-    if isinstance(paper, bool) or isinstance(actual, bool):
-        return type(paper) is type(actual) and paper == actual
-    if isinstance(paper, int | float) and isinstance(actual, int | float):
-        return math.isclose(paper, actual)
-    if isinstance(paper, list | tuple) and isinstance(actual, list | tuple):
-        return len(paper) == len(actual) and all(same_value(p, a) for p, a in zip(paper, actual, strict=True))
-    return paper == actual
 
 
 def _part_of(actual: Any, paper: Any) -> bool:

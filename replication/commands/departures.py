@@ -22,9 +22,10 @@ def run(args: argparse.Namespace) -> int:
     from replication import config, departures
     from replication.checks import validate_env as validate
     from replication.outputs import write_text
+    from replication.spec import load_spec
 
     cfg = config.load(args.config, command="departures")
-    spec = validate.load_spec(args.spec or validate.default_spec())
+    spec = load_spec(args.spec)
     reasons = cfg["departures"]
     marked, problems = validate.with_departures(spec, validate.compare(validate.within(spec, cfg), cfg), reasons)
     if problems:
@@ -37,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
             if m.departed
         ]
     )
-    write_text(args.out_md, departures.to_markdown(rows))
+    write_text(args.out_md, departures.to_markdown(rows, spec))
     write_text(args.out_csv, departures.to_csv(rows))
     print(f"{len(rows)} departure(s) -> {args.out_md}, {args.out_csv}")
     return 0

@@ -32,9 +32,9 @@ def _team_size(name: str, token: str, flag: str) -> int:
 def run(args: argparse.Namespace) -> int:
     from replication import config, departures
     from replication.analysis import aggregate, team_size
-    from replication.checks import validate_env as validate
     from replication.checks.bench import with_train_gflop
     from replication.outputs import save_figure, write_text
+    from replication.spec import load_spec
 
     cfg = config.load(args.config, command="team-size")
     runs = {_team_size(name, name, "--run"): dirs for name, dirs in runs_by_name(args.run).items()}
@@ -55,11 +55,13 @@ def run(args: argparse.Namespace) -> int:
     table = team_size.summary(teams, cfg["stats"])
     effect = team_size.effects(teams, cfg["stats"])
     grown = team_size.growth(teams, cfg["stats"])
-    paper = validate.load_spec(validate.default_spec())["env.n_uavs"]
+    spec = load_spec()
+    paper = spec["env.n_uavs"]
+    judged = departures.judged_note(["env.n_uavs"], spec)
     departing = [n for n in sorted(teams) if n != paper["value"]]
     note = (
         f"**Teams of {', '.join(map(str, departing))} UAVs depart from the paper** (`env.n_uavs`, paper "
-        f"{paper['section']}: {paper['value']}; each team's departures.md). {departures.JUDGED_UNDER_PAPER_RULES}"
+        f"{paper['section']}: {paper['value']}; each team's departures.md). {judged}"
         if departing
         else f"The paper's team of {paper['value']} UAVs only."
     )

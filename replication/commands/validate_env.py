@@ -43,10 +43,11 @@ def run(args: argparse.Namespace) -> int:
     from replication.checks import validate_env as validate
     from replication.checks.timing import median_step_us
     from replication.outputs import write_text
+    from replication.spec import load_spec
     from replication.world.env import MultiUAVEnv
 
     cfg = config.load(args.config, command="validate-env")
-    spec = validate.within(validate.load_spec(args.spec or validate.default_spec()), cfg)
+    spec = validate.within(load_spec(args.spec), cfg)
     mismatches = validate.compare(spec, cfg, MultiUAVEnv(config=cfg["env"]))
     mismatches, problems = validate.with_departures(spec, mismatches, args.departure)
     if problems:

@@ -17,8 +17,9 @@ from replication.contracts import COLLISIONS, FINAL_EVAL_COLUMNS, REFERENCE_COLU
 from replication.learn.sac import SAC
 from replication.learn.seeding import derive_seed
 from replication.learn.train import eval_env_seeds
+from replication.spec import judged
 from replication.world import controllers
-from replication.world.env import MultiUAVEnv, judged
+from replication.world.env import MultiUAVEnv
 
 REFERENCE_PURPOSE = "reference"
 REFERENCE_EPISODES = 200

@@ -43,8 +43,9 @@ from replication.learn.replay import NStepWindow, ReplayBuffer
 from replication.learn.sac import SAC, SACParams
 from replication.learn.seeding import derive_seed
 from replication.outputs import atomic_path, write_text
+from replication.spec import judged
 from replication.world import controllers
-from replication.world.env import MultiUAVEnv, judged
+from replication.world.env import MultiUAVEnv
 
 CHECKPOINT_FORMAT = 2  # 2: diagnostics rows
 EVAL_PURPOSE = "eval"  # evaluation env seeds depend on this purpose only: the same for every run

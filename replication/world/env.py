@@ -94,23 +94,6 @@ class EnvParams:
         return 5 + 3 + 3 * self.n_obstacles + 4 * (self.n_uavs - 1)
 
 
-# Training-only behaviours, each a departure from the paper (paper/spec.yaml), and the paper's setting of each.
-TRAINING_ONLY = {"on_collision": "terminate"}
-TRAINING_ONLY_REWARD = {"proximity_coef": 0.0}
-
-
-def judged(env_cfg: Mapping[str, Any]) -> dict[str, Any]:
-    """The env config under the paper's episode rules: the held-out test, references and recordings never depart.
-
-    A departure may change how the learners train (crash-tolerant episodes, proximity shaping), never how they
-    are judged: here the first collision ends the episode and the reward is the paper's.
-    """
-    cfg = {**env_cfg, **{k: v for k, v in TRAINING_ONLY.items() if k in env_cfg}}
-    if "reward" in cfg:
-        cfg["reward"] = {**cfg["reward"], **{k: v for k, v in TRAINING_ONLY_REWARD.items() if k in cfg["reward"]}}
-    return cfg
-
-
 class MultiUAVEnv(gym.Env):
     """Three UAVs fly to a target through random circular obstacles (the paper's §3.1-3.2).
 
@@ -172,7 +155,7 @@ class MultiUAVEnv(gym.Env):
     ("commanded": the speed and movement terms use the speed v; "displacement": the distance actually
     moved this step, so a UAV pushed against a wall earns less for not moving).
 
-    ## Departure knobs (training only: ``judged`` puts the paper's rules back for every test)
+    ## Departure knobs (training only: ``replication.spec.judged`` puts the paper's values back for every test)
     ``on_collision`` ("terminate", the paper's; "push_back": each UAV that collides takes the collision penalty
     and returns to where it was before the step, and the episode goes on to success or timeout) and
     ``reward.proximity_coef`` (c > 0 adds the potential-based term gamma Phi(s') - Phi(s) per UAV, Phi = -c sum
