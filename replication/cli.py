@@ -12,6 +12,7 @@ import argparse
 import importlib
 import sys
 
+from replication import numeric_profile
 from replication.errors import ReplicationError
 
 # Subcommand -> the module that registers it. Only the module of the command being run is imported, so a
@@ -37,6 +38,9 @@ COMMANDS = {
     "peer-table": "replication.commands.peer_table",
     "departures": "replication.commands.departures",
     "team-size": "replication.commands.team_size",
+    "doctor": "replication.commands.doctor",
+    "agree": "replication.commands.agree",
+    "fingerprint": "replication.commands.fingerprint",
 }
 ERROR_STATUS = 2
 
@@ -58,6 +62,7 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = build_parser(argv[0] if argv else None).parse_args(argv)
     try:
+        numeric_profile.require()
         return int(args.func(args) or 0)
     except ReplicationError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -20,6 +20,10 @@ class SpecError(ConfigError):
     """The paper spec (``paper/spec.yaml``) is missing, unreadable or malformed."""
 
 
+class ProfileError(ReplicationError):
+    """The numeric profile cannot be in effect: an unknown name, a variable set otherwise, a library loaded early."""
+
+
 class SpecMismatch(ReplicationError):
     """Paper values that the config, or the env built from it, does not carry."""
 

@@ -22,7 +22,11 @@ from filelock import FileLock
 # module imports torch. Training sets one thread itself (its bits depend on it), so no trained byte changes.
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-from replication import config
+# The numeric profile (replication.numeric_profile) is set by importing the package, before any test imports numpy
+# or torch; a session it cannot reach in time stops here, naming the variable.
+from replication import config, numeric_profile  # noqa: E402
+
+numeric_profile.require()
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE_CONFIGS = [str(ROOT / "config.yaml"), str(ROOT / "tests" / "smoke.yaml")]

@@ -26,6 +26,7 @@ import pandas as pd
 import torch
 from tqdm import tqdm
 
+from replication import numeric_profile
 from replication.config import config_hash
 from replication.contracts import (
     DIAGNOSTICS_FILE,
@@ -491,6 +492,7 @@ def machine_provenance(extra_packages: tuple[str, ...] = ()) -> dict:
         "cpu": _cpu_name(),
         "cpu_capability": torch.backends.cpu.get_cpu_capability(),
         "torch_threads": torch.get_num_threads(),
+        "numeric_profile": numeric_profile.in_effect(),
     }
 
 

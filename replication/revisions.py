@@ -1,0 +1,39 @@
+"""Read a committed file as it was at a git revision (``git show REV:path``), or from a folder standing for one."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+from replication.errors import RunFileError
+
+
+class Tree:
+    """One side of a comparison: a git revision of the repository at ``root``, or a plain folder."""
+
+    def __init__(self, where: str, root: Path | str = "."):
+        self.root = Path(root)
+        self.folder = Path(where) if Path(where).is_dir() else None
+        self.revision = None if self.folder is not None else self._resolve(where)
+        self.name = str(self.folder) if self.folder is not None else f"{where} ({self.revision[:12]})"
+
+    def _resolve(self, revision: str) -> str:
+        result = subprocess.run(
+            ["git", "rev-parse", "--verify", "--quiet", f"{revision}^{{commit}}"],
+            cwd=self.root,
+            capture_output=True,
+            text=True,
+        )
+        if result.returncode != 0:
+            raise RunFileError(f"{revision}: neither a folder nor a git revision of {self.root.resolve()}")
+        return result.stdout.strip()
+
+    def read(self, path: str) -> str | None:
+        """The file's text on this side, or None where it has no such file."""
+        if self.folder is not None:
+            file = self.folder / path
+            return file.read_text() if file.is_file() else None
+        result = subprocess.run(
+            ["git", "show", f"{self.revision}:{path}"], cwd=self.root, capture_output=True, text=True
+        )
+        return result.stdout if result.returncode == 0 else None
