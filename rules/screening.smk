@@ -67,6 +67,7 @@ rule verdicts:
         tables=[f"{r['figures']}/table1_results.csv" for r in config["regimes"]],
         references=[f"{r['figures']}/reference.csv" for r in config["regimes"]],
         departures=[departures_file(r["figures"]) for r in config["regimes"] if departures_file(r["figures"])],
+        replicates=[f"{folder}/claims.csv" for r in config["regimes"] for folder in r.get("replicates", [])],
     output:
         md=report(f"{MAIN.figures}/verdicts.md", caption="report/verdicts.rst", category="Results"),
         csv=f"{MAIN.figures}/verdicts.csv",
@@ -74,10 +75,11 @@ rule verdicts:
         svg=f"{MAIN.figures}/verdicts.svg",
     params:
         regimes=[":".join([r["name"], r["figures"], r.get("configuration", "")]).rstrip(":") for r in config["regimes"]],
+        replicates=" ".join(f"--replicate {r['name']}:{f}" for r in config["regimes"] for f in r.get("replicates", [])),
         peer=f"--peer {PEER_TABLE}" if PEER_TABLE_HASH else "",
         peer_table=PEER_TABLE_HASH,
     log:
         f"{LOGS}/verdicts.log",
     shell:
-        "python -m replication verdicts --regime {params.regimes} {params.peer}"
+        "python -m replication verdicts --regime {params.regimes} {params.replicates} {params.peer}"
         " --out-md {output.md} --out-csv {output.csv} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"

@@ -329,3 +329,35 @@ def test_the_verdict_matrix_refuses_a_table_without_held_out_success():
     assert long["effect"].iloc[0] == pytest.approx(0.2)
     with pytest.raises(RunFileError, match="regime r: its table1_results.csv has no heldout_success_rate rows"):
         verdicts.matrix({"r": (claims, table.assign(metric="final_eval_success_rate"), references, no_peers)})
+
+
+def test_a_verdict_held_only_where_every_replicate_gives_the_same_one():
+    from replication.analysis import forest, verdicts
+
+    def claims_with(*words):
+        return pd.DataFrame(
+            {"id": ["a", "b"], "difference": [0.1, 0.2], "ci_low": [0.0, 0.1], "ci_high": [0.2, 0.3]}
+            | {"verdict": list(words), "n_seeds_attention": [5, 5], "n_seeds_baseline": [5, 5]}
+            | {"prob_claimed_order": [0.8, 0.9], "prob_ci_low": [0.6, 0.7], "prob_ci_high": [1.0, 1.0]}
+        )
+
+    references = pd.DataFrame({"policy": ["scripted", "straight"], "success_rate": [1.0, 0.5]})
+    row = {"metric": "heldout_success_rate", "mean": 0.3, "ci_low": 0.2, "ci_high": 0.4, "n_seeds": 5}
+    table = pd.DataFrame([row | {"variant": "attention"}, row | {"variant": "baseline"}])
+    regime = (claims_with("supported", "inconclusive"), table, references, pd.DataFrame())
+    long = verdicts.matrix({"r": regime, "s": regime})
+    assert verdicts.with_replicates(long, {}) is long, "without replicates verdicts.csv keeps its columns"
+    replicated = verdicts.with_replicates(
+        long, {"r": [claims_with("supported", "inconclusive"), claims_with("supported", "not supported")]}
+    )
+    r = replicated[replicated["regime"] == "r"].set_index("claim")
+    assert r.loc["a", "held"] == "yes" and r.loc["b", "held"] == "no"
+    assert r.loc["b", "replicate_verdicts"] == "inconclusive; not supported"
+    assert (replicated[replicated["regime"] == "s"]["held"] == "").all()
+    assert verdicts.held_counts(replicated) == (1, 1)
+    markdown = verdicts.to_markdown(replicated)
+    assert "**1 held** in every replicate and **1 moved**" in markdown
+    assert "**inconclusive** (n=5; moved: not supported in 1 of 2)" in markdown
+    assert "**supported** (n=5; held 2/2)" in markdown
+    assert "| b | inconclusive* | inconclusive |" in verdicts.to_compact_markdown(replicated)
+    forest.render(replicated)  # draws the moved mark without a row count mismatch

@@ -11,6 +11,7 @@ from conftest import snakemake
 
 from replication import config
 from replication.analysis import forest
+from replication.analysis import verdicts as verdicts_module
 
 SMOKE = ("--configfile", "tests/smoke.yaml")
 AFTER_RUNS = {  # everything fed by the runs
@@ -217,7 +218,8 @@ def test_verdicts_put_two_smoke_regimes_side_by_side(done_dag):
         done_dag,
         "regimes.yaml",
         "scenarios: [tight_stats]\n"
-        "regimes:\n  - {name: smoke, figures: results/smoke/figures}\n"
+        # tight_stats' claims stand in for a replicate of the smoke regime (the same runs, another bootstrap)
+        "regimes:\n  - {name: smoke, figures: results/smoke/figures, replicates: [results/smoke/figures/tight_stats]}\n"
         "  - {name: tight_stats, figures: results/smoke/figures/tight_stats}\n",
     )
     verdicts = [f"results/smoke/figures/verdicts.{ext}" for ext in ("md", "csv", "png", "svg")]
@@ -231,6 +233,11 @@ def test_verdicts_put_two_smoke_regimes_side_by_side(done_dag):
     assert (main.loc[claims["id"], "verdict"].to_numpy() == claims["verdict"].to_numpy()).all()
     markdown = (done_dag / "results/smoke/figures/verdicts.md").read_text()
     assert "| claim | smoke | tight_stats |" in markdown
+    replicated = long[long["regime"] == "smoke"].iloc[1:]
+    assert set(replicated["held"]) <= {"yes", "no"} and (replicated["replicates"] == 1).all()
+    assert long[long["regime"] == "tight_stats"]["held"].isna().all()
+    held, moved = verdicts_module.held_counts(long)
+    assert f"**{held} held** in every replicate and **{moved} moved**" in markdown
     # The forest plot's data: one row per claim, one interval per regime, every claim in one of the kinds.
     plotted = forest.rows(long)
     assert sorted(plotted["claim"].unique()) == sorted(claims["id"])

@@ -33,6 +33,9 @@ COLUMNS = [
     "prob_low",
     "prob_high",
 ]
+# Only where some regime has replicates: how many, each replicate's verdict (in order, "; "-joined) and whether the
+# regime's verdict held in every one of them.
+REPLICATE_COLUMNS = ["replicates", "replicate_verdicts", "held"]
 # A regime's tables: claims.csv, table1_results.csv, reference.csv and its configuration's rows of peer.csv.
 Regime = tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]
 REFERENCE_POLICIES = ("scripted", "imitation", "straight")
@@ -101,6 +104,36 @@ def matrix(regimes: Mapping[str, Regime]) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=COLUMNS)
 
 
+def with_replicates(long: pd.DataFrame, replicates: Mapping[str, list[pd.DataFrame]]) -> pd.DataFrame:
+    """``long`` with REPLICATE_COLUMNS where some regime has replicates ({regime: [claims.csv, ...]}).
+
+    A verdict *held* when every replicate's claims.csv gives the regime's claim the same verdict: a 5-seed verdict
+    that moves when the same seeds run on another CPU was never firm.
+    """
+    if not any(replicates.values()):
+        return long
+    counts, words, held = [], [], []
+    for r in long.itertuples():
+        others = replicates.get(r.regime, [])
+        found = [c.set_index("id")["verdict"].get(r.claim) for c in others] if r.claim != SUCCESS_ROW else []
+        if not found or any(v is None for v in found):
+            counts.append(len(others) if r.claim != SUCCESS_ROW else 0)
+            words.append("")
+            held.append("")
+            continue
+        counts.append(len(found))
+        words.append("; ".join(found))
+        held.append("yes" if all(v == r.verdict for v in found) else "no")
+    return long.assign(replicates=counts, replicate_verdicts=words, held=held)
+
+
+def held_counts(long: pd.DataFrame) -> tuple[int, int]:
+    """(held, moved): the verdicts with replicates that held in every one, and those that moved in some."""
+    if "held" not in long:
+        return 0, 0
+    return int((long["held"] == "yes").sum()), int((long["held"] == "no").sum())
+
+
 def to_csv(long: pd.DataFrame) -> str:
     return csv_text(long)
 
@@ -118,6 +151,7 @@ def to_markdown(long: pd.DataFrame) -> str:
         f"{', '.join(REFERENCE_POLICIES)} references' success on the same held-out set and, where run, the peer "
         "learners' (stable-baselines3's SAC, figures/peer.csv).",
         "",
+        *_replicate_lines(long),
         "| claim | " + " | ".join(regimes) + " |",
         "|---|" + "---|" * len(regimes),
     ]
@@ -131,15 +165,45 @@ def to_markdown(long: pd.DataFrame) -> str:
                 cells.append(f"{r.verdict} (n={r.n_seeds})")
             else:
                 ci = f"[{format_number(r.ci_low)}, {format_number(r.ci_high)}]"
-                cells.append(f"{format_number(r.effect)} {ci} **{r.verdict}** (n={r.n_seeds})")
+                cells.append(f"{format_number(r.effect)} {ci} **{r.verdict}** (n={r.n_seeds}{_held_text(r)})")
         lines.append(f"| {claim} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
+def _held_text(r) -> str:
+    """A cell's replicate note: ``; held 2/2`` or ``; moved: inconclusive in 1 of 2``; empty without replicates."""
+    if getattr(r, "held", "") not in ("yes", "no"):  # no replicate (empty, or NaN read back from verdicts.csv)
+        return ""
+    if r.held == "yes":
+        return f"; held {r.replicates}/{r.replicates}"
+    moved = [v for v in r.replicate_verdicts.split("; ") if v != r.verdict]
+    return f"; moved: {', '.join(dict.fromkeys(moved))} in {len(moved)} of {r.replicates}"
+
+
+def _replicate_lines(long: pd.DataFrame) -> list[str]:
+    """The paragraph saying which regimes have replicates and how many of their verdicts held."""
+    held, moved = held_counts(long)
+    if not held + moved:
+        return []
+    with_replicates = sorted({r.regime for r in long.itertuples() if r.held}, key=list(long["regime"]).index)
+    return [
+        f"Replicates: {', '.join(with_replicates)} were also run elsewhere (the same configuration and seeds on "
+        f"another CPU; config.yaml `regimes[].replicates`). Of their {held + moved} verdicts, **{held} held** in "
+        f"every replicate and **{moved} moved** (marked *moved*: read those as not firm).",
+        "",
+    ]
+
+
 def to_compact_markdown(long: pd.DataFrame) -> str:
-    """One row per claim, one column per regime, the verdict word only: the README's matrix at a glance."""
+    """One row per claim, one column per regime, the verdict word only (``*`` where it moved in a replicate): the
+    README's matrix at a glance."""
     regimes = list(dict.fromkeys(long["regime"]))
-    cell = {(r.claim, r.regime): r.verdict for r in long.itertuples() if r.claim != SUCCESS_ROW}
+    moved = long["held"].fillna("").eq("no") if "held" in long else pd.Series(False, index=long.index)
+    cell = {
+        (r.claim, r.regime): r.verdict + ("*" if m else "")
+        for r, m in zip(long.itertuples(), moved, strict=True)
+        if r.claim != SUCCESS_ROW
+    }
     lines = ["| claim | " + " | ".join(regimes) + " |", "|---|" + "---|" * len(regimes)]
     for claim in dict.fromkeys(c for c, _ in cell):
         lines.append(f"| {claim} | " + " | ".join(cell.get((claim, r), "—") for r in regimes) + " |")
