@@ -18,13 +18,16 @@ class Tree:
         self.name = str(self.folder) if self.folder is not None else f"{where} ({self.revision[:12]})"
 
     def _resolve(self, revision: str) -> str:
-        result = subprocess.run(
-            ["git", "rev-parse", "--verify", "--quiet", f"{revision}^{{commit}}"],
-            cwd=self.root,
-            capture_output=True,
-            text=True,
-        )
-        if result.returncode != 0:
+        try:
+            result = subprocess.run(
+                ["git", "rev-parse", "--verify", "--quiet", f"{revision}^{{commit}}"],
+                cwd=self.root,
+                capture_output=True,
+                text=True,
+            )
+        except OSError:  # no git on this machine
+            result = None
+        if result is None or result.returncode != 0:
             raise RunFileError(f"{revision}: neither a folder nor a git revision of {self.root.resolve()}")
         return result.stdout.strip()
 

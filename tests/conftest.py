@@ -114,16 +114,32 @@ def runs(smoke_runs):
     return {v: smoke_runs[v, 0] for v in SMOKE_RUN_VARIANTS}
 
 
-def copy_repo(dest: Path) -> Path:
-    """The tracked and untracked-but-not-ignored files of the repository, as a fresh checkout would have them."""
-    listed = subprocess.run(
+# What a copy leaves out where the repository is a release archive (no .git to ask): .gitignore's entries.
+ARCHIVE_IGNORED = ("__pycache__", ".pytest_cache", ".ruff_cache", ".snakemake", "results", "build")
+
+
+def repo_files() -> list[str]:
+    """The repository's files as a fresh checkout has them: git's tracked and untracked-but-not-ignored ones, or,
+    in a release archive without .git, every file outside .gitignore's folders."""
+    if not (ROOT / ".git").exists():
+        return sorted(
+            str(p.relative_to(ROOT))
+            for p in ROOT.rglob("*")
+            if p.is_file()
+            and not any(part in ARCHIVE_IGNORED or part.endswith(".egg-info") for part in p.relative_to(ROOT).parts)
+        )
+    return subprocess.run(
         ["git", "ls-files", "--cached", "--others", "--exclude-standard"],
         cwd=ROOT,
         capture_output=True,
         text=True,
         check=True,
     ).stdout.split()
-    for name in listed:
+
+
+def copy_repo(dest: Path) -> Path:
+    """The tracked and untracked-but-not-ignored files of the repository, as a fresh checkout would have them."""
+    for name in repo_files():
         if (ROOT / name).is_file():
             (dest / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(ROOT / name, dest / name)

@@ -24,8 +24,13 @@ def _rerun(tmp_path, **changes) -> tuple:
 
 
 def _agree(rerun, tmp_path, *extra):
+    """``agree`` of ``rerun`` against the committed figures/ (a copy of the folder: a release archive has no git)."""
+    committed = tmp_path / "committed"
+    if not committed.exists():
+        shutil.copytree(ROOT / "figures", committed)
     out = tmp_path / "agree.md"
-    cmd = [sys.executable, "-m", "replication", "agree", str(rerun), "--against", "HEAD", "--out", str(out), *extra]
+    cmd = [sys.executable, "-m", "replication", "agree", str(rerun), "--against", str(committed), "--out", str(out)]
+    cmd += list(extra)
     return subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True), out
 
 
@@ -55,6 +60,12 @@ def test_the_committed_tables_agree_with_themselves_and_a_small_shift_stays_with
     assert result.returncode == 0, result.stderr
     assert result.stdout.startswith("AGREES within noise:") and "0 of 32 verdicts differ" in result.stdout
     assert "| figures | attention | heldout_success_rate |" in out.read_text()
+
+
+@pytest.mark.skipif(not (ROOT / ".git").exists(), reason="a release archive has no git revisions to compare with")
+def test_a_git_revision_is_the_committed_side_too(tmp_path):
+    result, _ = _agree(_rerun(tmp_path), tmp_path, "--against", "HEAD")
+    assert result.returncode == 0 and result.stdout.startswith("AGREES within noise:"), result.stderr
 
 
 @pytest.mark.slow

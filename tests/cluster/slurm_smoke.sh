@@ -83,7 +83,7 @@ fi
 for tool in munged munge unmunge slurmctld slurmd sbatch squeue sinfo scontrol scancel; do
     command -v "$tool" >/dev/null || skip "$tool is not on PATH after installing slurm-wlm and munge"
 done
-command -v git >/dev/null || fail "git is needed to list the repository's files"
+[ -e "$REPO/.git" ] && { command -v git >/dev/null || fail "git is needed to list the repository's files"; }
 PLUGIN_VERSION=$(python -c 'import importlib.metadata as m; print(m.version("snakemake-executor-plugin-slurm"))' 2>/dev/null) ||
     fail "snakemake-executor-plugin-slurm is not installed (python -m pip install snakemake-executor-plugin-slurm)"
 SNAKEMAKE_VERSION=$(snakemake --version)
@@ -289,7 +289,13 @@ done
 say "slurmctld (pid $SLURMCTLD_PID) and slurmd (pid $SLURMD_PID) up; sinfo: $(sinfo -h -o '%P %a %D %T %c CPUs %m MB' | tr '\n' ' ')"
 
 # ----------------------------------------------------------------------------- two copies of the repository
-git -C "$REPO" ls-files -z --cached --others --exclude-standard >"$T/files.all"
+if [ -e "$REPO/.git" ]; then
+    git -C "$REPO" ls-files -z --cached --others --exclude-standard >"$T/files.all"
+else  # a release archive: every file outside .gitignore's folders
+    (cd "$REPO" && find . -type f -not -path '*/__pycache__/*' -not -path './.pytest_cache/*' -not -path './.ruff_cache/*' \
+        -not -path './.snakemake/*' -not -path './results/*' -not -path './build/*' -not -path '*.egg-info/*' -print0 |
+        sed -z 's#^\./##') >"$T/files.all"
+fi
 # --cached also lists tracked files deleted in the working tree: copy what is there.
 while IFS= read -r -d '' f; do
     if [ -e "$REPO/$f" ] || [ -L "$REPO/$f" ]; then printf '%s\0' "$f"; fi
