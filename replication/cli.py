@@ -40,6 +40,7 @@ COMMANDS = {
     "team-size": "replication.commands.team_size",
     "doctor": "replication.commands.doctor",
     "agree": "replication.commands.agree",
+    "diff": "replication.commands.diff",
     "fingerprint": "replication.commands.fingerprint",
 }
 ERROR_STATUS = 2

@@ -31,12 +31,29 @@ class Tree:
             raise RunFileError(f"{revision}: neither a folder nor a git revision of {self.root.resolve()}")
         return result.stdout.strip()
 
-    def read(self, path: str) -> str | None:
-        """The file's text on this side, or None where it has no such file."""
+    def files(self, under: str) -> list[str]:
+        """Every file's path (relative to the repository or folder) below ``under``, sorted."""
+        if self.folder is not None:
+            base = self.folder / under
+            return sorted(p.relative_to(self.folder).as_posix() for p in base.rglob("*") if p.is_file())
+        result = subprocess.run(
+            ["git", "ls-tree", "-r", "--name-only", self.revision, "--", under],
+            cwd=self.root,
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        return sorted(result.stdout.splitlines())
+
+    def read_bytes(self, path: str) -> bytes | None:
+        """The file's bytes on this side, or None where it has no such file."""
         if self.folder is not None:
             file = self.folder / path
-            return file.read_text() if file.is_file() else None
-        result = subprocess.run(
-            ["git", "show", f"{self.revision}:{path}"], cwd=self.root, capture_output=True, text=True
-        )
+            return file.read_bytes() if file.is_file() else None
+        result = subprocess.run(["git", "show", f"{self.revision}:{path}"], cwd=self.root, capture_output=True)
         return result.stdout if result.returncode == 0 else None
+
+    def read(self, path: str) -> str | None:
+        """The file's text on this side, or None where it has no such file."""
+        data = self.read_bytes(path)
+        return None if data is None else data.decode()

@@ -1,0 +1,67 @@
+"""``diff A [B]``: what changed in the committed figures folders between two git revisions (B: the work tree by
+default): every verdict that moved, every number of every CSV old -> new, and each changed PNG as old | new | pixel
+difference, in one Markdown report under results/diff/. ``--fail-on-verdict`` exits 1 where a verdict moved."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "diff", help="numbers, verdicts and figures changed between revisions", description=__doc__
+    )
+    p.add_argument("old", metavar="A", help="a git revision (or a folder holding the figures tree)")
+    p.add_argument("new", metavar="B", nargs="?", default=".", help="a git revision; default: the work tree")
+    p.add_argument("--figures", default="figures", help="the figures folder of the repository (default figures)")
+    p.add_argument("--tolerance", type=float, default=0.0, help="ignore number changes up to this (default 0)")
+    p.add_argument("--out", default="results/diff", help="the report's folder (report.md, images/)")
+    p.add_argument("--fail-on-verdict", action="store_true", help="exit 1 when any verdict moved (a CI gate)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    import io
+    from pathlib import Path
+
+    import pandas as pd
+
+    from replication.analysis import table_diff
+    from replication.analysis.pixel_diff import side_by_side
+    from replication.errors import ConfigError
+    from replication.outputs import write_text
+    from replication.revisions import Tree
+
+    if args.tolerance < 0:
+        raise ConfigError(f"--tolerance: got {args.tolerance}, expected a number >= 0")
+    old, new = Tree(args.old), Tree(args.new)
+    old_files, new_files = set(old.files(args.figures)), set(new.files(args.figures))
+    out = Path(args.out)
+    found = {"numbers": [], "verdicts": [], "rows": []}
+    figures = []
+    for path in sorted(old_files & new_files):
+        before, after = old.read_bytes(path), new.read_bytes(path)
+        if before == after:
+            continue
+        if path.endswith(".csv"):
+            parts = table_diff.compare(
+                path, pd.read_csv(io.BytesIO(before)), pd.read_csv(io.BytesIO(after)), args.tolerance
+            )
+            for key, frame in parts.items():
+                found[key].append(frame)
+        elif path.endswith(".png"):
+            image = out / "images" / path
+            side_by_side(before, after, image)
+            figures.append((path, image.relative_to(out).as_posix()))
+        elif path.endswith(".svg"):
+            figures.append((path, None))
+    found = {key: pd.concat([table_diff.EMPTY[key], *frames], ignore_index=True) for key, frames in found.items()}
+    only = [(p, f"only in {args.old}") for p in sorted(old_files - new_files)]
+    only += [(p, f"only in {args.new}") for p in sorted(new_files - old_files)]
+    write_text(out / "report.md", table_diff.to_markdown(old.name, new.name, found, figures, only))
+    moved = len(found["verdicts"])
+    print(
+        f"{moved} verdict(s) moved, {len(found['numbers'])} number(s) changed, {len(figures)} figure(s) changed"
+        f" -> {out / 'report.md'}"
+    )
+    return 1 if args.fail_on_verdict and moved else 0
