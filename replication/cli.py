@@ -44,6 +44,7 @@ COMMANDS = {
     "fingerprint": "replication.commands.fingerprint",
 }
 ERROR_STATUS = 2
+DIAGNOSES_THE_PROFILE = {"doctor"}  # runs, and says so, where the numeric profile is not in effect
 
 
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
@@ -63,7 +64,8 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = build_parser(argv[0] if argv else None).parse_args(argv)
     try:
-        numeric_profile.require()
+        if args.command not in DIAGNOSES_THE_PROFILE:
+            numeric_profile.require()
         return int(args.func(args) or 0)
     except ReplicationError as exc:
         print(f"error: {exc}", file=sys.stderr)

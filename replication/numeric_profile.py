@@ -75,8 +75,11 @@ def problems() -> list[str]:
 
 def require() -> None:
     """Raise ProfileError (one line per problem, each naming its variable) unless the profile is in effect."""
-    if _STATE["problems"]:
-        raise ProfileError("numeric profile not in effect:\n  " + "\n  ".join(_STATE["problems"]))
+    problems = _STATE["problems"]
+    if len(problems) == 1:
+        raise ProfileError(f"numeric profile not in effect: {problems[0]}")
+    if problems:
+        raise ProfileError("numeric profile not in effect:\n  " + "\n  ".join(problems))
 
 
 def in_effect() -> dict:

@@ -96,13 +96,13 @@ def test_every_run_of_the_smoke_dag_records_its_numeric_profile(smoke_dag):
     ],
 )
 def test_a_command_without_the_profile_stops_naming_the_variable(env, message):
-    result = _python("import sys; from replication.cli import main; sys.exit(main(['doctor']))", **env)
+    result = _python("import sys; from replication.cli import main; sys.exit(main(['fingerprint', 'none']))", **env)
     assert result.returncode == 2
-    assert message in result.stderr and len(result.stderr.strip().splitlines()) == 2
+    assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1
 
 
 def test_a_library_loaded_before_the_profile_is_named():
-    result = _python("import numpy, sys; from replication.cli import main; sys.exit(main(['doctor']))")
+    result = _python("import numpy, sys; from replication.cli import main; sys.exit(main(['fingerprint', 'none']))")
     assert result.returncode == 2
     assert "NPY_DISABLE_CPU_FEATURES: numpy was imported before the numeric profile could set it" in result.stderr
 
@@ -111,6 +111,12 @@ def test_the_native_opt_out_is_marked_exploratory():
     result = _python("import json, replication; print(json.dumps(replication.numeric_profile.in_effect()))",
                      REPLICATION_NUMERIC_PROFILE="native")
     assert json.loads(result.stdout) == {"name": "native", "variables": {}, "exploratory": True}
+
+
+def test_doctor_reports_where_the_profile_is_not_in_effect():
+    result = _python("import sys; from replication.cli import main; sys.exit(main(['doctor']))", MKL_CBWR="AUTO")
+    assert result.returncode == 0
+    assert "committed bytes expected here: no: the numeric profile is not in effect: MKL_CBWR" in result.stdout
 
 
 def test_doctor_says_whether_this_machine_should_give_the_committed_bytes():
