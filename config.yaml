@@ -80,7 +80,7 @@ sac:
   reward_assignment: team         # assumed: every agent's TD target gets the team reward (or its own r_i)
   # Optional, left out = the paper's: n_step: 1, critic_layer_norm: false, demonstration_bc: 0 (departures, as env's
   # knobs above; alpha may also depart as `auto`); actor_gradient: all | own (assumed: the paper does not say which
-  # actions Q_i is differentiated through).
+  # actions Q_i is differentiated through); critic_free_actor: false (a control: true drops the actor's Q term).
 
 exploration:
   pulse_prob: 0.2                 # paper §4.1 (pulse exploration probability)

@@ -491,6 +491,32 @@ def test_the_bc_term_pulls_the_actor_to_the_demonstrated_actions_and_is_off_by_d
     assert SACParams().demonstration_bc == 0
 
 
+@pytest.mark.parametrize("variant", ["baseline", "attention"])
+def test_the_critic_free_control_takes_no_gradient_from_the_critic_and_is_off_by_default(variant):
+    """With critic_free_actor the actor's step is the same whatever the critic says; without it, it is not."""
+
+    def actor_after_step(critic_free: bool, critic_seed: int) -> torch.Tensor:
+        torch.manual_seed(0)
+        agent = SAC(variant, 3, 31, 2, SACParams(hidden_sizes=(16, 16), critic_free_actor=critic_free))
+        torch.manual_seed(critic_seed)
+        for p in agent.critic.parameters():
+            p.data.normal_()
+        torch.manual_seed(1)
+        agent.update_actor(torch.rand(32, 3, 31))
+        return torch.cat([p.detach().flatten() for p in agent.actor.parameters()])
+
+    assert torch.equal(actor_after_step(True, 1), actor_after_step(True, 2)), "the critic does not reach the actor"
+    assert not torch.equal(actor_after_step(False, 1), actor_after_step(False, 2))
+    assert SACParams().critic_free_actor is False
+
+
+def test_a_critic_free_run_trains_its_critic_at_smoke_size(tmp_path):
+    cfg = _smoke({"sac": {"critic_free_actor": True}})
+    train.run(cfg, "attention", 0, tmp_path, progress=False)
+    episodes = pd.read_csv(tmp_path / "episodes.csv")
+    assert episodes["critic_loss"].notna().any() and episodes["actor_loss"].notna().any()
+
+
 def test_the_bc_term_labels_the_seeded_states_with_scripted_s_clean_actions_and_survives_a_checkpoint(tmp_path):
     cfg = _smoke({"train": {"demonstrations": 2}, "sac": {"episodes": 6, "demonstration_bc": 1.0}})
     trainer = train.Trainer(cfg, "baseline", 0)

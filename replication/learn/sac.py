@@ -12,7 +12,9 @@ learned towards the target entropy -act_dim, starting at the paper's 0.2); ``cri
 critics.py); ``demonstration_bc`` > 0 (the actor loss adds that weight times MSE(tanh(mean(o_d)), a_d) on a batch
 of the scripted controller's demonstrations, as SAC/DDPG from demonstrations do: Nair et al. 2018). And one
 assumption the paper leaves open, ``actor_gradient``: ``all`` differentiates Q_i through
-every agent's resampled action, ``own`` through a_i only (MADDPG/MAAC style).
+every agent's resampled action, ``own`` through a_i only (MADDPG/MAAC style). One control, not part of any method:
+``critic_free_actor`` drops the actor loss's Q term (the critic still trains), so that held-out success with the
+term minus without measures what the critic teaches.
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ class SACParams:
     critic_layer_norm: bool = False
     actor_gradient: str = "all"  # "all" or "own"
     demonstration_bc: float = 0.0  # weight of the behaviour-cloning term on demonstrations (a departure; paper: 0)
+    critic_free_actor: bool = False  # a control: the actor loss without its Q term (what does the critic add?)
 
     @classmethod
     def from_config(cls, sac_cfg: Mapping) -> SACParams:
@@ -150,8 +153,10 @@ class SAC:
         self.critic.requires_grad_(False)  # no weight gradients for the critic in this pass
         try:
             action, log_prob = self.actor.sample(obs)
-            q = self.policy_q(obs, action)
-            loss = (self.alpha * log_prob - q.min(dim=0).values).mean()
+            if self.params.critic_free_actor:  # the control: nothing of the critic reaches the actor
+                loss = (self.alpha * log_prob).mean()
+            else:
+                loss = (self.alpha * log_prob - self.policy_q(obs, action).min(dim=0).values).mean()
             if demonstration is not None:
                 demo_obs, demo_action = demonstration
                 loss = loss + self.params.demonstration_bc * F.mse_loss(self.actor.deterministic(demo_obs), demo_action)
