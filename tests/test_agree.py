@@ -87,13 +87,18 @@ def test_an_unknown_revision_is_one_line(tmp_path):
 
 
 def test_a_metric_disagrees_only_beyond_the_bonferroni_interval_of_its_comparison():
-    z95 = agreement.Z95  # a CI of +-z95 around the mean: standard error 1
+    z95 = agreement.Z95  # a bootstrap CI of +-z95 around a mean of 5 seeds: standard error sqrt(5/4)
     committed = pd.DataFrame(
         {"variant": ["a"] * 3, "metric": list("xyz"), "mean": [0.0] * 3, "ci_low": [-z95] * 3, "ci_high": [z95] * 3}
+        | {"n_seeds": [5] * 3}
     )
-    means = [0.0, 2.5, 5.0]
+    means = [0.0, 2.5, 8.0]
     rerun = committed.assign(mean=means, ci_low=[m - z95 for m in means], ci_high=[m + z95 for m in means])
     rows = agreement.with_agreement(agreement.metric_rows("f", committed, rerun))
-    assert rows["z"].tolist() == pytest.approx([0.0, 2.5 / 2**0.5, 5 / 2**0.5])
-    assert rows["agrees"].tolist() == [True, True, False]  # |z| <= 2.39 for three comparisons
+    se = (2 * 5 / 4) ** 0.5
+    assert rows["z"].tolist() == pytest.approx([0.0, 2.5 / se, 8.0 / se])
+    assert (rows["df"] == 8).all()
+    threshold = agreement.family_t(3, 8)  # Student t, 8 degrees of freedom, 0.05 / 3 two-sided
+    assert 2.5 / se < threshold < 8.0 / se
+    assert rows["agrees"].tolist() == [True, True, False]
     assert rows["within_committed_ci"].tolist() == [True, False, False]

@@ -1,9 +1,11 @@
 """Does a rerun agree with the committed results where the bytes cannot match (another CPU, OS or wheel)?
 
-Per figures folder (a regime), each metric of table1_results.csv is a mean over seeds with a 95% bootstrap CI in
-both the committed table and the rerun's. Their difference is judged against the two-sample interval built from
-both CIs (standard errors read back as CI width / (2 x 1.96)); with many metrics a few fall outside a 95% interval
-by chance alone, so a metric *disagrees* only beyond the Bonferroni-adjusted interval of the whole comparison.
+Per figures folder (a regime), each metric of table1_results.csv is a mean over n seeds with a 95% percentile
+bootstrap CI in both the committed table and the rerun's. Their difference is judged against the two-sample
+interval built from both CIs: each standard error is read back as CI width / (2 x 1.96), times sqrt(n / (n - 1))
+because the bootstrap of a mean divides by n, and the interval takes Student's t with n_c + n_r - 2 degrees of
+freedom (five seeds are few). With many metrics a few fall outside a 95% interval by chance alone, so a metric
+*disagrees* only beyond the Bonferroni-adjusted interval of the whole comparison.
 The deterministic references (random, straight, scripted) must match to a relative 1e-6; the verdicts of
 claims.csv are listed where they differ. One line says whether the reproduction agrees within noise.
 """
@@ -30,13 +32,17 @@ METRIC_COLUMNS = [
     "rerun_ci",
     "difference",
     "z",
+    "df",
     "within_committed_ci",
     "agrees",
 ]
 
 
-def _standard_error(low: float, high: float) -> float:
-    return (high - low) / (2 * Z95) if all(map(math.isfinite, (low, high))) else math.nan
+def _standard_error(low: float, high: float, n: int) -> float:
+    """The standard error of a mean over ``n`` seeds from its percentile bootstrap CI (bootstrap's 1/n undone)."""
+    if not all(map(math.isfinite, (low, high))) or n < 2:
+        return math.nan
+    return (high - low) / (2 * Z95) * math.sqrt(n / (n - 1))
 
 
 def metric_rows(folder: str, committed: pd.DataFrame, rerun: pd.DataFrame) -> pd.DataFrame:
@@ -45,7 +51,9 @@ def metric_rows(folder: str, committed: pd.DataFrame, rerun: pd.DataFrame) -> pd
     both = committed.merge(rerun, on=keys, suffixes=("_c", "_r"))
     rows = []
     for r in both.itertuples():
-        se = math.hypot(_standard_error(r.ci_low_c, r.ci_high_c), _standard_error(r.ci_low_r, r.ci_high_r))
+        se = math.hypot(
+            _standard_error(r.ci_low_c, r.ci_high_c, r.n_seeds_c), _standard_error(r.ci_low_r, r.ci_high_r, r.n_seeds_r)
+        )
         difference = r.mean_r - r.mean_c
         z = difference / se if se > 0 else (0.0 if difference == 0 else math.inf)
         rows.append(
@@ -59,6 +67,7 @@ def metric_rows(folder: str, committed: pd.DataFrame, rerun: pd.DataFrame) -> pd
                 "rerun_ci": (r.ci_low_r, r.ci_high_r),
                 "difference": difference,
                 "z": z,
+                "df": int(r.n_seeds_c + r.n_seeds_r - 2),
                 "within_committed_ci": bool(r.ci_low_c <= r.mean_r <= r.ci_high_c),
             }
         )
@@ -66,14 +75,15 @@ def metric_rows(folder: str, committed: pd.DataFrame, rerun: pd.DataFrame) -> pd
 
 
 def with_agreement(metrics: pd.DataFrame) -> pd.DataFrame:
-    """``metrics`` with ``agrees``: |z| within the Bonferroni-adjusted two-sample interval of all its rows."""
-    z_family = family_z(len(metrics))
-    return metrics.assign(agrees=[bool(abs(z) <= z_family) for z in metrics["z"]])
+    """``metrics`` with ``agrees``: |t| within the Bonferroni-adjusted two-sample interval of all its rows."""
+    n = len(metrics)
+    pairs = zip(metrics["z"], metrics["df"], strict=True)
+    return metrics.assign(agrees=[bool(abs(z) <= family_t(n, df)) for z, df in pairs])
 
 
-def family_z(n_metrics: int) -> float:
-    """The |z| beyond which one of ``n_metrics`` compared means disagrees (Bonferroni at FAMILY_ALPHA)."""
-    return float(stats.norm.ppf(1 - FAMILY_ALPHA / (2 * max(n_metrics, 1))))
+def family_t(n_metrics: int, df: int) -> float:
+    """The |t| beyond which one of ``n_metrics`` compared means disagrees (Bonferroni at FAMILY_ALPHA, Student t)."""
+    return float(stats.t.ppf(1 - FAMILY_ALPHA / (2 * max(n_metrics, 1)), max(df, 1)))
 
 
 def reference_rows(folder: str, committed: pd.DataFrame, rerun: pd.DataFrame) -> pd.DataFrame:
@@ -102,14 +112,14 @@ def summary_line(metrics: pd.DataFrame, references: pd.DataFrame, verdicts: pd.D
     outside = int((~metrics["within_committed_ci"]).sum())
     disagree = metrics[~metrics["agrees"]]
     counts = (
-        f"{len(metrics) - len(disagree)} of {len(metrics)} metric means within noise (|z| <= "
-        f"{family_z(len(metrics)):.2f}; {outside} outside the committed 95% CI), {len(verdicts)} of {n_claims} "
-        f"verdicts differ"
+        f"{len(metrics) - len(disagree)} of {len(metrics)} metric means within noise (|t| <= "
+        f"{family_t(len(metrics), int(metrics['df'].max())):.2f}; {outside} outside the committed 95% CI), "
+        f"{len(verdicts)} of {n_claims} verdicts differ"
     )
     if disagree.empty and references.empty:
         return f"AGREES within noise: {counts}."
     worst = disagree.reindex(disagree["z"].abs().sort_values(ascending=False).index).head(3)
-    named = [f"{r.folder}/{r.variant}/{r.metric} (z = {r.z:+.1f})" for r in worst.itertuples()]
+    named = [f"{r.folder}/{r.variant}/{r.metric} (t = {r.z:+.1f})" for r in worst.itertuples()]
     named += [f"reference {r.folder}/{r.policy}/{r.column}" for r in references.head(3).itertuples()]
     return f"DOES NOT AGREE: {counts}; beyond noise: {', '.join(named)}."
 
@@ -149,9 +159,9 @@ def to_markdown(
         "",
         "## Every metric",
         "",
-        "Mean over seeds [95% bootstrap CI]; z: the difference over its two-sample standard error.",
+        "Mean over seeds [95% bootstrap CI]; t: the difference over its two-sample standard error.",
         "",
-        "| folder | variant | metric | committed | rerun | difference | z | within noise |",
+        "| folder | variant | metric | committed | rerun | difference | t | within noise |",
         "|---|---|---|---|---|---:|---:|---|",
     ]
     lines += [
