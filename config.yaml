@@ -11,10 +11,11 @@ study: screening                  # assumed: the summary of the named scenarios 
 allow_resized: false              # assumed: resized budgets are refused (tests/smoke.yaml and paper/long_budget.yaml allow them)
 regimes:                          # assumed: committed figure folders whose verdicts figures/verdicts.md compares
   - {name: literal_5_seeds, figures: figures, configuration: literal,      # configuration: its rows of figures/peer.csv
-     replicates: [figures/replicates/amd-avx2-native-322f09f]}            # the same runs on another CPU: held or moved
+     replicates: [figures/replicates/intel-avx512-322f09f,                # the same runs on other CPUs: held or moved
+                  figures/replicates/amd-avx2-native-322f09f]}
   - {name: literal_10_seeds, figures: figures/ten_seeds}
   - {name: competent_5_seeds, figures: figures/competent, configuration: competent,
-     replicates: [figures/replicates/amd-avx2-native-322f09f/competent]}
+     replicates: [figures/replicates/intel-avx512-322f09f/competent, figures/replicates/amd-avx2-native-322f09f/competent]}
   - {name: learned_5_seeds, figures: figures/learned}                     # paper/learned.yaml (departs)
 departures: {}                    # assumed: none; an overlay lists each paper value it changes, key -> reason
 variants: [attention, baseline]   # paper §4: critic with multi-head attention vs classical double Q-network
