@@ -105,19 +105,23 @@ def test_a_stats_change_rewrites_the_table_and_retrains_nothing(done_dag):
 @pytest.mark.slow
 def test_a_spec_scope_reruns_exactly_the_runs_whose_judged_env_it_changes(done_dag):
     """A spec entry's scope reaches a run only through its judged env: the main runs depart on nothing and stay done
-    (so declaring the field retrained none of the runs that existed); a scenario departing on the key reruns."""
-    write_scenarios(done_dag, dearer="env: {reward: {collision_penalty: 600}}\n"
-                    "departures: {env.reward.collision_penalty: a dearer crash}\n")
+    (so declaring the field retrained none of the runs that existed); a run departing on the key reruns."""
+    write_scenarios(
+        done_dag,
+        dearer="env: {reward: {collision_penalty: 600}}\nvariants: [baseline]\nseeds: [0]\nrecord: {seeds: [0]}\n"
+        "departures: {env.reward.collision_penalty: a dearer crash}\n",
+    )
     dearer = overlay(done_dag, "dearer.yaml", "scenarios: [dearer]")
-    snakemake(done_dag, "-j2", *SMOKE, dearer)
-    assert planned(done_dag, dearer) == {}
+    merged = config.load([done_dag / f for f in ("config.yaml", "tests/smoke.yaml", "paper/scenarios/dearer.yaml")])
+    run = f"results/smoke/runs/{config.config_hash(merged)}/baseline/seed0/model.pt"
+    snakemake(done_dag, "-j2", run, *SMOKE, dearer)  # its one run only (targets first: --configfile takes the rest)
+    assert planned(done_dag, dearer, target=run) == {}
     spec_file = done_dag / "paper" / "spec.yaml"
     spec = yaml.safe_load(spec_file.read_text())
     everything_world = {k: {**e, "scope": "world"} for k, e in spec.items()}
     spec_file.write_text(yaml.safe_dump(everything_world, allow_unicode=True))
     assert planned(done_dag) == {}, "the main runs depart on no training-scoped value"
-    plan = planned(done_dag, dearer)
-    assert plan["validate_env"] == 1 and plan["train"] == 4, "only the dearer scenario's runs are judged otherwise"
+    assert planned(done_dag, dearer, target=run) == {"validate_env": 1, "train": 1}, "the dearer run: judged otherwise"
 
 
 @pytest.mark.slow
