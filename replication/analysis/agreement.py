@@ -86,6 +86,10 @@ def family_t(n_metrics: int, df: int) -> float:
     return float(stats.t.ppf(1 - FAMILY_ALPHA / (2 * max(n_metrics, 1)), max(df, 1)))
 
 
+REFERENCE_COLUMNS = ["folder", "policy", "column", "committed", "rerun"]
+VERDICT_COLUMNS = ["folder", "claim", "committed", "rerun"]
+
+
 def reference_rows(folder: str, committed: pd.DataFrame, rerun: pd.DataFrame) -> pd.DataFrame:
     """The deterministic reference policies whose rates or returns differ beyond REFERENCE_RTOL."""
     both = committed.merge(rerun, on="policy", suffixes=("_c", "_r"))
@@ -95,7 +99,7 @@ def reference_rows(folder: str, committed: pd.DataFrame, rerun: pd.DataFrame) ->
             old, new = getattr(r, f"{column}_c"), getattr(r, f"{column}_r")
             if not math.isclose(old, new, rel_tol=REFERENCE_RTOL, abs_tol=1e-12):
                 rows.append({"folder": folder, "policy": r.policy, "column": column, "committed": old, "rerun": new})
-    return pd.DataFrame(rows, columns=["folder", "policy", "column", "committed", "rerun"])
+    return pd.DataFrame(rows, columns=REFERENCE_COLUMNS)
 
 
 def verdict_rows(folder: str, committed: pd.DataFrame, rerun: pd.DataFrame) -> pd.DataFrame:
@@ -103,7 +107,8 @@ def verdict_rows(folder: str, committed: pd.DataFrame, rerun: pd.DataFrame) -> p
     both = committed[["id", "verdict"]].merge(rerun[["id", "verdict"]], on="id", suffixes=("_c", "_r"))
     moved = both[both["verdict_c"] != both["verdict_r"]]
     return pd.DataFrame(
-        {"folder": folder, "claim": moved["id"], "committed": moved["verdict_c"], "rerun": moved["verdict_r"]}
+        {"folder": folder, "claim": moved["id"], "committed": moved["verdict_c"], "rerun": moved["verdict_r"]},
+        columns=VERDICT_COLUMNS,
     ).reset_index(drop=True)
 
 

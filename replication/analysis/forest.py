@@ -17,6 +17,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.transforms import blended_transform_factory
 
+from replication.analysis import verdicts
 from replication.outputs import DPI, FIGURE_RC
 
 KINDS = ("reward", "success", "steps", "coverage", "collisions", "convergence", "compute", "trends")
@@ -31,7 +32,6 @@ REGIME_STYLES = (  # one per regime, in the order of config.yaml's regimes
     {"color": "#9467bd", "marker": "v"},
 )
 VERDICT_WORDS = {"supported": "supported", "not supported": "not supp.", "inconclusive": "inconcl."}
-MOVED_MARK = "*"  # after a verdict word whose verdict moved in a replicate (verdicts.csv ``held`` = no)
 
 
 def kind(claim: str) -> str:
@@ -70,12 +70,11 @@ def render(long: pd.DataFrame) -> Figure:
             ys = np.array([y[c] for c in part["claim"]]) + offsets[r]
             ax.hlines(ys, part["prob_low"], part["prob_high"], color=style["color"], linewidth=1.4)
             ax.plot(part["prob_claimed"], ys, linestyle="none", markersize=5, label=regime, **style)
-            moved_flags = part["held"].eq("no") if "held" in part else [False] * len(part)
-            for yy, verdict, moved in zip(ys, part["verdict"], moved_flags, strict=True):
+            for yy, verdict, moved in zip(ys, part["verdict"], verdicts.moved(part), strict=True):
                 ax.text(
                     1.04 + VERDICT_COLUMN * r,
                     yy,
-                    VERDICT_WORDS.get(verdict, verdict) + (MOVED_MARK if moved else ""),
+                    VERDICT_WORDS.get(verdict, verdict) + (verdicts.MOVED_MARK if moved else ""),
                     color=style["color"],
                     fontsize=6.5,
                     va="center",
@@ -95,8 +94,8 @@ def render(long: pd.DataFrame) -> Figure:
         ax.set_xlim(-0.03, 1.03)
         ax.set_ylim(-0.6, len(claims) - 0.4)
         label = "P(claimed order holds), 95% bootstrap CI; 0.5 = no effect, claimed direction to the right"
-        if "held" in data and data["held"].eq("no").any():
-            label += f"\n{MOVED_MARK} the verdict moved in a replicate of the same seeds on another CPU"
+        if verdicts.moved(data).any():
+            label += f"\n{verdicts.MOVED_MARK} the verdict moved in a replicate of the same seeds on another CPU"
         ax.set_xlabel(label)
         ax.grid(True, axis="x", linewidth=0.5, alpha=0.4)
         ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=len(regimes), frameon=False, fontsize=8)

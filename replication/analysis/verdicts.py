@@ -33,12 +33,10 @@ COLUMNS = [
     "prob_low",
     "prob_high",
 ]
-# Only where some regime has replicates: how many, each replicate's verdict (in order, "; "-joined) and whether the
-# regime's verdict held in every one of them.
-REPLICATE_COLUMNS = ["replicates", "replicate_verdicts", "held"]
 # A regime's tables: claims.csv, table1_results.csv, reference.csv and its configuration's rows of peer.csv.
 Regime = tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]
 REFERENCE_POLICIES = ("scripted", "imitation", "straight")
+MOVED_MARK = "*"  # after a verdict that moved in a replicate: the README's matrix and the forest plot
 
 
 def _success_cell(regime: str, table: pd.DataFrame) -> dict:
@@ -105,33 +103,37 @@ def matrix(regimes: Mapping[str, Regime]) -> pd.DataFrame:
 
 
 def with_replicates(long: pd.DataFrame, replicates: Mapping[str, list[pd.DataFrame]]) -> pd.DataFrame:
-    """``long`` with REPLICATE_COLUMNS where some regime has replicates ({regime: [claims.csv, ...]}).
+    """``long`` with ``replicates`` (how many), ``replicate_verdicts`` (theirs, "; "-joined) and ``held`` (yes / no;
+    empty where a row has none) where some regime has replicates ({regime: [claims.csv, ...]}); else ``long`` as is.
 
     A verdict *held* when every replicate's claims.csv gives the regime's claim the same verdict: a 5-seed verdict
     that moves when the same seeds run on another CPU was never firm.
     """
     if not any(replicates.values()):
         return long
+    by_id = {regime: [c.set_index("id")["verdict"] for c in tables] for regime, tables in replicates.items()}
     counts, words, held = [], [], []
     for r in long.itertuples():
-        others = replicates.get(r.regime, [])
-        found = [c.set_index("id")["verdict"].get(r.claim) for c in others] if r.claim != SUCCESS_ROW else []
-        if not found or any(v is None for v in found):
-            counts.append(len(others) if r.claim != SUCCESS_ROW else 0)
-            words.append("")
-            held.append("")
-            continue
+        found = [v.get(r.claim) for v in by_id.get(r.regime, [])] if r.claim != SUCCESS_ROW else []
+        complete = bool(found) and None not in found
         counts.append(len(found))
-        words.append("; ".join(found))
-        held.append("yes" if all(v == r.verdict for v in found) else "no")
+        words.append("; ".join(found) if complete else "")
+        held.append(("yes" if all(v == r.verdict for v in found) else "no") if complete else "")
     return long.assign(replicates=counts, replicate_verdicts=words, held=held)
+
+
+def moved(long: pd.DataFrame) -> pd.Series:
+    """Per row: its verdict moved in a replicate (``held`` is no); all False without replicates or once read back."""
+    if "held" not in long:
+        return pd.Series(False, index=long.index)
+    return long["held"].fillna("").eq("no")
 
 
 def held_counts(long: pd.DataFrame) -> tuple[int, int]:
     """(held, moved): the verdicts with replicates that held in every one, and those that moved in some."""
     if "held" not in long:
         return 0, 0
-    return int((long["held"] == "yes").sum()), int((long["held"] == "no").sum())
+    return int(long["held"].eq("yes").sum()), int(moved(long).sum())
 
 
 def to_csv(long: pd.DataFrame) -> str:
@@ -195,13 +197,12 @@ def _replicate_lines(long: pd.DataFrame) -> list[str]:
 
 
 def to_compact_markdown(long: pd.DataFrame) -> str:
-    """One row per claim, one column per regime, the verdict word only (``*`` where it moved in a replicate): the
+    """One row per claim, one column per regime, the verdict word only (MOVED_MARK where it moved in a replicate): the
     README's matrix at a glance."""
     regimes = list(dict.fromkeys(long["regime"]))
-    moved = long["held"].fillna("").eq("no") if "held" in long else pd.Series(False, index=long.index)
     cell = {
-        (r.claim, r.regime): r.verdict + ("*" if m else "")
-        for r, m in zip(long.itertuples(), moved, strict=True)
+        (r.claim, r.regime): r.verdict + (MOVED_MARK if m else "")
+        for r, m in zip(long.itertuples(), moved(long), strict=True)
         if r.claim != SUCCESS_ROW
     }
     lines = ["| claim | " + " | ".join(regimes) + " |", "|---|" + "---|" * len(regimes)]

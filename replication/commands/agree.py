@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import argparse
 
+TABLES = ("table1_results.csv", "reference.csv", "claims.csv")  # what each folder's comparison reads
+
 
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser("agree", help="does a rerun agree with the committed results?", description=__doc__)
@@ -40,16 +42,17 @@ def run(args: argparse.Namespace) -> int:
     for table in sorted(rerun.rglob("table1_results.csv")):
         folder = table.parent.relative_to(rerun).as_posix()
         where = "" if folder == "." else f"{folder}/"
-        old = {name: committed.read(f"{prefix}{where}{name}") for name in ("table1_results.csv", "reference.csv",
-                                                                          "claims.csv")}
+        old = {name: committed.read(f"{prefix}{where}{name}") for name in TABLES}
         if old["table1_results.csv"] is None:
             continue
         label = folder if folder != "." else args.figures
-        metrics.append(agreement.metric_rows(label, pd.read_csv(io.StringIO(old["table1_results.csv"])),
-                                             pd.read_csv(table)))
+        old_table = pd.read_csv(io.StringIO(old["table1_results.csv"]))
+        metrics.append(agreement.metric_rows(label, old_table, pd.read_csv(table)))
         if old["reference.csv"] is not None and (table.parent / "reference.csv").is_file():
-            references.append(agreement.reference_rows(label, pd.read_csv(io.StringIO(old["reference.csv"])),
-                                                       pd.read_csv(table.parent / "reference.csv")))
+            old_references = pd.read_csv(io.StringIO(old["reference.csv"]))
+            references.append(
+                agreement.reference_rows(label, old_references, pd.read_csv(table.parent / "reference.csv"))
+            )
         if old["claims.csv"] is not None and (table.parent / "claims.csv").is_file():
             claims_old = pd.read_csv(io.StringIO(old["claims.csv"]))
             verdicts.append(agreement.verdict_rows(label, claims_old, pd.read_csv(table.parent / "claims.csv")))
@@ -57,10 +60,8 @@ def run(args: argparse.Namespace) -> int:
     if not metrics:
         raise RunFileError(f"{rerun}: no table1_results.csv that the committed side ({committed.name}) also has")
     metrics = agreement.with_agreement(pd.concat(metrics, ignore_index=True))
-    references = pd.concat(references, ignore_index=True) if references else agreement.reference_rows("", *[
-        pd.DataFrame(columns=["policy"])] * 2)
-    verdicts = pd.concat(verdicts, ignore_index=True) if verdicts else agreement.verdict_rows("", *[
-        pd.DataFrame(columns=["id", "verdict"])] * 2)
+    references = pd.concat([pd.DataFrame(columns=agreement.REFERENCE_COLUMNS), *references], ignore_index=True)
+    verdicts = pd.concat([pd.DataFrame(columns=agreement.VERDICT_COLUMNS), *verdicts], ignore_index=True)
     line = agreement.summary_line(metrics, references, verdicts, n_claims)
     sources = {"committed": committed.name, "rerun": str(rerun)}
     write_text(args.out, agreement.to_markdown(metrics, references, verdicts, line, sources))
