@@ -81,9 +81,7 @@ def test_a_shift_beyond_noise_and_a_moved_verdict_are_named(tmp_path):
 def test_an_unknown_revision_is_one_line(tmp_path):
     result, _ = _agree(_rerun(tmp_path), tmp_path, "--against", "no-such-revision")
     assert result.returncode == 2
-    assert result.stderr.strip() == (
-        f"error: no-such-revision: neither a folder nor a git revision of {ROOT}"
-    )
+    assert result.stderr.strip() == (f"error: no-such-revision: neither a folder nor a git revision of {ROOT}")
 
 
 def test_a_metric_disagrees_only_beyond_the_bonferroni_interval_of_its_comparison():

@@ -108,8 +108,10 @@ def test_a_library_loaded_before_the_profile_is_named():
 
 
 def test_the_native_opt_out_is_marked_exploratory():
-    result = _python("import json, replication; print(json.dumps(replication.numeric_profile.in_effect()))",
-                     REPLICATION_NUMERIC_PROFILE="native")
+    result = _python(
+        "import json, replication; print(json.dumps(replication.numeric_profile.in_effect()))",
+        REPLICATION_NUMERIC_PROFILE="native",
+    )
     assert json.loads(result.stdout) == {"name": "native", "variables": {}, "exploratory": True}
 
 

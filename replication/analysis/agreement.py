@@ -133,6 +133,7 @@ def to_markdown(
     metrics: pd.DataFrame, references: pd.DataFrame, verdicts: pd.DataFrame, line: str, sources: Mapping[str, str]
 ) -> str:
     """The agreement report: the answer, the verdicts that differ, the metrics beyond noise, then every metric."""
+
     def ci(pair) -> str:
         return f"[{pair[0]:.4g}, {pair[1]:.4g}]"
 

@@ -40,9 +40,7 @@ def keys_of(old: pd.DataFrame, new: pd.DataFrame) -> list[str]:
     if "id" in old.columns and "id" in new.columns:
         return ["id"]
     return [
-        c
-        for c in old.columns
-        if c in new.columns and c not in RESULT_TEXT and _is_text(old[c]) and _is_text(new[c])
+        c for c in old.columns if c in new.columns and c not in RESULT_TEXT and _is_text(old[c]) and _is_text(new[c])
     ]
 
 
