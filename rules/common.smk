@@ -113,11 +113,6 @@ BY_FIGURES = _unique(SCENARIOS, "figures")
 RUN_CONFIGS = {s.run_hash: s.cfg for s in SCENARIOS}
 VARIANTS = sorted({v for s in SCENARIOS for v in s.cfg["variants"]})
 RUN = f"{RUNS}/{{hash}}/{{variant}}/seed{{seed}}"  # one training run's folder
-# The spec entries of the run sections, without their scope: the scope acts on a run only through its judged env
-# (run_spec_entries), so declaring it retrained nothing.
-RUN_SPEC_HASH = hashlib.sha256(
-    json.dumps(rv.within(rs.without_scope(SPEC_ENTRIES), dict.fromkeys(rc.RUN_SECTIONS)), sort_keys=True).encode()
-).hexdigest()[:16]
 LOGS = f"{MAIN.results}/logs"  # logs of the rules that write into a figures folder (committed: no logs there)
 
 
@@ -204,13 +199,20 @@ def judged_config(cfg: dict) -> dict:
     return {**cfg, "env": rs.judged(cfg["env"], SPEC_ENTRIES)}
 
 
+def run_spec_hash(cfg: dict) -> str:
+    """Hash of the spec entries that bear on one run (rv.applying: the required ones and the optional ones it sets),
+    without their scope: the scope acts on a run only through its judged env (run_spec_entries)."""
+    entries = rv.applying(rv.within(rs.without_scope(SPEC_ENTRIES), dict.fromkeys(rc.RUN_SECTIONS)), cfg)
+    return hashlib.sha256(json.dumps(entries, sort_keys=True).encode()).hexdigest()[:16]
+
+
 def run_spec_entries(wildcards) -> str:
-    """Param function of validate_env: RUN_SPEC_HASH, plus the judged env's hash where it is not the run's own env
-    (a training-scoped departure), so that a change of what the test puts back reruns exactly those runs."""
+    """Param function of validate_env: the run's spec hash, plus the judged env's hash where it is not the run's own
+    env (a training-scoped departure), so that a change of what the test puts back reruns exactly those runs."""
     cfg = RUN_CONFIGS[wildcards.hash]
     if judged_config(cfg) == cfg:
-        return RUN_SPEC_HASH
-    return f"{RUN_SPEC_HASH} judged {rc.config_hash(judged_config(cfg), ['env'])}"
+        return run_spec_hash(cfg)
+    return f"{run_spec_hash(cfg)} judged {rc.config_hash(judged_config(cfg), ['env'])}"
 
 
 def sections_hash(command: str):

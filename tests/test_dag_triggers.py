@@ -125,6 +125,15 @@ def test_a_spec_scope_reruns_exactly_the_runs_whose_judged_env_it_changes(done_d
 
 
 @pytest.mark.slow
+def test_a_new_optional_spec_entry_that_no_run_sets_retrains_nothing(done_dag):
+    """A run's trigger covers the spec entries that bear on it (the required ones and the optional ones it sets)."""
+    spec_file = done_dag / "paper" / "spec.yaml"
+    entry = 'sac.a_new_knob: {value: 0, section: "§4.1", scope: training, note: "new", optional: true}\n'
+    spec_file.write_text(spec_file.read_text() + entry)
+    assert planned(done_dag) == {}
+
+
+@pytest.mark.slow
 def test_a_sac_change_retrains_every_run_in_one_invocation_beside_the_old_ones(done_dag):
     smoke = done_dag / "results" / "smoke"
     (old,) = (smoke / "runs").iterdir()

@@ -55,8 +55,10 @@ def test_validate_env_on_config_yaml_writes_deterministic_json(tmp_path):
     assert summary["check_env"] == {"passed": True, "warnings": []}
     assert summary["spaces"]["observation"]["shape"] == [3, 31]
     assert summary["spaces"]["action"] == {"shape": [3, 2], "dtype": "float32", "low": -1.0, "high": 1.0}
-    # validate-env checks the run sections (what shapes a run); the DAG checks the rest before any job starts
-    assert set(summary["paper_values"]) == set(validate.within(SPEC, dict.fromkeys(config.RUN_SECTIONS)))
+    # validate-env checks the run sections (what shapes a run); the DAG checks the rest before any job starts. It
+    # lists the entries that bear on the config: every required one; an optional one only where the config sets it.
+    run_entries = validate.within(SPEC, dict.fromkeys(config.RUN_SECTIONS))
+    assert set(summary["paper_values"]) == {k for k, e in run_entries.items() if not e.get("optional")}
     assert "variants" not in summary["paper_values"] and "env.world_width" in summary["paper_values"]
     assert summary["paper_values"]["env.world_width"] == {"section": "§3.1", "paper": 800, "config": 800, "env": 800}
     assert summary["resized"] == []
@@ -170,3 +172,11 @@ def test_malformed_spec_is_a_config_error(tmp_path):
     expected = r"env.n_uavs.scope: got 'test', expected one of \['world', 'training'\]"
     with pytest.raises(config.ConfigError, match=expected):
         spec_module.load_spec(spec)
+
+
+def test_only_the_spec_entries_a_config_sets_or_requires_bear_on_it():
+    cfg = config.load(["config.yaml", "paper/scenarios/learned.yaml"])
+    applying = validate.applying(SPEC, cfg)
+    assert "sac.demonstration_bc" in applying and "train.demonstrations" in applying  # optional, and set
+    assert "sac.demonstration_share" not in applying and "sac.n_step" not in applying  # optional, left out
+    assert {k for k, e in SPEC.items() if not e.get("optional")} <= set(applying)

@@ -62,6 +62,23 @@ def within(spec: Mapping[str, Mapping], cfg: Mapping) -> dict[str, Mapping]:
     return {k: v for k, v in spec.items() if _KEY.match(k)["path"].split(".")[0] in cfg}
 
 
+def applying(spec: Mapping[str, Mapping], cfg: Mapping) -> dict[str, Mapping]:
+    """The spec entries that bear on ``cfg``: every required one, and each optional one the config sets.
+
+    An optional entry a config leaves out holds the paper's value by construction, so it is neither checked nor
+    listed: a new optional entry changes no existing run's env_spec.json or rerun trigger.
+    """
+    return {k: v for k, v in spec.items() if not v.get("optional") or _sets(cfg, k)}
+
+
+def _sets(cfg: Mapping, key: str) -> bool:
+    try:
+        lookup(cfg, key)
+    except KeyError:
+        return False
+    return True
+
+
 def lookup(tree: Mapping, key: str) -> Any:
     """The value at a spec key such as ``env.reward.divisor`` or ``exploration.action_bias[0]``; KeyError if absent."""
     match = _KEY.match(key)

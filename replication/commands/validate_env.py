@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
     from replication.world.env import MultiUAVEnv
 
     cfg = config.load(args.config, command="validate-env")
-    spec = validate.within(load_spec(args.spec), cfg)
+    spec = validate.within(load_spec(args.spec), cfg)  # every entry is checked (an env default included) ...
     mismatches = validate.compare(spec, cfg, MultiUAVEnv(config=cfg["env"]))
     mismatches, problems = validate.with_departures(spec, mismatches, args.departure)
     if problems:
@@ -56,7 +56,8 @@ def run(args: argparse.Namespace) -> int:
     resized = [m for m in mismatches if m.resizable and not m.departed] if args.allow_resized else []
     mismatches = [m for m in mismatches if m not in resized and not m.departed]
     validate.require_match(mismatches)
-    summary = validate.report(cfg, spec, resized, departed=departed)
+    # ... and only those that bear on this config are listed, so a new optional entry leaves env_spec.json as it is
+    summary = validate.report(cfg, validate.applying(spec, cfg), resized, departed=departed)
     write_text(args.out, json.dumps(summary, sort_keys=True, indent=1) + "\n")
     step_us = median_step_us(MultiUAVEnv(config=cfg["env"]))
     for mismatch in resized:
