@@ -130,6 +130,24 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
             f"sac.demonstration_bc: got {bc!r}, expected 0 unless train.demonstrations > 0 (the behaviour-cloning term "
             f"needs demonstrations; train.demonstrations is {train.get('demonstrations', 0)!r})"
         )
+    for key in ("demonstration_bc_until", "demonstration_bc_q_filter"):
+        if sac.get(key) and not bc:
+            problems.append(
+                f"sac.{key}: got {sac[key]!r}, expected it left out unless sac.demonstration_bc > 0 (it shapes the "
+                f"behaviour-cloning term; sac.demonstration_bc is {bc!r})"
+            )
+    share = sac.get("demonstration_share", 0)
+    if share and train is not None and not train.get("demonstrations", 0):
+        problems.append(
+            f"sac.demonstration_share: got {share!r}, expected 0 unless train.demonstrations > 0 (the share is drawn "
+            f"from the demonstrations; train.demonstrations is {train.get('demonstrations', 0)!r})"
+        )
+    until, episodes = sac.get("demonstration_bc_until", 0), sac.get("episodes")
+    if until and episodes is not None and until > episodes:
+        problems.append(
+            f"sac.demonstration_bc_until: got {until!r}, expected an episode <= sac.episodes ({episodes!r}), or the "
+            "cloning never stops"
+        )
     unknown_record = sorted(set(cfg.get("record", {}).get("seeds", [])) - set(cfg.get("seeds", [])))
     if unknown_record and "seeds" in cfg:
         problems.append(f"record.seeds: got {unknown_record!r}, expected seeds listed in seeds {cfg['seeds']!r}")

@@ -544,3 +544,115 @@ def test_the_bc_term_without_demonstrations_is_refused_naming_both_keys():
         config.validate(cfg)
     learned = config.load(["config.yaml", "paper/scenarios/learned.yaml"])
     config.validate({"sac": learned["sac"]}, sections=["sac"])  # a job's slice without train is not refused
+
+
+# ---------------------------------------------------------------- letting the critic take over from the demonstrations
+def test_the_bc_weight_falls_linearly_to_zero_at_its_named_episode_and_is_constant_by_default():
+    params = SACParams(hidden_sizes=(16,), demonstration_bc=10.0, demonstration_bc_until=100)
+    annealed = SAC("baseline", 3, 31, 2, params)
+    assert [annealed.bc_weight(e) for e in (0, 50, 100, 150)] == [10.0, 5.0, 0.0, 0.0]
+    constant = SAC("baseline", 3, 31, 2, SACParams(hidden_sizes=(16,), demonstration_bc=10.0))
+    assert constant.bc_weight(299) == 10.0 and SACParams().demonstration_bc_until == 0
+
+
+class _PrefersHalfSpeed(torch.nn.Module):
+    """A stand-in twin critic whose Q_i is highest where agent i's action is (0.5, 0.5)."""
+
+    def forward(self, obs, action, need_weights=False):
+        q = -(action - 0.5).square().sum(-1)  # (B, N)
+        return torch.stack([q, q + 1.0]), None
+
+
+def test_the_q_filter_clones_only_the_demonstrated_actions_the_critic_prefers_to_the_policy_s():
+    torch.manual_seed(0)
+    params = SACParams(hidden_sizes=(16,), demonstration_bc=1.0, demonstration_bc_q_filter=True)
+    agent = SAC("baseline", 3, 31, 2, params)
+    agent.critic = _PrefersHalfSpeed()
+    demo_obs = torch.rand(8, 3, 31)
+    policy = agent.actor.deterministic(demo_obs).detach()
+    demo_action = policy.clone()
+    demo_action[:4] = 0.5  # rated above the policy's action: cloned
+    demo_action[4:] = policy[4:] + 0.9 * torch.sign(0.5 - policy[4:]) * -1  # further from 0.5: left alone
+    loss = agent.cloning_loss(demo_obs, demo_action)
+    kept = torch.zeros(8, 3, 1)
+    kept[:4] = 1.0
+    expected = ((agent.actor.deterministic(demo_obs) - demo_action).square() * kept).mean()
+    assert agent.cloned_share == pytest.approx(0.5)
+    assert loss.item() == pytest.approx(expected.item())
+    # the unfiltered term is the plain MSE, as before the knob existed
+    plain = SAC("baseline", 3, 31, 2, SACParams(hidden_sizes=(16,), demonstration_bc=1.0))
+    plain.actor.load_state_dict(agent.actor.state_dict())
+    assert plain.cloning_loss(demo_obs, demo_action).item() == pytest.approx(
+        torch.nn.functional.mse_loss(plain.actor.deterministic(demo_obs), demo_action).item()
+    )
+
+
+def test_symmetric_sampling_keeps_the_demonstrations_apart_and_draws_its_share_of_every_batch_from_them():
+    cfg = _smoke({"train": {"demonstrations": 2}, "sac": {"demonstration_share": 0.25}})
+    trainer = train.Trainer(cfg, "baseline", 0)
+    trainer.seed_replay()
+    demos = trainer.demonstration_buffer
+    assert trainer.buffer.size == 0 and demos.size == trainer.demonstration_steps > 0
+    for _ in range(cfg["sac"]["batch_size"]):  # some online transitions
+        obs = trainer.env.reset(seed=1)[0]
+        trainer.buffer.add(obs, np.zeros((3, 2), np.float32), 0.0, obs, False)
+    obs = trainer._batch()[0].numpy()
+    size = cfg["sac"]["batch_size"]
+    share = round(0.25 * size)
+    assert len(obs) == size
+    demo_rows = {row.tobytes() for row in demos.obs[: demos.size]}
+    assert all(row.tobytes() not in demo_rows for row in obs[: size - share])
+    assert all(row.tobytes() in demo_rows for row in obs[size - share :])
+    assert train.Trainer(_smoke({"train": {"demonstrations": 2}}), "baseline", 0).demonstration_buffer is None
+
+
+@pytest.mark.parametrize(
+    "sac",
+    [
+        {"demonstration_share": 0.5, "critic_layer_norm": True},
+        {"demonstration_bc": 1.0, "demonstration_bc_until": 6, "demonstration_bc_q_filter": True},
+    ],
+    ids=["symmetric_sampling", "annealed_q_filtered_bc"],
+)
+def test_the_critic_takeover_knobs_train_at_smoke_size_and_resume_from_a_checkpoint_byte_for_byte(tmp_path, sac):
+    cfg = _smoke({"train": {"demonstrations": 2}, "sac": {"episodes": 6, **sac}})
+    whole = train.Trainer(cfg, "baseline", 0)
+    whole.train(checkpoint=tmp_path / "ckpt.pt", progress=False)
+    resumed = train.Trainer(cfg, "baseline", 0)
+    resumed.load_checkpoint(tmp_path / "ckpt.pt")
+    assert resumed.episode == 4
+    resumed.train(progress=False)
+    pd.testing.assert_frame_equal(pd.DataFrame(resumed.episode_rows), pd.DataFrame(whole.episode_rows))
+    pd.testing.assert_frame_equal(pd.DataFrame(resumed.diagnostic_rows), pd.DataFrame(whole.diagnostic_rows))
+    if sac.get("demonstration_bc_q_filter"):
+        shares = pd.DataFrame(whole.diagnostic_rows)["cloned_share"].dropna()
+        assert len(shares) and shares.between(0, 1).all()
+
+
+@pytest.mark.parametrize(
+    ("overlay", "message"),
+    [
+        ({"sac": {"demonstration_bc_until": 50}}, r"sac.demonstration_bc_until: got 50, expected .*bc > 0"),
+        ({"sac": {"demonstration_bc_q_filter": True}}, r"sac.demonstration_bc_q_filter: got True, expected .*bc > 0"),
+        ({"sac": {"demonstration_share": 0.5}}, r"sac.demonstration_share: got 0.5, expected 0 unless train.demo"),
+        (
+            {"train": {"demonstrations": 2}, "sac": {"demonstration_bc": 1.0, "demonstration_bc_until": 9999}},
+            r"sac.demonstration_bc_until: got 9999, expected an episode <= sac.episodes",
+        ),
+        ({"train": {"demonstrations": 2}, "sac": {"demonstration_share": 1.0}}, r"sac.demonstration_share: got 1.0"),
+    ],
+)
+def test_a_critic_takeover_knob_without_what_it_acts_on_is_refused_in_one_line(overlay, message):
+    with pytest.raises(config.ConfigError, match=message):
+        config.validate(config.deep_merge(config.load(["config.yaml", "tests/smoke.yaml"]), overlay))
+
+
+def test_the_demonstrations_are_flown_with_the_noise_on_the_action_whatever_the_placement():
+    """The scripted controller has no pre-tanh sample: its demonstrations are the same under either placement."""
+    flown = []
+    for placement in ("after_tanh", "before_tanh"):
+        cfg = _smoke({"train": {"demonstrations": 1}, "exploration": {"noise_placement": placement}})
+        trainer = train.Trainer(cfg, "baseline", 0)
+        trainer.seed_replay()
+        flown.append(trainer.buffer.action[: trainer.buffer.size].copy())
+    np.testing.assert_array_equal(*flown)

@@ -10,7 +10,11 @@ Departures from the paper, each off by default (paper/spec.yaml lists them): ``n
 n discounted rewards and bootstraps with gamma^k, k <= n, the steps the transition spans); ``alpha: auto`` (alpha
 learned towards the target entropy -act_dim, starting at the paper's 0.2); ``critic_layer_norm`` (see
 critics.py); ``demonstration_bc`` > 0 (the actor loss adds that weight times MSE(tanh(mean(o_d)), a_d) on a batch
-of the scripted controller's demonstrations, as SAC/DDPG from demonstrations do: Nair et al. 2018). And one
+of the scripted controller's demonstrations, as SAC/DDPG from demonstrations do: Nair et al. 2018), with two
+departures of its own: ``demonstration_bc_until`` (the weight falls linearly to 0 at that episode, so the final
+policy is SAC's own; the trainer passes the weight of each step) and ``demonstration_bc_q_filter`` (Nair et al.'s Q
+filter: agent i's demonstrated action is cloned only where min_k Q_k(o_d, a_d)_i > min_k Q_k(o_d, pi(o_d))_i, so
+the critic decides when to imitate). ``demonstration_share`` (RLPD's symmetric sampling) is the trainer's. And one
 assumption the paper leaves open, ``actor_gradient``: ``all`` differentiates Q_i through
 every agent's resampled action, ``own`` through a_i only (MADDPG/MAAC style). One control, not part of any method:
 ``critic_free_actor`` drops the actor loss's Q term (the critic still trains), so that held-out success with the
@@ -48,6 +52,9 @@ class SACParams:
     critic_layer_norm: bool = False
     actor_gradient: str = "all"  # "all" or "own"
     demonstration_bc: float = 0.0  # weight of the behaviour-cloning term on demonstrations (a departure; paper: 0)
+    demonstration_bc_until: int = 0  # episode at which that weight has fallen linearly to 0; 0: it stays constant
+    demonstration_bc_q_filter: bool = False  # clone only where the critic rates the demonstrated action higher
+    demonstration_share: float = 0.0  # share of every update batch drawn from the demonstrations' own buffer
     critic_free_actor: bool = False  # a control: the actor loss without its Q term (what does the critic add?)
 
     @classmethod
@@ -80,6 +87,7 @@ class SAC:
         self.target_critic = copy.deepcopy(self.critic).requires_grad_(False)
         self.actor_optimizer = _adam(self.actor.parameters(), params.actor_lr)
         self.critic_optimizer = _adam(self.critic.parameters(), params.critic_lr)
+        self.cloned_share = math.nan  # share of demonstrated rows the Q filter kept in the last actor step
         self._critic_params = list(self.critic.parameters())
         self._target_params = list(self.target_critic.parameters())
         self.learns_alpha = params.alpha == AUTO_ALPHA
@@ -143,12 +151,37 @@ class SAC:
         q = self.critic(copies, joint.reshape(batch * n, n, -1))[0].view(-1, batch, n, n)
         return q.diagonal(dim1=2, dim2=3)  # Q_i from copy i
 
-    def update_actor(self, obs, demonstration: tuple[torch.Tensor, torch.Tensor] | None = None) -> tuple[float, float]:
+    def bc_weight(self, episode: int) -> float:
+        """The behaviour-cloning weight after ``episode`` episodes: constant, or falling linearly to 0."""
+        p = self.params
+        if not p.demonstration_bc_until:
+            return p.demonstration_bc
+        return p.demonstration_bc * max(0.0, 1.0 - episode / p.demonstration_bc_until)
+
+    def cloning_loss(self, demo_obs: torch.Tensor, demo_action: torch.Tensor) -> torch.Tensor:
+        """MSE(tanh(mean(o_d)), a_d); with the Q filter, each agent's row counts only where the critic prefers a_d.
+
+        The filtered loss keeps the unfiltered denominator, so it equals the MSE when every row is kept.
+        """
+        policy_action = self.actor.deterministic(demo_obs)
+        if not self.params.demonstration_bc_q_filter:
+            return F.mse_loss(policy_action, demo_action)
+        squared = (policy_action - demo_action).square()
+        with torch.no_grad():
+            q_demo = self.critic(demo_obs, demo_action)[0].min(dim=0).values  # (B, N)
+            q_policy = self.critic(demo_obs, policy_action.detach())[0].min(dim=0).values
+            keep = (q_demo > q_policy).to(squared.dtype)
+        self.cloned_share = float(keep.mean())
+        return (squared * keep[..., None]).mean()
+
+    def update_actor(
+        self, obs, demonstration: tuple[torch.Tensor, torch.Tensor] | None = None, bc_weight: float | None = None
+    ) -> tuple[float, float]:
         """One gradient step on the actor through the (frozen) critic; returns (loss, mean log-probability).
 
-        ``demonstration`` (observations (B, N, obs_dim), the expert's actions there): with ``demonstration_bc`` the
-        loss adds the behaviour-cloning term on them. With a learned alpha, one step on log alpha follows, towards
-        the target entropy.
+        ``demonstration`` (observations (B, N, obs_dim), the expert's actions there): the loss adds the
+        behaviour-cloning term on them, weighted by ``bc_weight`` (default: ``demonstration_bc``). With a learned
+        alpha, one step on log alpha follows, towards the target entropy.
         """
         self.critic.requires_grad_(False)  # no weight gradients for the critic in this pass
         try:
@@ -158,8 +191,8 @@ class SAC:
             else:
                 loss = (self.alpha * log_prob - self.policy_q(obs, action).min(dim=0).values).mean()
             if demonstration is not None:
-                demo_obs, demo_action = demonstration
-                loss = loss + self.params.demonstration_bc * F.mse_loss(self.actor.deterministic(demo_obs), demo_action)
+                weight = self.params.demonstration_bc if bc_weight is None else bc_weight
+                loss = loss + weight * self.cloning_loss(*demonstration)
             self.actor_optimizer.zero_grad(set_to_none=True)
             loss.backward()
             self.actor_optimizer.step()

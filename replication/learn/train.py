@@ -136,6 +136,19 @@ class Trainer:
             cfg["sac"]["buffer_size"], n, obs_dim, self.act_dim, self.per_agent_reward, with_discount=n_step > 1
         )
         self.n_step = NStepWindow(n_step, self.agent.params.gamma) if n_step > 1 else None
+        # With sac.demonstration_share: the demonstrations' transitions, kept apart from the online replay.
+        self.demonstration_buffer = (
+            ReplayBuffer(
+                self.schedule.demonstrations * cfg["env"]["max_steps"],
+                n,
+                obs_dim,
+                self.act_dim,
+                self.per_agent_reward,
+                with_discount=n_step > 1,
+            )
+            if self.agent.params.demonstration_share
+            else None
+        )
         self.rng = np.random.default_rng(derive_seed(seed, "exploration"))
         self.episode = 0  # episodes completed
         self.env_steps = 0
@@ -171,10 +184,21 @@ class Trainer:
         return np.clip(action, -1.0, 1.0).astype(np.float32)
 
     # ------------------------------------------------------------------ learning
+    def _batch(self) -> tuple[torch.Tensor, ...]:
+        """An update batch: uniform over the replay, or with ``sac.demonstration_share`` that share of its rows
+        drawn from the demonstrations' own buffer and the rest from the online replay (RLPD's symmetric sampling)."""
+        size = self.agent.params.batch_size
+        if self.demonstration_buffer is None:
+            return self.buffer.sample(self.rng, size)
+        from_demonstrations = round(self.agent.params.demonstration_share * size)
+        online = self.buffer.sample(self.rng, size - from_demonstrations)
+        demonstrated = self.demonstration_buffer.sample(self.rng, from_demonstrations)
+        return tuple(torch.cat(pair) for pair in zip(online, demonstrated, strict=True))
+
     def _update_round(self, losses: dict[str, list[float]]) -> None:
         s = self.schedule
         for _ in range(s.critic_updates):
-            batch = self.buffer.sample(self.rng, self.agent.params.batch_size)
+            batch = self._batch()
             critic_loss, entropy, q_mean = self.agent.update_critic(*batch)
             self._guard("critic", critic_loss)
             losses["critic"].append(critic_loss)
@@ -182,8 +206,12 @@ class Trainer:
             if entropy is not None:
                 losses["entropy"].append(entropy)
         for _ in range(s.actor_updates):
-            obs = self.buffer.sample(self.rng, self.agent.params.batch_size)[0]
-            actor_loss, log_prob = self.agent.update_actor(obs, self._demonstration_batch())
+            obs = self._batch()[0]
+            bc_weight = self.agent.bc_weight(self.episode)
+            demonstration = self._demonstration_batch() if bc_weight else None
+            actor_loss, log_prob = self.agent.update_actor(obs, demonstration, bc_weight)
+            if demonstration is not None and self.agent.params.demonstration_bc_q_filter:
+                losses["cloned"].append(self.agent.cloned_share)
             self._guard("actor", actor_loss)
             losses["actor"].append(actor_loss)
             losses["log_prob"].append(log_prob)
@@ -216,7 +244,7 @@ class Trainer:
     def run_episode(self) -> dict:
         """One training episode; returns its row of episodes.csv (its diagnostics row goes to diagnostic_rows)."""
         obs, info = self.env.reset(seed=derive_seed(self.seed, "env", self.episode))
-        losses: dict[str, list[float]] = {k: [] for k in ("critic", "actor", "entropy", "q", "log_prob")}
+        losses: dict[str, list[float]] = {k: [] for k in ("critic", "actor", "entropy", "q", "log_prob", "cloned")}
         total, steps, actions, at_wall = 0.0, 0, [], []
         while True:
             action = self._train_action(obs)
@@ -254,8 +282,12 @@ class Trainer:
 
     def seed_replay(self) -> None:
         """``train.demonstrations`` episodes of the scripted controller, flown with the training's pulse and noise
-        on their own layouts, stored as transitions (the action flown, the env's reward) before training starts.
+        on their own layouts, stored as transitions (the action flown, the env's reward) before training starts:
+        in the replay, or with ``sac.demonstration_share`` in the demonstrations' own buffer.
 
+        The noise is added to the controller's action whatever ``exploration.noise_placement`` says: the
+        controller has no Gaussian sample before a tanh, and its turns sit at +-1, where atanh is infinite, so
+        "before the tanh" has no meaning for it (the imitation reference flies it the same way).
         With ``sac.demonstration_bc`` each visited observation is also kept with the controller's clean action
         there (the label, as the imitation reference's), for the actor's behaviour-cloning term."""
         env = (self.env_factory or uav_env_factory(self.cfg))()
@@ -273,7 +305,8 @@ class Trainer:
                 action = with_training_noise(label, rng, exploration, bias)
                 next_obs, reward, terminated, truncated, info = env.step(action)
                 over = terminated or truncated
-                self._store(obs, action, self._stored_reward(reward, info), next_obs, terminated, over)
+                reward = self._stored_reward(reward, info)
+                self._store(obs, action, reward, next_obs, terminated, over, self.demonstration_buffer)
                 self.demonstration_steps += 1
                 obs = next_obs
                 if over:
@@ -281,13 +314,14 @@ class Trainer:
         if self.agent.params.demonstration_bc:
             self.demonstrations = Demonstrations(np.stack(seen), np.stack(labels), self.schedule.demonstrations)
 
-    def _store(self, obs, action, reward, next_obs, terminated: bool, episode_over: bool) -> None:
-        """Into the replay: this step's transition, or the n-step transitions it completes (``sac.n_step`` > 1)."""
+    def _store(self, obs, action, reward, next_obs, terminated: bool, episode_over: bool, into=None) -> None:
+        """Into the replay (or ``into``): this step's transition, or the n-step ones it completes (``sac.n_step``)."""
+        buffer = self.buffer if into is None else into
         if self.n_step is None:
-            self.buffer.add(obs, action, reward, next_obs, terminated)
+            buffer.add(obs, action, reward, next_obs, terminated)
             return
         for transition in self.n_step.push(obs, action, reward, next_obs, terminated, episode_over):
-            self.buffer.add(*transition)
+            buffer.add(*transition)
 
     def _stored_reward(self, reward: float, info: Mapping):
         """What the replay buffer keeps: the team reward, or each agent's own (``sac.reward_assignment``)."""
@@ -308,6 +342,8 @@ class Trainer:
             "log_prob_mean": _mean_or_nan(losses["log_prob"]),
             "wall_share": float(np.mean(at_wall)),
             **{f"action_abs_{k}": float(magnitude[k]) for k in range(len(magnitude))},
+            # With the Q filter: the share of demonstrated rows the critic let the actor clone in this episode.
+            **({"cloned_share": _mean_or_nan(losses["cloned"])} if self.agent.params.demonstration_bc_q_filter else {}),
         }
 
     def evaluate(self) -> dict:
@@ -358,6 +394,11 @@ class Trainer:
                 if self.demonstrations is not None
                 else {}
             ),
+            **(
+                {"demonstration_buffer": self.demonstration_buffer.state_dict()}
+                if self.demonstration_buffer is not None
+                else {}
+            ),
         }
 
     def save_checkpoint(self, path: Path, elapsed: float = 0.0) -> None:
@@ -395,6 +436,8 @@ class Trainer:
         if "demonstration_obs" in state:
             obs, actions = state["demonstration_obs"].numpy(), state["demonstration_actions"].numpy()
             self.demonstrations = Demonstrations(obs, actions, self.schedule.demonstrations)
+        if self.demonstration_buffer is not None:
+            self.demonstration_buffer.load_state_dict(state["demonstration_buffer"])
         self.resumed_from = self.episode
 
     # ------------------------------------------------------------------ the whole run
