@@ -127,6 +127,31 @@ wildcard_constraints:
     command="|".join(SLICED),
 
 
+def _with_q_term(cfg: dict) -> dict:
+    """The run sections of ``cfg`` with ``sac.critic_free_actor`` left out: a control's and its twin's are equal."""
+    sections = {k: cfg[k] for k in rc.RUN_SECTIONS}
+    return {**sections, "sac": {k: v for k, v in cfg["sac"].items() if k != "critic_free_actor"}}
+
+
+def critic_free_controls(scenarios: list[Scenario]) -> dict[str, str]:
+    """{control: its twin} for each scenario with ``sac.critic_free_actor: true``: the scenario whose runs are the
+    same but for the actor's Q term. A control without its twin among ``scenarios`` stops the DAG."""
+    controls = {}
+    for control in (s for s in scenarios if s.cfg["sac"].get("critic_free_actor")):
+        twins = [
+            s.name
+            for s in scenarios
+            if not s.cfg["sac"].get("critic_free_actor") and _with_q_term(s.cfg) == _with_q_term(control.cfg)
+        ]
+        if not twins:
+            raise WorkflowError(
+                f"scenario {control.name}: a critic-free control (sac.critic_free_actor: true), but no scenario "
+                "here trains the same runs with the actor's Q term; add that scenario to `scenarios`"
+            )
+        controls[control.name] = twins[0]
+    return controls
+
+
 def run_files(s: Scenario, name: str) -> list[str]:
     """``name`` (episodes.csv, ...) of every (variant, seed) run of a scenario."""
     return expand(f"{RUNS}/{s.run_hash}/{{variant}}/seed{{seed}}/{name}", variant=s.cfg["variants"], seed=s.cfg["seeds"])

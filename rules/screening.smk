@@ -7,6 +7,11 @@
 
 
 if config["study"] == "screening":
+    # Critic-free controls and their twins: the summary adds what the critic teaches (critic_adds.*) where any.
+    CONTROLS = critic_free_controls(NAMED)
+    CRITIC_ADDS = (
+        {f"adds_{ext}": f"{MAIN.figures}/critic_adds.{ext}" for ext in ("csv", "md", "png", "svg")} if CONTROLS else {}
+    )
 
     rule summary:
         input:
@@ -21,18 +26,22 @@ if config["study"] == "screening":
             md=report(f"{MAIN.figures}/summary.md", caption="report/summary.rst", category="Screening"),
             png=report(f"{MAIN.figures}/summary_success.png", caption="report/summary.rst", category="Screening"),
             svg=f"{MAIN.figures}/summary_success.svg",
+            **CRITIC_ADDS,
         params:
             scenarios=[f"{s.name}:{RUNS}/{s.run_hash}/config.yaml:{s.results}/episodes.parquet" for s in NAMED],
             runs=[f"{s.name}:{os.path.dirname(f)}" for s in NAMED for f in run_files(s, "final_eval.csv")],
             sections_hash=rc.config_hash(config, rc.SECTIONS["summary"]),
             # Scenarios that depart from the paper, with the keys they change: the summary marks their rows.
             departures=" ".join(f"--departures {s.name}={','.join(sorted(s.cfg['departures']))}" for s in NAMED if s.cfg["departures"]),
+            controls="".join(f" --control {c}={twin}" for c, twin in sorted(CONTROLS.items())),
+            adds=lambda w, output: " ".join(f"--out-{k.replace('_', '-')} {output[k]}" for k in CRITIC_ADDS),
         log:
             f"{LOGS}/summary.log",
         shell:
             "python -m replication summary --config {input.config} --reference {input.reference}"
-            " --scenario {params.scenarios} --run {params.runs} {params.departures}"
-            " --out-csv {output.csv} --out-md {output.md} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+            " --scenario {params.scenarios} --run {params.runs} {params.departures}{params.controls}"
+            " --out-csv {output.csv} --out-md {output.md} --out-png {output.png} --out-svg {output.svg} {params.adds}"
+            " > {log} 2>&1"
 
 else:
 

@@ -196,6 +196,23 @@ def test_the_screening_summary_has_a_row_per_scenario_and_critic_and_redraws_its
     assert {name: (done_dag / name).read_bytes() for name in outputs} == before, "the ranked chart's bytes included"
 
 
+@pytest.mark.slow
+def test_a_screening_with_a_control_writes_what_the_critic_adds(done_dag):
+    scenarios = done_dag / "paper" / "scenarios"
+    scenarios.mkdir(exist_ok=True)
+    (scenarios / "same.yaml").write_text("stats: {bootstrap_samples: 100}\n")
+    (scenarios / "same_free.yaml").write_text(
+        "sac: {critic_free_actor: true}\nvariants: [baseline]\nseeds: [0]\nrecord: {seeds: [0]}\n"
+    )
+    (done_dag / "screening.yaml").write_text("scenarios: [same, same_free]\n")
+    target = "results/smoke/figures/critic_adds.csv"
+    snakemake(done_dag, "-j2", target, *SMOKE, "screening.yaml")
+    table = pd.read_csv(done_dag / target)
+    pairs = table[["scenario", "control", "variant", "n_seeds"]].values.tolist()
+    assert pairs == [["same", "same_free", "baseline", 1]]
+    assert (done_dag / "results/smoke/figures/critic_adds.png").stat().st_size > 5_000
+
+
 @pytest.mark.parametrize(
     ("scenario", "message"),
     [
