@@ -27,6 +27,7 @@ COMMANDS = {
     "table": "replication.commands.table",
     "claims": "replication.commands.claims",
     "summary": "replication.commands.summary",
+    "soft-return": "replication.commands.soft_return",
     "verdicts": "replication.commands.verdicts",
     "record": "replication.commands.record",
     "reference": "replication.commands.evaluate",
