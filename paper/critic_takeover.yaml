@@ -1,0 +1,22 @@
+# Screening of the critic taking over from the demonstrations (issue 28): where the learned regime flies, its
+# behaviour-cloning term does the flying. Each scenario (paper/scenarios/ct_*.yaml, over the competent
+# configuration, each naming everything it adds to it) lets SAC's own critic take over, with a critic-free control
+# (sac.critic_free_actor: the actor's Q term off) beside each row that clones; baseline critic x 2 seeds, the
+# paper's 300 episodes:
+#   snakemake -j2 scenarios --configfile paper/scenarios/competent.yaml paper/critic_takeover.yaml
+# The main config is competent (given first); `learned` is the learned regime itself, its runs shared with the
+# departures screening's row and figures/learned/. Outputs: results/critic_takeover/NAME/,
+# figures/critic_takeover/NAME/ and the summary figures/critic_takeover/summary.{csv,md}. Every held-out test,
+# reference and claim runs under the paper's episode rules.
+results: results/critic_takeover
+figures: figures/critic_takeover
+variants: [baseline]
+seeds: [0, 1]
+record: {seeds: [0]}
+regimes: []
+# The learned regime and its control; the cloning weight annealed to 0 by episode 150 (the last half is SAC's
+# own); Nair et al.'s Q filter (the critic decides what to clone), alone and annealed; RLPD's symmetric sampling
+# (half of every batch from the demonstrations, LayerNorm critics) without cloning and with annealed cloning.
+scenarios: [competent, learned, ct_critic_free, ct_bc_until150, ct_bc_until150_critic_free, ct_q_filter,
+  ct_q_filter_critic_free, ct_q_filter_until150, ct_sym50_ln, ct_sym50_ln_bc_until150,
+  ct_sym50_ln_bc_until150_critic_free]
