@@ -6,6 +6,7 @@
 #   snakemake -j2 --configfile OVERLAY.yaml         any overlay; runs it shares with others are reused
 #   snakemake -j2 scenarios                         only the scenarios named in `scenarios` (paper/scenarios/)
 #   snakemake -j2 peers                             SB3's SAC beside ours, per configuration (figures/peer.csv)
+#   snakemake -j2 redraw                            every committed figure from its committed source data, no runs
 #
 # Stages live in rules/: common.smk (config, scenarios, paths), train.smk, analysis.smk, episodes.smk,
 # screening.smk (the summary of the named scenarios), peers.smk (the imitation reference and the peer learners).
@@ -44,6 +45,7 @@ localrules:
     peers,
     peer_table,
     departures,
+    redraw,
 
 
 rule all:
@@ -56,6 +58,12 @@ rule scenarios:
     input:
         [target for s in NAMED for target in targets(s)],
         summary_targets(),
+
+
+# Not part of `all`: it reads only what is committed (each figure's source data beside it) and writes the figures.
+rule redraw:
+    shell:
+        "python -m replication redraw figures"
 
 
 include: "rules/peers.smk"

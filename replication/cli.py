@@ -28,6 +28,7 @@ COMMANDS = {
     "claims": "replication.commands.claims",
     "summary": "replication.commands.summary",
     "soft-return": "replication.commands.soft_return",
+    "redraw": "replication.commands.redraw",
     "verdicts": "replication.commands.verdicts",
     "record": "replication.commands.record",
     "reference": "replication.commands.evaluate",

@@ -54,6 +54,7 @@ rule curve:
     output:
         png=report("{figures}/{curve}.png", caption="report/curve.rst", category=REPORT_FIGURES, subcategory="{figures}"),
         svg="{figures}/{curve}.svg",
+        source="{figures}/{curve}.source.csv",
     params:
         kind=lambda w: CURVES[w.curve],
         sections_hash=sections_hash("figure"),
@@ -64,7 +65,8 @@ rule curve:
         f"{LOGS}/{{figures}}/{{curve}}.log",
     shell:
         "python -m replication figure --config {input.config} --kind {params.kind} --episodes {input.episodes}"
-        " --reference {input.reference} {params.peer} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+        " --reference {input.reference} {params.peer} --out-source {output.source}"
+        " --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
 
 
 rule table:
@@ -116,6 +118,7 @@ rule diagnostics_figure:
     output:
         png=report("{figures}/diagnostics.png", caption="report/diagnostics.rst", category=REPORT_FIGURES, subcategory="{figures}"),
         svg="{figures}/diagnostics.svg",
+        source="{figures}/diagnostics.source.csv",
     params:
         runs=lambda w, input: [os.path.dirname(f) for f in input.diagnostics],
         sections_hash=sections_hash("diagnostics-figure"),
@@ -123,7 +126,7 @@ rule diagnostics_figure:
         f"{LOGS}/{{figures}}/diagnostics.log",
     shell:
         "python -m replication diagnostics-figure --config {input.config} --runs {params.runs}"
-        " --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+        " --out-source {output.source} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
 
 
 rule departures:

@@ -165,14 +165,14 @@ def sample_seed(s: Scenario) -> int:
 def targets(s: Scenario) -> list[str]:
     """Every final output of a scenario."""
     cfg, results, figures = s.cfg, s.results, s.figures
-    files = expand(f"{figures}/{{curve}}.{{ext}}", curve=CURVES, ext=["png", "svg"])
+    files = expand(f"{figures}/{{curve}}.{{ext}}", curve=CURVES, ext=["png", "svg", "source.csv"])
     files += expand(f"{figures}/{{name}}.{{ext}}", name=["table1_results", "claims"], ext=["md", "csv"])
-    files += [f"{figures}/reference.csv", *expand(f"{figures}/diagnostics.{{ext}}", ext=["png", "svg"])]
+    files += [f"{figures}/reference.csv", *expand(f"{figures}/diagnostics.{{ext}}", ext=["png", "svg", "source.csv"])]
     files += expand(
         f"{results}/recordings/{{variant}}_seed{{seed}}.rrd", variant=cfg["variants"], seed=cfg["record"]["seeds"]
     )
     if "attention" in cfg["variants"]:
-        files += expand(f"{figures}/{{stem}}.{{ext}}", stem=EPISODE_FIGURES, ext=["png", "svg"])
+        files += expand(f"{figures}/{{stem}}.{{ext}}", stem=EPISODE_FIGURES, ext=["png", "svg", "source.csv"])
     if cfg["departures"]:
         files += [f"{figures}/departures.{ext}" for ext in ("md", "csv")]
     return [f"{RUNS}/{s.run_hash}/env_spec.json", *files]
@@ -200,8 +200,9 @@ def summary_targets() -> list[str]:
     if NAMED:
         files += [f"{MAIN.figures}/summary.{ext}" for ext in ("csv", "md")]
         figure = "summary_success" if config["study"] == "screening" else "success_vs_n"
-        files += [f"{MAIN.figures}/{figure}.{ext}" for ext in ("png", "svg")]
+        files += [f"{MAIN.figures}/{figure}.{ext}" for ext in ("png", "svg", "source.csv")]
         files += [f"{MAIN.figures}/effect_vs_n.csv"] if config["study"] == "team_size" else []
+        files += [f"{MAIN.figures}/critic_adds.{ext}" for ext in ("csv", "md", "png", "svg")] if CONTROLS else []
     if config["regimes"]:
         files += [f"{MAIN.figures}/verdicts.{ext}" for ext in ("md", "csv", "png", "svg")]
     return files
@@ -244,3 +245,7 @@ def sections_hash(command: str):
     """Param function: the hash of the config sections ``command`` reads (the job's rerun trigger), its env the
     judged one: the same as the config's own wherever the configuration departs on no training-scoped value."""
     return lambda w: rc.config_hash(judged_config(scenario_of(w).cfg), rc.SECTIONS[command])
+
+
+# A screening's critic-free controls and the scenarios they are the controls of (critic_free_controls).
+CONTROLS = critic_free_controls(NAMED) if config["study"] == "screening" else {}

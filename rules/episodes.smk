@@ -24,6 +24,7 @@ rule episode_figure:
     output:
         png=report("{figures}/{stem}.png", caption="report/episode_figure.rst", category=REPORT_FIGURES, subcategory="{figures}"),
         svg="{figures}/{stem}.svg",
+        source="{figures}/{stem}.source.csv",
     params:
         command=lambda w: EPISODE_FIGURES[w.stem],
         run=lambda w, input: os.path.dirname(input.model),
@@ -32,7 +33,7 @@ rule episode_figure:
         f"{LOGS}/{{figures}}/{{stem}}.log",
     shell:
         "python -m replication {params.command} --config {input.config} --run {params.run}"
-        " --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+        " --out-source {output.source} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
 
 
 # The recording committed under figures/ (outside `all`: .rrd bytes differ between identical runs, so the DAG

@@ -7,8 +7,7 @@
 
 
 if config["study"] == "screening":
-    # Critic-free controls and their twins: the summary adds what the critic teaches (critic_adds.*) where any.
-    CONTROLS = critic_free_controls(NAMED)
+    # With critic-free controls among the scenarios (CONTROLS), the summary adds what the critic teaches.
     CRITIC_ADDS = (
         {f"adds_{ext}": f"{MAIN.figures}/critic_adds.{ext}" for ext in ("csv", "md", "png", "svg")} if CONTROLS else {}
     )
@@ -26,6 +25,7 @@ if config["study"] == "screening":
             md=report(f"{MAIN.figures}/summary.md", caption="report/summary.rst", category="Screening"),
             png=report(f"{MAIN.figures}/summary_success.png", caption="report/summary.rst", category="Screening"),
             svg=f"{MAIN.figures}/summary_success.svg",
+            source=f"{MAIN.figures}/summary_success.source.csv",
             **CRITIC_ADDS,
         params:
             scenarios=[f"{s.name}:{RUNS}/{s.run_hash}/config.yaml:{s.results}/episodes.parquet" for s in NAMED],
@@ -40,7 +40,8 @@ if config["study"] == "screening":
         shell:
             "python -m replication summary --config {input.config} --reference {input.reference}"
             " --scenario {params.scenarios} --run {params.runs} {params.departures}{params.controls}"
-            " --out-csv {output.csv} --out-md {output.md} --out-png {output.png} --out-svg {output.svg} {params.adds}"
+            " --out-csv {output.csv} --out-md {output.md} --out-source {output.source}"
+            " --out-png {output.png} --out-svg {output.svg} {params.adds}"
             " > {log} 2>&1"
 
 else:
@@ -58,6 +59,7 @@ else:
             effects=f"{MAIN.figures}/effect_vs_n.csv",
             png=report(f"{MAIN.figures}/success_vs_n.png", caption="report/team_size.rst", category="Team size"),
             svg=f"{MAIN.figures}/success_vs_n.svg",
+            source=f"{MAIN.figures}/success_vs_n.source.csv",
         params:
             teams=[f"{s.cfg['env']['n_uavs']}:{RUNS}/{s.run_hash}/config.yaml:{s.figures}/reference.csv" for s in SCENARIOS],
             runs=[f"{s.cfg['env']['n_uavs']}:{os.path.dirname(f)}" for s in SCENARIOS for f in run_files(s, "final_eval.csv")],
@@ -67,7 +69,7 @@ else:
         shell:
             "python -m replication team-size --config {input.config} --team {params.teams} --run {params.runs}"
             " --out-csv {output.csv} --out-md {output.md} --out-effects {output.effects}"
-            " --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+            " --out-source {output.source} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
 
 
 rule verdicts:

@@ -65,7 +65,7 @@ def test_figures_render_twice_byte_identically(runs, tmp_path, command, capsys):
 def test_episode_figure_shows_the_whole_world_with_y_down_and_every_path(cfg, runs):
     run = traces.load_run(cfg, runs["attention"])
     trace = traces.trace_episode(run.agent, run.env, train.eval_env_seeds(1)[0])
-    fig = episode_figures.draw_episode(run, trace)
+    fig = episode_figures.draw_episode(episode_figures.episode_source(run, trace))
     (ax,) = fig.axes
     assert ax.get_xlim() == (0.0, 800.0)
     assert ax.get_ylim() == (600.0, 0.0)  # y down, as the env draws its frames

@@ -95,28 +95,6 @@ def _seeds_phrase(found: list[Curve]) -> str:
 LABEL_GAP = 0.05  # least vertical distance between two right-edge labels, in axes fractions
 
 
-def reference_levels(kind: str, references: pd.DataFrame) -> list[tuple[float, str, dict]]:
-    """Each reference controller's held-out level of ``kind``: (value, label, line style)."""
-    column = REFERENCE_COLUMNS[kind]
-    levels = []
-    for row in references.itertuples():
-        style = REFERENCE_STYLES.get(row.policy, {"color": "#7f7f7f", "linestyle": ":"})
-        value = float(getattr(row, column))
-        levels.append((value, f"{heldout.reference_label(row.policy)}: {value:.2f}", style))
-    return levels
-
-
-def peer_levels(peers: pd.DataFrame) -> list[tuple[float, str, dict]]:
-    """Each peer learner's final held-out success (peer.csv): (value, label, line style)."""
-    levels = []
-    for row in peers.itertuples():
-        style = PEER_STYLES[row.learner]
-        levels.append(
-            (float(row.heldout_success), f"{style['label']}: {row.heldout_success:.2f} (n={row.n_seeds})", style)
-        )
-    return levels
-
-
 def spread(positions: Sequence[float], gap: float = LABEL_GAP) -> list[float]:
     """Label positions (axes fractions, any order) moved apart by at least ``gap``, as little as possible, kept in
     [0, 1] where they fit: each keeps its rank, so a label sits beside its own line or the nearest free place."""
@@ -162,6 +140,72 @@ def draw_levels(ax, levels: Sequence[tuple[float, str, dict]]) -> None:
         )
 
 
+SOURCE_COLUMNS = ["element", "name", "x", "y", "low", "high", "n"]
+SETTINGS = ("episodes", "bin_episodes", "bootstrap_samples")  # the source's `setting` rows: the axes and titles
+
+
+def source_data(
+    episodes: pd.DataFrame,
+    kind: str,
+    stats_cfg: Mapping,
+    order: Sequence[str] = (),
+    references: pd.DataFrame | None = None,
+    peers: pd.DataFrame | None = None,
+) -> pd.DataFrame:
+    """Everything the figure of ``kind`` plots, one tidy row per point: each variant's binned curve (``curve``:
+    bin end, mean, CI, runs), each reference controller's and peer's held-out level, and the ``setting`` rows."""
+    if kind not in KINDS:
+        raise ValueError(f"unknown figure kind {kind!r}; expected one of {', '.join(KINDS)}")
+    rows = [
+        {"element": "setting", "name": name, "y": value}
+        for name, value in zip(
+            SETTINGS, (episode_count(episodes), stats_cfg["bin_episodes"], stats_cfg["bootstrap_samples"]), strict=True
+        )
+    ]
+    for curve in curves(episodes, kind, stats_cfg, order):
+        rows += [
+            {"element": "curve", "name": curve.variant, "x": x, "y": m, "low": lo, "high": hi, "n": curve.n_runs}
+            for x, m, lo, hi in zip(curve.ends, curve.mean, curve.low, curve.high, strict=True)
+        ]
+    if references is not None:
+        column = REFERENCE_COLUMNS[kind]
+        rows += [
+            {"element": "reference", "name": r.policy, "y": float(getattr(r, column))} for r in references.itertuples()
+        ]
+    if peers is not None:
+        rows += [
+            {"element": "peer", "name": r.learner, "y": float(r.heldout_success), "n": r.n_seeds}
+            for r in peers.itertuples()
+        ]
+    return pd.DataFrame(rows, columns=SOURCE_COLUMNS)
+
+
+def _source_curves(source: pd.DataFrame) -> list[Curve]:
+    points = source[source["element"] == "curve"]
+    return [
+        Curve(
+            variant,
+            part["x"].to_numpy(dtype=np.int64),
+            part["y"].to_numpy(dtype=float),
+            part["low"].to_numpy(dtype=float),
+            part["high"].to_numpy(dtype=float),
+            int(part["n"].iloc[0]),
+        )
+        for variant, part in points.groupby("name", sort=False)
+    ]
+
+
+def _source_levels(source: pd.DataFrame) -> list[tuple[float, str, dict]]:
+    levels = []
+    for row in source[source["element"] == "reference"].itertuples():
+        style = REFERENCE_STYLES.get(row.name, {"color": "#7f7f7f", "linestyle": ":"})
+        levels.append((float(row.y), f"{heldout.reference_label(row.name)}: {row.y:.2f}", style))
+    for row in source[source["element"] == "peer"].itertuples():
+        style = PEER_STYLES[row.name]
+        levels.append((float(row.y), f"{style['label']}: {row.y:.2f} (n={int(row.n)})", style))
+    return levels
+
+
 def render(
     episodes: pd.DataFrame,
     kind: str,
@@ -172,11 +216,15 @@ def render(
 ) -> Figure:
     """The figure of ``kind`` (reward, steps or success) for every variant in ``episodes``, with the
     reference controllers' levels (``reference.csv``) and the peers' held-out success (``peer.csv``) when given."""
-    if kind not in KINDS:
-        raise ValueError(f"unknown figure kind {kind!r}; expected one of {', '.join(KINDS)}")
+    return draw(source_data(episodes, kind, stats_cfg, order, references, peers), kind)
+
+
+def draw(source: pd.DataFrame, kind: str) -> Figure:
+    """The figure of ``kind`` from its source data alone (``source_data``, or its CSV read back)."""
     spec = KINDS[kind]
-    n_episodes = episode_count(episodes)
-    found = curves(episodes, kind, stats_cfg, order)
+    settings = source[source["element"] == "setting"].set_index("name")["y"]
+    n_episodes, bin_episodes, samples = (int(settings[name]) for name in SETTINGS)
+    found = _source_curves(source)
     with matplotlib.rc_context(FIGURE_RC):
         fig = Figure(figsize=SIZE, dpi=DPI)
         FigureCanvasAgg(fig)
@@ -198,13 +246,12 @@ def render(
                 markersize=3,
                 label=f"{style['label']} (n={curve.n_runs})",
             )
-        ax.set_xlabel(f"Training episode (end of each {stats_cfg['bin_episodes']}-episode bin)")
+        ax.set_xlabel(f"Training episode (end of each {bin_episodes}-episode bin)")
         ax.set_ylabel(spec.ylabel)
         ax.set_xlim(0, n_episodes)
         if kind == "success":
             ax.set_ylim(-0.02, 1.02)
-        levels = reference_levels(kind, references) if references is not None else []
-        levels += peer_levels(peers) if peers is not None else []
+        levels = _source_levels(source)
         if kind != "success":  # the curves and every level in view
             _include(ax, [v for v, _, _ in levels])
         draw_levels(ax, levels)
@@ -213,8 +260,7 @@ def render(
         ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.13), ncol=2, frameon=False, fontsize=8)
         fig.suptitle(spec.title, fontsize=12)
         ax.set_title(
-            f"{n_episodes} episodes, {_seeds_phrase(found)}, mean \u00b1 95% bootstrap CI "
-            f"({stats_cfg['bootstrap_samples']} resamples)",
+            f"{n_episodes} episodes, {_seeds_phrase(found)}, mean \u00b1 95% bootstrap CI ({samples} resamples)",
             fontsize=9,
         )
         fig.subplots_adjust(left=0.08, right=0.68, top=0.86, bottom=0.2)

@@ -56,18 +56,37 @@ def _binned(frame: pd.DataFrame, variant: str, column: str, stats_cfg: Mapping):
     return ends, mean, len(wide)
 
 
-def render(frame: pd.DataFrame, stats_cfg: Mapping, order: Sequence[str] = ()) -> Figure:
-    """One panel per diagnostic, one line per variant (mean over seeds of the binned run values)."""
+SOURCE_COLUMNS = ["panel", "variant", "x", "y", "n"]
+
+
+def source_data(frame: pd.DataFrame, stats_cfg: Mapping, order: Sequence[str] = ()) -> pd.DataFrame:
+    """What the figure plots: per panel (a diagnostics column) and variant, the binned mean over seeds."""
+    rows = []
+    for column, _ in PANELS:
+        for variant in variants_in(frame, order):
+            ends, mean, n = _binned(frame, variant, column, stats_cfg)
+            rows += [
+                {"panel": column, "variant": variant, "x": x, "y": y, "n": n} for x, y in zip(ends, mean, strict=True)
+            ]
+    return pd.DataFrame(rows, columns=SOURCE_COLUMNS)
+
+
+def draw(source: pd.DataFrame) -> Figure:
+    """One panel per diagnostic, one line per variant, from the source data alone."""
     with matplotlib.rc_context(FIGURE_RC):
         fig = Figure(figsize=(11.0, 6.4), dpi=DPI)
         FigureCanvasAgg(fig)
         axes = fig.subplots(2, 3).ravel()
         for ax, (column, title) in zip(axes, PANELS, strict=False):
-            for k, variant in enumerate(variants_in(frame, order)):
+            panel = source[source["panel"] == column]
+            for k, (variant, part) in enumerate(panel.groupby("variant", sort=False)):
                 style = STYLES.get(variant) or {"color": OTHER_COLORS[k % 4], "linestyle": ":", "label": variant}
-                ends, mean, n = _binned(frame, variant, column, stats_cfg)
                 ax.plot(
-                    ends, mean, color=style["color"], linestyle=style["linestyle"], label=f"{style['label']} (n={n})"
+                    part["x"].to_numpy(dtype=np.int64),
+                    part["y"].to_numpy(dtype=float),
+                    color=style["color"],
+                    linestyle=style["linestyle"],
+                    label=f"{style['label']} (n={int(part['n'].iloc[0])})",
                 )
             ax.set_title(title, fontsize=9)
             ax.grid(True, linewidth=0.5, alpha=0.4)

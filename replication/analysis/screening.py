@@ -162,6 +162,30 @@ def ranked(means: pd.Series) -> list[str]:
     return best.sort_values(ascending=True, kind="mergesort").index.tolist()
 
 
+SOURCE_COLUMNS = ["element", "name", "variant", "seed", "success_rate"]
+
+
+def source_data(seeds: pd.DataFrame, references: pd.DataFrame) -> pd.DataFrame:
+    """What the ranked chart plots: each run's final held-out success (``run``: scenario, critic, seed) and each
+    reference controller's (``reference``: its policy)."""
+    runs = seeds.rename(columns={"scenario": "name"}).assign(element="run")
+    levels = pd.DataFrame(
+        {"element": "reference", "name": references["policy"], "success_rate": references["success_rate"]}
+    )
+    return pd.concat([runs, levels], ignore_index=True)[SOURCE_COLUMNS]
+
+
+def draw(source: pd.DataFrame) -> Figure:
+    """The ranked chart from its source data alone."""
+    runs = source[source["element"] == "run"]
+    seeds = runs.rename(columns={"name": "scenario"}).astype({"seed": "int64"})[
+        ["scenario", "variant", "seed", "success_rate"]
+    ]
+    levels = source[source["element"] == "reference"]
+    references = pd.DataFrame({"policy": levels["name"], "success_rate": levels["success_rate"]})
+    return render(seeds.reset_index(drop=True), references.reset_index(drop=True))
+
+
 def render(seeds: pd.DataFrame, references: pd.DataFrame) -> Figure:
     """The screening ranked: one row per scenario, best mean held-out success on top; each run's final held-out
     success as a point, the mean over seeds as a bar tick, one colour per critic; the reference controllers as

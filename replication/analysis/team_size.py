@@ -184,6 +184,45 @@ def to_markdown(
     return "\n".join(lines) + "\n"
 
 
+SOURCE_COLUMNS = ["element", "n_uavs", "name", "y", "low", "high"]
+
+
+def source_data(table: pd.DataFrame, references: Mapping[int, pd.DataFrame]) -> pd.DataFrame:
+    """What the chart plots: each critic's held-out success and CI per team size (``critic``) and each reference
+    controller's success per team size (``reference``)."""
+    rows = [
+        {"element": "critic", "n_uavs": r.n_uavs, "name": r.variant, "y": r.heldout_success}
+        | {"low": r.heldout_success_ci_low, "high": r.heldout_success_ci_high}
+        for r in table.itertuples()
+    ]
+    rows += [
+        {"element": "reference", "n_uavs": n, "name": r.policy, "y": r.success_rate}
+        for n, refs in sorted(references.items())
+        for r in refs.itertuples()
+    ]
+    return pd.DataFrame(rows, columns=SOURCE_COLUMNS)
+
+
+def draw(source: pd.DataFrame) -> Figure:
+    """The chart from its source data alone."""
+    critics = source[source["element"] == "critic"]
+    table = pd.DataFrame(
+        {
+            "n_uavs": critics["n_uavs"].astype("int64"),
+            "variant": critics["name"],
+            "heldout_success": critics["y"],
+            "heldout_success_ci_low": critics["low"],
+            "heldout_success_ci_high": critics["high"],
+        }
+    )
+    levels = source[source["element"] == "reference"]
+    references = {
+        int(n): pd.DataFrame({"policy": part["name"], "success_rate": part["y"]}).reset_index(drop=True)
+        for n, part in levels.groupby("n_uavs", sort=True)
+    }
+    return render(table.reset_index(drop=True), references)
+
+
 def render(table: pd.DataFrame, references: Mapping[int, pd.DataFrame]) -> Figure:
     """Held-out success against N for both critics (95% CI bars) with each reference controller's level per N."""
     with matplotlib.rc_context(FIGURE_RC):

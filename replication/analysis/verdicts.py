@@ -123,7 +123,7 @@ def with_replicates(long: pd.DataFrame, replicates: Mapping[str, list[pd.DataFra
 
 
 def moved(long: pd.DataFrame) -> pd.Series:
-    """Per row: its verdict moved in a replicate (``held`` is no); all False without replicates or once read back."""
+    """Per row: its verdict moved in a replicate (``held`` is no); all False without replicates."""
     if "held" not in long:
         return pd.Series(False, index=long.index)
     return long["held"].fillna("").eq("no")
@@ -138,6 +138,15 @@ def held_counts(long: pd.DataFrame) -> tuple[int, int]:
 
 def to_csv(long: pd.DataFrame) -> str:
     return csv_text(long)
+
+
+def read(path) -> pd.DataFrame:
+    """verdicts.csv back (the forest plot's source data); RunFileError naming the file if a column is missing."""
+    long = pd.read_csv(path)
+    missing = [c for c in COLUMNS if c not in long]
+    if missing:
+        raise RunFileError(f"{path}: not a verdicts table (missing column(s) {', '.join(missing)})")
+    return long
 
 
 def to_markdown(long: pd.DataFrame) -> str:

@@ -13,6 +13,7 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--run", required=True, metavar="DIR", help="run directory holding model.pt")
     p.add_argument("--out-png", required=True, metavar="FILE", help="PNG to write")
     p.add_argument("--out-svg", metavar="FILE", help="SVG to write (optional)")
+    p.add_argument("--out-source", metavar="CSV", help="write the figure's source data there and draw from that file")
     p.add_argument(
         "--episode",
         type=int,
@@ -43,7 +44,7 @@ def add_parser(subparsers) -> None:
 
 def _run(make, args: argparse.Namespace, **kwargs) -> int:
     cfg = config.load(args.config, command=args.command)
-    info = make(cfg, args.run, args.out_png, args.out_svg, episode=args.episode, **kwargs)
+    info = make(cfg, args.run, args.out_png, args.out_svg, episode=args.episode, out_source=args.out_source, **kwargs)
     outputs = ", ".join(str(p) for p in (args.out_png, args.out_svg) if p)
     print(f"{outputs}: env seed {info['env_seed']}, {info['outcome']} after {info['steps']} steps")
     return 0

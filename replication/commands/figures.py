@@ -19,6 +19,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--reference", metavar="CSV", help="reference.csv: draw the reference controllers' levels")
     p.add_argument("--peer", metavar="CSV", help="peer.csv: draw the peer learners' held-out success (success only)")
     p.add_argument("--configuration", metavar="NAME", help="with --peer: the configuration's rows (literal, ...)")
+    p.add_argument("--out-source", metavar="CSV", help="write the figure's source data there and draw from that file")
     p.add_argument("--out-png", required=True, metavar="PATH")
     p.add_argument("--out-svg", required=True, metavar="PATH")
     p.set_defaults(func=run)
@@ -26,7 +27,7 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config, command="figure")
-    from replication.analysis import aggregate, curves
+    from replication.analysis import aggregate, curves, source_data
     from replication.outputs import save_figure
 
     episodes = aggregate.load_episodes(args.episodes)
@@ -39,7 +40,8 @@ def run(args: argparse.Namespace) -> int:
         if args.kind != "success" or not args.configuration:
             raise ConfigError("--peer: expected --kind success and a --configuration naming the peer table's rows")
         peers = peer_table.peer_rows(args.peer, args.configuration, PEER_LEARNERS)
-    fig = curves.render(episodes, args.kind, cfg["stats"], cfg["variants"], references, peers)
+    source = curves.source_data(episodes, args.kind, cfg["stats"], cfg["variants"], references, peers)
+    fig = curves.draw(source_data.through(source, args.out_source, curves.SOURCE_COLUMNS), args.kind)
     save_figure(fig, args.out_png, args.out_svg)
     print(f"{args.kind} figure -> {args.out_png}, {args.out_svg}")
     return 0

@@ -38,6 +38,7 @@ def add_parser(subparsers) -> None:
         p.add_argument(f"--out-adds-{ext}", metavar="PATH", help=f"critic_adds.{ext} (with --control)")
     p.add_argument("--out-csv", required=True, metavar="PATH")
     p.add_argument("--out-md", required=True, metavar="PATH")
+    p.add_argument("--out-source", metavar="CSV", help="write the chart's source data there and draw from that file")
     p.add_argument("--out-png", required=True, metavar="PATH")
     p.add_argument("--out-svg", required=True, metavar="PATH")
     p.set_defaults(func=run)
@@ -86,7 +87,11 @@ def run(args: argparse.Namespace) -> int:
     summary = screening.with_departures(pd.DataFrame(rows, columns=screening.COLUMNS), departed)
     write_text(args.out_csv, screening.to_csv(summary))
     write_text(args.out_md, screening.to_markdown(summary, references))
-    save_figure(screening.render(pd.concat(seeds, ignore_index=True), references), args.out_png, args.out_svg)
+    from replication.analysis import source_data
+
+    ranked = screening.source_data(pd.concat(seeds, ignore_index=True), references)
+    ranked = source_data.through(ranked, args.out_source, screening.SOURCE_COLUMNS)
+    save_figure(screening.draw(ranked), args.out_png, args.out_svg)
     if controls:
         from replication.analysis import critic_adds
 

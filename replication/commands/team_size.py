@@ -20,6 +20,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--run", required=True, nargs="+", metavar="N:DIR")
     for name in ("csv", "md", "effects", "png", "svg"):
         p.add_argument(f"--out-{name}", required=True, metavar="PATH")
+    p.add_argument("--out-source", metavar="CSV", help="write the chart's source data there and draw from that file")
     p.set_defaults(func=run)
 
 
@@ -68,6 +69,9 @@ def run(args: argparse.Namespace) -> int:
     write_text(args.out_csv, team_size.to_csv(table))
     write_text(args.out_effects, team_size.to_csv(effect))
     write_text(args.out_md, team_size.to_markdown(table, effect, grown, references, note))
-    save_figure(team_size.render(table, references), args.out_png, args.out_svg)
+    from replication.analysis import source_data
+
+    chart = source_data.through(team_size.source_data(table, references), args.out_source, team_size.SOURCE_COLUMNS)
+    save_figure(team_size.draw(chart), args.out_png, args.out_svg)
     print(f"team sizes {sorted(teams)}: advantage grows with N: {grown['verdict']} -> {args.out_md}")
     return 0

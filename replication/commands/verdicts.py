@@ -70,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
     long = verdicts.with_replicates(verdicts.matrix(regimes), replicates)
     write_text(args.out_md, verdicts.to_markdown(long))
     write_text(args.out_csv, verdicts.to_csv(long))
-    if args.out_png or args.out_svg:
-        save_figure(forest.render(long), args.out_png, args.out_svg)
+    if args.out_png or args.out_svg:  # verdicts.csv is the forest plot's source data: drawn from the file
+        save_figure(forest.render(verdicts.read(args.out_csv)), args.out_png, args.out_svg)
     print(f"{long['claim'].nunique()} rows x {len(regimes)} regimes -> {args.out_md}")
     return 0

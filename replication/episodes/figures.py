@@ -21,7 +21,9 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
+from replication.analysis import source_data
 from replication.episodes.traces import (
     NEAR_GAP_PX,
     EpisodeTrace,
@@ -69,44 +71,85 @@ def episode_figure(
     out_svg: str | Path | None,
     episode: int = 0,
     variant: str | None = None,
+    out_source: str | Path | None = None,
 ) -> dict:
     """Fig. 1: the world of one evaluation episode with the trained policy's UAV trajectories."""
     run, trace = _episode(cfg, run_dir, episode, variant)
-    save_figure(draw_episode(run, trace), out_png, out_svg)
+    source = source_data.through(episode_source(run, trace), out_source, EPISODE_COLUMNS)
+    save_figure(draw_episode(source), out_png, out_svg)
     return {"env_seed": trace.env_seed, "steps": trace.steps, "outcome": trace.outcome}
 
 
-def _draw_world(ax, p, trace: EpisodeTrace) -> None:
+EPISODE_COLUMNS = ["element", "i", "t", "x", "y", "r", "text"]
+
+
+def episode_source(run: LoadedRun, trace: EpisodeTrace) -> pd.DataFrame:
+    """What Fig. 1 plots: the world (width, height, UAV radius), the obstacles and the target (x, y, r), each
+    UAV's path (its positions s_0..s_T) and final heading (in r), and the episode's labels."""
+    p = run.params
+    rows = [
+        {"element": "world", "x": p.world_width, "y": p.world_height, "r": p.uav_radius},
+        *({"element": "obstacle", "i": m, "x": ox, "y": oy, "r": r} for m, (ox, oy, r) in enumerate(trace.obstacles)),
+        {"element": "target", "x": trace.target[0], "y": trace.target[1], "r": trace.target[2]},
+        {"element": "variant", "text": run.agent.variant},
+        {"element": "outcome", "i": trace.env_seed, "t": trace.steps, "r": trace.episode_return, "text": trace.outcome},
+    ]
+    positions = trace.positions
+    for i in range(positions.shape[1]):
+        rows += [{"element": "path", "i": i, "t": t, "x": x, "y": y} for t, (x, y) in enumerate(positions[:, i])]
+        rows.append({"element": "heading", "i": i, "r": trace.states[-1, i, 3]})
+    return pd.DataFrame(rows, columns=EPISODE_COLUMNS)
+
+
+def _draw_world(ax, source: pd.DataFrame) -> None:
     """The world rectangle, the numbered obstacles and the target."""
     from matplotlib.patches import Circle, Rectangle
 
-    ax.add_patch(Rectangle((0, 0), p.world_width, p.world_height, facecolor="white", edgecolor="0.2", lw=1.0, zorder=0))
-    for m, (ox, oy, r) in enumerate(trace.obstacles):
-        ax.add_patch(Circle((ox, oy), r, facecolor=_rgb(OBSTACLE_COLOR), edgecolor="0.35", lw=0.6, zorder=2))
-        ax.annotate(str(m + 1), (ox, oy), ha="center", va="center", fontsize=7, color="white", zorder=3)
-    tx, ty, tr = trace.target
+    world = _one(source, "world")
+    ax.add_patch(Rectangle((0, 0), world.x, world.y, facecolor="white", edgecolor="0.2", lw=1.0, zorder=0))
+    for m, row in enumerate(_rows(source, "obstacle").itertuples()):
+        ax.add_patch(Circle((row.x, row.y), row.r, facecolor=_rgb(OBSTACLE_COLOR), edgecolor="0.35", lw=0.6, zorder=2))
+        ax.annotate(str(m + 1), (row.x, row.y), ha="center", va="center", fontsize=7, color="white", zorder=3)
+    target = _one(source, "target")
     ax.add_patch(
-        Circle((tx, ty), tr, facecolor=(*_rgb(TARGET_COLOR), 0.35), edgecolor=_rgb(TARGET_COLOR), lw=1.5, zorder=1)
+        Circle(
+            (target.x, target.y),
+            target.r,
+            facecolor=(*_rgb(TARGET_COLOR), 0.35),
+            edgecolor=_rgb(TARGET_COLOR),
+            lw=1.5,
+            zorder=1,
+        )
     )
 
 
-def _draw_paths(ax, p, trace: EpisodeTrace) -> list:
+def _rows(source: pd.DataFrame, element: str) -> pd.DataFrame:
+    return source[source["element"] == element]
+
+
+def _one(source: pd.DataFrame, element: str):
+    return next(_rows(source, element).itertuples())
+
+
+def _draw_paths(ax, source: pd.DataFrame) -> list:
     """Each UAV's path from its start (hollow) to its end (filled, with a heading arrow); its legend handles."""
     from matplotlib.lines import Line2D
     from matplotlib.patches import Circle
 
-    positions = trace.positions
+    radius = _one(source, "world").r
+    paths, headings = _rows(source, "path"), _rows(source, "heading").set_index("i")["r"]
     handles = []
-    for i in range(positions.shape[1]):
+    for i, part in paths.groupby("i", sort=True):
+        i = int(i)
         color = _rgb(UAV_COLORS[i % len(UAV_COLORS)])
-        xy = positions[:, i]
+        xy = part[["x", "y"]].to_numpy(dtype=float)
         ax.plot(xy[:, 0], xy[:, 1], color=color, lw=1.4, zorder=4)
-        ax.add_patch(Circle(xy[0], p.uav_radius, facecolor="white", edgecolor=color, lw=1.4, zorder=5))
-        ax.add_patch(Circle(xy[-1], p.uav_radius, facecolor=color, edgecolor="black", lw=0.6, zorder=6))
-        psi = trace.states[-1, i, 3]
+        ax.add_patch(Circle(xy[0], radius, facecolor="white", edgecolor=color, lw=1.4, zorder=5))
+        ax.add_patch(Circle(xy[-1], radius, facecolor=color, edgecolor="black", lw=0.6, zorder=6))
+        psi = headings[i]
         ax.annotate(
             "",
-            xy=xy[-1] + 2.5 * p.uav_radius * np.array([np.cos(psi), np.sin(psi)]),
+            xy=xy[-1] + 2.5 * radius * np.array([np.cos(psi), np.sin(psi)]),
             xytext=xy[-1],
             arrowprops={"arrowstyle": "-|>", "color": color, "lw": 1.2},
             zorder=7,
@@ -120,25 +163,25 @@ def _draw_paths(ax, p, trace: EpisodeTrace) -> list:
     ]
 
 
-def draw_episode(run: LoadedRun, trace: EpisodeTrace):
-    """The matplotlib ``Figure`` of ``episode_figure``."""
+def draw_episode(source: pd.DataFrame):
+    """The matplotlib ``Figure`` of ``episode_figure``, from its source data alone."""
     from matplotlib import rc_context
     from matplotlib.figure import Figure
 
-    p = run.params
+    world, episode = _one(source, "world"), _one(source, "outcome")
     with rc_context(_RC):
         fig = Figure(figsize=(8.0, 6.6))
         ax = fig.subplots()
-        _draw_world(ax, p, trace)
-        handles = _draw_paths(ax, p, trace)
-        ax.set_xlim(0, p.world_width)
-        ax.set_ylim(p.world_height, 0)  # y down, as the env draws its frames
+        _draw_world(ax, source)
+        handles = _draw_paths(ax, source)
+        ax.set_xlim(0, world.x)
+        ax.set_ylim(world.y, 0)  # y down, as the env draws its frames
         ax.set_aspect("equal")
         ax.set_xlabel("x (px)")
         ax.set_ylabel("y (px, pointing down)")
         ax.set_title(
-            f"{run.agent.variant} policy, held-out env seed {trace.env_seed}: "
-            f"{trace.outcome.replace('_', ' ')} after {trace.steps} steps (return {trace.episode_return:.1f})"
+            f"{_one(source, 'variant').text} policy, held-out env seed {int(episode.i)}: "
+            f"{episode.text.replace('_', ' ')} after {int(episode.t)} steps (return {episode.r:.1f})"
         )
         ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=len(handles), frameon=False)
         fig.tight_layout()
@@ -157,11 +200,12 @@ def attention_figure(
     out_png: str | Path | None,
     out_svg: str | Path | None,
     episode: int = 0,
+    out_source: str | Path | None = None,
 ) -> dict:
     """How each UAV's attention over the others changes along one evaluation episode, per head."""
     run, trace = _episode(cfg, run_dir, episode, None, needs_attention=True)
-    fig = draw_attention(run, trace)
-    save_figure(fig, out_png, out_svg)
+    source = source_data.through(attention_source(run, trace), out_source, ATTENTION_COLUMNS)
+    save_figure(draw_attention(source), out_png, out_svg)
     heads = run.agent.params.attention_heads
     return {"env_seed": trace.env_seed, "steps": trace.steps, "outcome": trace.outcome, "heads": heads}
 
@@ -206,15 +250,51 @@ def _attention_legend(fig, n: int) -> None:
     fig.legend(handles=handles, loc="lower center", ncol=3, frameon=False)
 
 
-def draw_attention(run: LoadedRun, trace: EpisodeTrace):
-    """The matplotlib ``Figure`` of ``attention_figure``."""
+ATTENTION_COLUMNS = ["element", "step", "head", "i", "j", "value", "text"]
+
+
+def attention_source(run: LoadedRun, trace: EpisodeTrace) -> pd.DataFrame:
+    """What the attention figure plots: UAV i's weight on UAV j per head and step (``weight``), each UAV's nearest
+    edge-to-edge gap per step (``gap``: the near-collision shading), the steps a UAV is inside the target
+    (``reached``), and the episode's labels (``episode``: env seed in ``value``, outcome in ``text``)."""
+    weights = attention_weights(run.agent, trace)  # (T, heads, N, N)
+    n_steps, heads, n, _ = weights.shape
+    rows = [{"element": "episode", "value": trace.env_seed, "text": trace.outcome}]
+    rows += [
+        {"element": "weight", "step": t + 1, "head": h, "i": i, "j": j, "value": weights[t, h, i, j]}
+        for h in range(heads)
+        for i in range(n)
+        for j in range(n)
+        if j != i
+        for t in range(n_steps)
+    ]
+    nearest = nearest_gaps(run.params, trace)  # (T, N)
+    rows += [
+        {"element": "gap", "step": t + 1, "i": i, "value": nearest[t, i]} for i in range(n) for t in range(n_steps)
+    ]
+    rows += [{"element": "reached", "step": t + 1} for t in np.flatnonzero(inside_target(trace).any(axis=1))]
+    return pd.DataFrame(rows, columns=ATTENTION_COLUMNS)
+
+
+def draw_attention(source: pd.DataFrame):
+    """The matplotlib ``Figure`` of ``attention_figure``, from its source data alone."""
     from matplotlib import rc_context
     from matplotlib.figure import Figure
 
-    weights = attention_weights(run.agent, trace)  # (T, heads, N, N)
-    _, heads, n, _ = weights.shape
-    nearest = nearest_gaps(run.params, trace)  # (T, N)
-    marks = (np.flatnonzero(inside_target(trace).any(axis=1)), trace.outcome.startswith("collision"))
+    episode = _one(source, "episode")
+    gaps = _rows(source, "gap")
+    n_steps, n = int(gaps["step"].max()), int(gaps["i"].max()) + 1
+    weight_rows = _rows(source, "weight")
+    heads = int(weight_rows["head"].max()) + 1
+    weights = np.zeros((n_steps, heads, n, n))
+    index = [weight_rows[c].to_numpy(dtype=np.int64) for c in ("step", "head", "i", "j")]
+    weights[index[0] - 1, index[1], index[2], index[3]] = weight_rows["value"].to_numpy(dtype=float)
+    nearest = np.zeros((n_steps, n))
+    nearest[gaps["step"].to_numpy(dtype=np.int64) - 1, gaps["i"].to_numpy(dtype=np.int64)] = gaps["value"].to_numpy(
+        dtype=float
+    )
+    reached = _rows(source, "reached")["step"].to_numpy(dtype=np.int64) - 1
+    marks = (reached, episode.text.startswith("collision"))
     with rc_context(_RC):
         fig = Figure(figsize=(3.6 * heads + 0.6, 2.0 * n + 0.9))
         axes = fig.subplots(n, heads, sharex=True, sharey=True, squeeze=False)
@@ -231,8 +311,8 @@ def draw_attention(run: LoadedRun, trace: EpisodeTrace):
                     ax.set_xlabel("step")
         _attention_legend(fig, n)
         fig.suptitle(
-            f"Attention critic weights (twin 0), held-out env seed {trace.env_seed}\n"
-            f"{trace.outcome.replace('_', ' ')} after {trace.steps} steps"
+            f"Attention critic weights (twin 0), held-out env seed {int(episode.value)}\n"
+            f"{episode.text.replace('_', ' ')} after {n_steps} steps"
         )
         fig.tight_layout(rect=(0, 0.07, 1, 1))
     return fig

@@ -1,0 +1,55 @@
+"""A figure's source data: the plotted values in a tidy CSV beside it, from which alone the figure is drawn.
+
+Floats are written in their shortest round-trip form, which pandas (3.x) parses back to the same float64, so a
+figure drawn from the file is the figure drawn from the values in memory, to the byte (tests/test_redraw.py).
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+from pathlib import Path
+
+import pandas as pd
+
+from replication.errors import RunFileError
+from replication.outputs import write_text
+
+SUFFIX = ".source.csv"  # <stem>.source.csv beside <stem>.png and <stem>.svg
+
+
+def path_for(figure: str | Path) -> Path:
+    """The source data file of a figure (its PNG or SVG path)."""
+    figure = Path(figure)
+    return figure.with_name(figure.stem + SUFFIX)
+
+
+def text(frame: pd.DataFrame) -> str:
+    buffer = io.StringIO()
+    frame.to_csv(buffer, index=False, lineterminator="\n")
+    return buffer.getvalue()
+
+
+def write(frame: pd.DataFrame, path: str | Path) -> None:
+    write_text(path, text(frame))
+
+
+def through(frame: pd.DataFrame, path: str | Path | None, columns: Sequence[str]) -> pd.DataFrame:
+    """The source data as the figure is drawn from it: written to ``path`` and read back, or as it is without one."""
+    if path is None:
+        return frame
+    write(frame, path)
+    return read(path, columns)
+
+
+def read(path: str | Path, columns: Sequence[str]) -> pd.DataFrame:
+    """A source data file back, exactly as written; RunFileError naming the file if it is not one of ``columns``."""
+    path = Path(path)
+    if not path.is_file():
+        raise RunFileError(f"{path}: no such source data file (the figure's plotted values)")
+    frame = pd.read_csv(path, keep_default_na=False, na_values=[""])
+    if list(frame.columns) != list(columns):
+        raise RunFileError(
+            f"{path}: columns {', '.join(frame.columns)}, expected {', '.join(columns)} (the figure's source schema)"
+        )
+    return frame
