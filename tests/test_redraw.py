@@ -47,7 +47,7 @@ def test_a_changed_plotted_value_is_caught_naming_its_figure(smoke_dag, tmp_path
     figures = tmp_path / "figures"
     shutil.copytree(smoke_dag / SMOKE_FIGURES, figures)
     source = figures / "fig3_reward.source.csv"
-    table = pd.read_csv(source, float_precision="round_trip", keep_default_na=False, na_values=[""])
+    table = pd.read_csv(source, keep_default_na=False, na_values=[""])
     points = table.index[table["element"] == "curve"]
     table.loc[points[0], "y"] += 5.0
     source.write_text(table.to_csv(index=False, lineterminator="\n"))
@@ -66,3 +66,15 @@ def test_a_folder_without_source_data_and_a_bad_source_file_are_refused_in_one_l
     result = _redraw(str(tmp_path / "old"))
     assert result.returncode != 0
     assert "columns element, name, expected element, name, x, y, low, high, n" in result.stderr
+
+
+def test_source_data_reads_back_the_very_floats_it_wrote(tmp_path):
+    import numpy as np
+
+    from replication.analysis import source_data
+
+    values = np.random.default_rng(0).normal(size=5000) * 10.0 ** np.random.default_rng(1).integers(-8, 8, 5000)
+    frame = pd.DataFrame({"name": ["a"] * 5000, "y": values})
+    source_data.write(frame, tmp_path / "f.source.csv")
+    back = source_data.read(tmp_path / "f.source.csv", ["name", "y"])
+    assert (back["y"].to_numpy() == values).all()
