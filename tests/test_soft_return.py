@@ -30,7 +30,7 @@ def test_a_policy_s_soft_return_is_its_reward_and_entropy_parts_and_the_table_ha
     assert whole["episodes"] == 3
     assert whole["soft_return"] == pytest.approx(whole["reward_part"] + whole["entropy_part"])
     assert whole["q_bias"] == pytest.approx(whole["q_predicted"] - whole["q_realised"])
-    assert np.isfinite(whole[["q_predicted", "q_realised"]].astype(float)).all()
+    assert np.isfinite(whole[["q_predicted", "q_realised"]].astype(float)).all() and -1 <= whole["q_corr"] <= 1
     demonstrated = table[table["policy"].str.startswith("demonstrated")]
     assert demonstrated["entropy_part"].isna().all() and demonstrated["reward_part"].notna().all()
     again = soft_return.measure({"untrained": (agent, cfg)}, [1, 2, 3], demonstrated=cfg)

@@ -40,19 +40,23 @@ def run(args: argparse.Namespace) -> int:
     configs = {name: config.load([run_config], command="train") for name, run_config, _ in named}
     demonstrated = config.load([args.demonstrated], command="train") if args.demonstrated else None
 
+    import torch
+
     from replication.analysis.formats import csv_text, format_number
     from replication.episodes import soft_return
     from replication.episodes.evaluation import held_out_seeds
     from replication.learn.model import load_model
     from replication.outputs import write_text
 
+    torch.set_num_threads(1)  # bits depend on the thread count (as in training); small forward passes gain nothing
     policies = {name: (load_model(model), configs[name]) for name, _, model in named}
     any_cfg = next(iter(configs.values()), demonstrated)
     seeds = held_out_seeds(any_cfg["train"]["eval_episodes"])[: args.episodes]
     table = soft_return.measure(policies, seeds, demonstrated)
     write_text(args.out_csv, csv_text(table))
     header = (
-        "| policy | outcome | episodes | steps | reward part | entropy part | soft return | Q | realised | Q bias |"
+        "| policy | outcome | episodes | steps | reward part | entropy part | soft return | Q | realised | Q bias "
+        "| Q vs realised, corr. |"
     )
     lines = [
         "# Under SAC's objective: soft return from the start, and the critic's Q against what followed",
@@ -61,10 +65,10 @@ def run(args: argparse.Namespace) -> int:
         "episodes (replication/episodes/soft_return.py says what each column is).",
         "",
         header,
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in table.itertuples():
-        cells = (r.steps, r.reward_part, r.entropy_part, r.soft_return, r.q_predicted, r.q_realised, r.q_bias)
+        cells = (r.steps, r.reward_part, r.entropy_part, r.soft_return, r.q_predicted, r.q_realised, r.q_bias, r.q_corr)
         lines.append(f"| {r.policy} | {r.outcome} | {r.episodes} | " + " | ".join(map(format_number, cells)) + " |")
     write_text(args.out_md, "\n".join(lines) + "\n")
     print(f"soft return of {len(policies)} policies on {len(seeds)} layouts -> {args.out_csv}, {args.out_md}")

@@ -6,7 +6,9 @@ on held-out layouts in its training env, and each episode gives:
 - ``reward_part`` and ``entropy_part``: the two halves of the soft return from the start, mean over agents;
 - the critic's fit: at every visited step, min_k Q_k(o_t, a_t)_i against what followed, the realised
   scale * r_t + sum_{k>t} gamma^(k-t) (scale * r_k - alpha log pi_k) (Q's own target, without the entropy of
-  a_t); an episode cut by the step limit lacks its tail there, so its realised values are too low.
+  a_t), as means (``q_predicted``, ``q_realised``, their difference ``q_bias``) and as the correlation over
+  every visited step and agent (``q_corr``: does the critic tell the better states from the worse?); an
+  episode cut by the step limit lacks its tail there, so its realised values are too low.
 The scripted controller flown with the training's noise (the demonstrated behaviour) gets the reward part only:
 it has no log-probability.
 """
@@ -38,6 +40,7 @@ COLUMNS = [
     "q_predicted",
     "q_realised",
     "q_bias",
+    "q_corr",
 ]
 
 
@@ -87,6 +90,8 @@ def policy_episode(agent: SAC, env: MultiUAVEnv, env_seed: int, cfg: Mapping) ->
         "entropy_part": float((discount * entropies).sum(axis=0).mean()),
         "q_predicted": float(predicted.mean()),
         "q_realised": float(realised.mean()),
+        "predicted": predicted.ravel(),
+        "realised": realised.ravel(),
     }
 
 
@@ -113,6 +118,8 @@ def demonstrated_episode(env: MultiUAVEnv, env_seed: int, cfg: Mapping, rng: np.
         "entropy_part": nan,
         "q_predicted": nan,
         "q_realised": nan,
+        "predicted": np.array([]),
+        "realised": np.array([]),
     }
 
 
@@ -122,6 +129,7 @@ def summarise(policy: str, episodes: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for outcome, part in groups:
         means = part[["steps", "reward_part", "entropy_part", "q_predicted", "q_realised"]].mean()
+        predicted, realised = np.concatenate(part["predicted"].tolist()), np.concatenate(part["realised"].tolist())
         rows.append(
             {
                 "policy": policy,
@@ -130,6 +138,7 @@ def summarise(policy: str, episodes: pd.DataFrame) -> pd.DataFrame:
                 **means.to_dict(),
                 "soft_return": means["reward_part"] + means["entropy_part"],
                 "q_bias": means["q_predicted"] - means["q_realised"],
+                "q_corr": float(np.corrcoef(predicted, realised)[0, 1]) if len(predicted) > 2 else float("nan"),
             }
         )
     return pd.DataFrame(rows, columns=COLUMNS)
