@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 from conftest import ROOT, copy_repo, snakemake
 
-from replication import redraw
+from replication.commands import redraw
 
 SMOKE_FIGURES = "results/smoke/figures"
 
@@ -71,7 +71,7 @@ def test_a_folder_without_source_data_and_a_bad_source_file_are_refused_in_one_l
 def test_source_data_reads_back_the_very_floats_it_wrote(tmp_path):
     import numpy as np
 
-    from replication.analysis import source_data
+    from replication import source_data
 
     values = np.random.default_rng(0).normal(size=5000) * 10.0 ** np.random.default_rng(1).integers(-8, 8, 5000)
     frame = pd.DataFrame({"name": ["a"] * 5000, "y": values})

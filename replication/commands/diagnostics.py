@@ -20,7 +20,8 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config, command="diagnostics-figure")
-    from replication.analysis import diagnostics, source_data
+    from replication import source_data
+    from replication.analysis import diagnostics
     from replication.outputs import save_figure
 
     source = diagnostics.source_data(diagnostics.load(args.runs), cfg["stats"], cfg["variants"])

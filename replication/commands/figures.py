@@ -27,7 +27,8 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config, command="figure")
-    from replication.analysis import aggregate, curves, source_data
+    from replication import source_data
+    from replication.analysis import aggregate, curves
     from replication.outputs import save_figure
 
     episodes = aggregate.load_episodes(args.episodes)

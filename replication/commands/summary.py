@@ -87,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
     summary = screening.with_departures(pd.DataFrame(rows, columns=screening.COLUMNS), departed)
     write_text(args.out_csv, screening.to_csv(summary))
     write_text(args.out_md, screening.to_markdown(summary, references))
-    from replication.analysis import source_data
+    from replication import source_data
 
     ranked = screening.source_data(pd.concat(seeds, ignore_index=True), references)
     ranked = source_data.through(ranked, args.out_source, screening.SOURCE_COLUMNS)

@@ -69,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
     write_text(args.out_csv, team_size.to_csv(table))
     write_text(args.out_effects, team_size.to_csv(effect))
     write_text(args.out_md, team_size.to_markdown(table, effect, grown, references, note))
-    from replication.analysis import source_data
+    from replication import source_data
 
     chart = source_data.through(team_size.source_data(table, references), args.out_source, team_size.SOURCE_COLUMNS)
     save_figure(team_size.draw(chart), args.out_png, args.out_svg)

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from replication.analysis import source_data
+from replication import source_data
 from replication.episodes.traces import (
     NEAR_GAP_PX,
     EpisodeTrace,
