@@ -5,3 +5,4 @@ departures:
   train.demonstrations: "successful, collision-free transitions in the replay from the start, which 300 episodes of exploration rarely find"
   sac.demonstration_bc: "the critic alone does not teach the actor to leave the straight line; the demonstrated actions do"
   sac.demonstration_bc_q_filter: "the critic decides where imitating is worth it (Nair et al. 2018)"
+variants: [attention, baseline]

@@ -6,3 +6,4 @@ departures:
   sac.demonstration_bc: "the critic alone does not teach the actor to leave the straight line; the demonstrated actions do"
   sac.demonstration_bc_q_filter: "the critic decides where imitating is worth it (Nair et al. 2018)"
   sac.demonstration_bc_until: "after the demonstrations have shown the way, the final policy is SAC's own"
+variants: [attention, baseline]
