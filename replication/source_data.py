@@ -47,9 +47,14 @@ def read(path: str | Path, columns: Sequence[str]) -> pd.DataFrame:
     path = Path(path)
     if not path.is_file():
         raise RunFileError(f"{path}: no such source data file (the figure's plotted values)")
-    frame = pd.read_csv(path, keep_default_na=False, na_values=[""])
+    return parse(path, columns, str(path))
+
+
+def parse(source: str | Path | io.BytesIO, columns: Sequence[str], name: str) -> pd.DataFrame:
+    """Source data from a file or its bytes (``name`` says where from); RunFileError if not one of ``columns``."""
+    frame = pd.read_csv(source, keep_default_na=False, na_values=[""])
     if list(frame.columns) != list(columns):
         raise RunFileError(
-            f"{path}: columns {', '.join(frame.columns)}, expected {', '.join(columns)} (the figure's source schema)"
+            f"{name}: columns {', '.join(frame.columns)}, expected {', '.join(columns)} (the figure's source schema)"
         )
     return frame

@@ -28,7 +28,8 @@ from replication.outputs import write_text
 SPEC = "paper/spec.yaml"
 SPEC_ENTRIES = rs.load_spec(SPEC)
 SCENARIO_DIR = "paper/scenarios"
-CURVES = {"fig3_reward": "reward", "fig4_steps": "steps", "success_rate": "success"}  # file stem -> --kind
+# file stem -> --kind; replication.analysis.curves.FIGURE_STEMS (not imported: matplotlib would slow every parse)
+CURVES = {"fig3_reward": "reward", "fig4_steps": "steps", "success_rate": "success"}
 EPISODE_FIGURES = {"fig1_episode": "episode-figure", "attention_weights": "attention-figure"}  # stem -> command
 SLICED = [c for c in rc.SECTIONS if rc.SECTIONS[c] != rc.RUN_SECTIONS]  # commands fed a <results>/config/ file
 REPORT_FIGURES = "Figures"

@@ -60,3 +60,52 @@ def test_a_tolerance_hides_small_changes_and_a_bad_revision_is_one_line(repo):
     assert "0 number(s) changed" in _diff(repo, "HEAD~1", "HEAD", "--tolerance", "2").stdout
     result = _diff(repo, "no-such-rev")
     assert result.returncode == 2 and result.stderr.strip().startswith("error: no-such-rev: neither a folder nor")
+
+
+def _curve_source(shift: float) -> pd.DataFrame:
+    """A success-rate figure's source data: the settings rows and one attention curve of four bins."""
+    from replication.analysis import curves
+
+    rows = [{"element": "setting", "name": n, "y": v} for n, v in zip(curves.SETTINGS, (40, 10, 100), strict=True)]
+    rows += [
+        {
+            "element": "curve",
+            "name": "attention",
+            "x": x,
+            "y": y + shift,
+            "low": y + shift - 0.1,
+            "high": y + shift + 0.1,
+            "n": 2,
+        }
+        for x, y in zip((10, 20, 30, 40), (0.2, 0.4, 0.5, 0.6), strict=True)
+    ]
+    return pd.DataFrame(rows, columns=curves.SOURCE_COLUMNS)
+
+
+def test_a_changed_curve_figure_is_drawn_over_its_old_source_data_in_grey(tmp_path):
+    import numpy as np
+    from PIL import Image
+
+    from replication import source_data
+    from replication.analysis import curves
+    from replication.outputs import save_figure
+
+    repo = tmp_path / "repo"
+    folder = repo / "figures" / "study"
+    folder.mkdir(parents=True)
+    _git(repo, "init", "-q")
+    for message, shift in (("old", 0.0), ("new", 0.3)):
+        source = _curve_source(shift)
+        source_data.write(source, folder / "success_rate.source.csv")
+        save_figure(curves.draw(source, "success"), folder / "success_rate.png", None)
+        _git(repo, "add", "-A")
+        _git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q", "-m", message)
+    result = _diff(repo, "HEAD~1", "HEAD")
+    assert result.returncode == 0, result.stderr
+    assert "0 number(s) changed, 1 figure(s) changed" in result.stdout, "source data shows as the figure, not numbers"
+    report = (repo / "results/diff/report.md").read_text()
+    assert "`figures/study/success_rate.png`: new over HEAD~1 (grey)" in report
+    overlay = np.asarray(Image.open(repo / "results/diff/images/figures/study/success_rate.png").convert("RGB"))
+    plain = np.asarray(Image.open(folder / "success_rate.png").convert("RGB"))
+    grey = np.all(overlay == 153, axis=2).sum()  # matplotlib's "0.6"
+    assert overlay.shape == plain.shape and grey > 100 and grey > 10 * np.all(plain == 153, axis=2).sum()

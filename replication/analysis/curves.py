@@ -140,6 +140,7 @@ def draw_levels(ax, levels: Sequence[tuple[float, str, dict]]) -> None:
         )
 
 
+FIGURE_STEMS = {"fig3_reward": "reward", "fig4_steps": "steps", "success_rate": "success"}  # file stem -> kind
 SOURCE_COLUMNS = ["element", "name", "x", "y", "low", "high", "n"]
 SETTINGS = ("episodes", "bin_episodes", "bootstrap_samples")  # the source's `setting` rows: the axes and titles
 
@@ -219,8 +220,26 @@ def render(
     return draw(source_data(episodes, kind, stats_cfg, order, references, peers), kind)
 
 
-def draw(source: pd.DataFrame, kind: str) -> Figure:
-    """The figure of ``kind`` from its source data alone (``source_data``, or its CSV read back)."""
+UNDERLAY_COLOR = "0.6"  # an earlier revision's curves, drawn beneath the current ones (``diff``)
+
+
+def _draw_underlay(ax, underlay: pd.DataFrame, label: str) -> None:
+    """Every curve of ``underlay`` in grey (its band lighter), one legend entry for them all."""
+    for k, curve in enumerate(_source_curves(underlay)):
+        ax.fill_between(curve.ends, curve.low, curve.high, color=UNDERLAY_COLOR, alpha=0.15, linewidth=0)
+        ax.plot(
+            curve.ends,
+            curve.mean,
+            color=UNDERLAY_COLOR,
+            linestyle=(STYLES.get(curve.variant) or {"linestyle": ":"})["linestyle"],
+            linewidth=1.4,
+            label=label if k == 0 else None,
+        )
+
+
+def draw(source: pd.DataFrame, kind: str, underlay: pd.DataFrame | None = None, underlay_label: str = "") -> Figure:
+    """The figure of ``kind`` from its source data alone (``source_data``, or its CSV read back); with
+    ``underlay`` (another revision's source data of the same figure), its curves in grey beneath."""
     spec = KINDS[kind]
     settings = source[source["element"] == "setting"].set_index("name")["y"]
     n_episodes, bin_episodes, samples = (int(settings[name]) for name in SETTINGS)
@@ -229,6 +248,8 @@ def draw(source: pd.DataFrame, kind: str) -> Figure:
         fig = Figure(figsize=SIZE, dpi=DPI)
         FigureCanvasAgg(fig)
         ax = fig.add_subplot()
+        if underlay is not None:
+            _draw_underlay(ax, underlay, underlay_label)
         for k, curve in enumerate(found):
             style = STYLES.get(curve.variant) or {
                 "color": OTHER_COLORS[k % len(OTHER_COLORS)],

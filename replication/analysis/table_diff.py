@@ -75,10 +75,9 @@ def _number(x) -> str:
     return "—" if pd.isna(x) else f"{float(x):.6g}"
 
 
-def to_markdown(
-    old_name: str, new_name: str, found: dict[str, pd.DataFrame], figures: list[tuple[str, str | None]], files: list
-) -> str:
-    """The review report: verdicts that moved first, then rows, numbers and figures that changed."""
+def to_markdown(old_name: str, new_name: str, found: dict[str, pd.DataFrame], figures: list[tuple], files: list) -> str:
+    """The review report: verdicts that moved first, then rows, numbers and figures that changed (each figure:
+    its path, its image in the report's folder or None, and how the image shows the change)."""
     verdicts, numbers, rows = found["verdicts"], found["numbers"], found["rows"]
     lines = [
         f"# What changed: {old_name} → {new_name}",
@@ -110,8 +109,8 @@ def to_markdown(
     lines += ["", "## Figures that changed", ""]
     if not figures:
         lines.append("None.")
-    for path, image in figures:
-        lines += [f"- `{path}`" + (f": old | new | pixel difference ![{path}]({image})" if image else " (no image)")]
+    for path, image, shown in figures:
+        lines += [f"- `{path}`" + (f": {shown} ![{path}]({image})" if image else " (no image)")]
     if files:
         lines += ["", "## Files only on one side", ""]
         lines += [f"- `{path}` ({side})" for path, side in files]

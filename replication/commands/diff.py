@@ -1,10 +1,13 @@
 """``diff A [B]``: what changed in the committed figures folders between two git revisions (B: the work tree by
-default): every verdict that moved, every number of every CSV old -> new, and each changed PNG as old | new | pixel
-difference, in one Markdown report under results/diff/. ``--fail-on-verdict`` exits 1 where a verdict moved."""
+default): every verdict that moved, every number of every table old -> new (figures' source data aside), and each
+changed figure as its curves redrawn over the old ones in grey (where both revisions hold its source data) or else
+as old | new | pixel difference, in one Markdown report under results/diff/. ``--fail-on-verdict`` exits 1 where a
+verdict moved."""
 
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 
 def add_parser(subparsers) -> None:
@@ -22,11 +25,11 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     import io
-    from pathlib import Path
 
     import pandas as pd
 
-    from replication.analysis import table_diff
+    from replication import source_data
+    from replication.analysis import curves, table_diff
     from replication.analysis.pixel_diff import side_by_side
     from replication.errors import ConfigError
     from replication.outputs import write_text
@@ -43,6 +46,8 @@ def run(args: argparse.Namespace) -> int:
         before, after = old.read_bytes(path), new.read_bytes(path)
         if before == after:
             continue
+        if path.endswith(source_data.SUFFIX):
+            continue  # a figure's plotted values: shown by its figure below, not as numbers
         if path.endswith(".csv"):
             parts = table_diff.compare(
                 path, pd.read_csv(io.BytesIO(before)), pd.read_csv(io.BytesIO(after)), args.tolerance
@@ -51,10 +56,16 @@ def run(args: argparse.Namespace) -> int:
                 found[key].append(frame)
         elif path.endswith(".png"):
             image = out / "images" / path
-            side_by_side(before, after, image)
-            figures.append((path, image.relative_to(out).as_posix()))
+            source = source_data.path_for(path).as_posix()
+            if Path(path).stem in curves.FIGURE_STEMS and source in old_files & new_files:
+                overlay(Path(path).stem, old.read_bytes(source), new.read_bytes(source), args.old, image)
+                shown = f"new over {args.old} (grey)"
+            else:
+                side_by_side(before, after, image)
+                shown = "old | new | pixel difference"
+            figures.append((path, image.relative_to(out).as_posix(), shown))
         elif path.endswith(".svg"):
-            figures.append((path, None))
+            figures.append((path, None, None))
     found = {key: pd.concat([table_diff.EMPTY[key], *frames], ignore_index=True) for key, frames in found.items()}
     only = [(p, f"only in {args.old}") for p in sorted(old_files - new_files)]
     only += [(p, f"only in {args.new}") for p in sorted(new_files - old_files)]
@@ -65,3 +76,20 @@ def run(args: argparse.Namespace) -> int:
         f" -> {out / 'report.md'}"
     )
     return 1 if args.fail_on_verdict and moved else 0
+
+
+def overlay(stem: str, old_source: bytes, new_source: bytes, old_name: str, out: Path) -> None:
+    """The curve figure ``stem`` drawn from its new source data over its old one's curves in grey, saved to ``out``."""
+    import io
+
+    from replication import source_data
+    from replication.analysis import curves
+    from replication.outputs import save_figure
+
+    old, new = (
+        source_data.parse(io.BytesIO(data), curves.SOURCE_COLUMNS, f"{name}: {stem}{source_data.SUFFIX}")
+        for data, name in ((old_source, old_name), (new_source, "new"))
+    )
+    figure = curves.draw(new, curves.FIGURE_STEMS[stem], underlay=old, underlay_label=f"{old_name} (grey)")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    save_figure(figure, out, None)

@@ -29,9 +29,7 @@ def _kinds() -> dict:
         return lambda path: curves.draw(read(curves)(path), kind)
 
     return {
-        "fig3_reward": ("fig3_reward.source.csv", curve("reward")),
-        "fig4_steps": ("fig4_steps.source.csv", curve("steps")),
-        "success_rate": ("success_rate.source.csv", curve("success")),
+        **{stem: (f"{stem}.source.csv", curve(kind)) for stem, kind in curves.FIGURE_STEMS.items()},
         "diagnostics": ("diagnostics.source.csv", lambda path: diagnostics.draw(read(diagnostics)(path))),
         "fig1_episode": (
             "fig1_episode.source.csv",
