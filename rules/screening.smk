@@ -1,6 +1,6 @@
 # Comparison stage: with scenarios named in `scenarios`, one summary of all of them in the main figures
 # folder: a screening (`study: screening`: summary.csv, summary.md, and summary_success.png and .svg, the
-# scenarios ranked by final held-out success beside the reference levels) or a team-size study (`study:
+# scenarios ranked by final held-out success beside the reference levels; soft_return.csv and .md on request) or a team-size study (`study:
 # team_size`: the main config and every scenario are teams of N UAVs: summary.csv and .md per N,
 # effect_vs_n.csv, success_vs_n.png and .svg); with `regimes`, the claims' verdicts of several committed figure
 # folders side by side (verdicts.md, verdicts.csv, and the forest plot verdicts.png and .svg).
@@ -43,6 +43,32 @@ if config["study"] == "screening":
             " --out-csv {output.csv} --out-md {output.md} --out-source {output.source}"
             " --out-png {output.png} --out-svg {output.svg} {params.adds}"
             " > {log} 2>&1"
+
+    # Asked for by its file, not part of `scenarios`: every scenario's policies under SAC's own objective, beside the
+    # scripted controller flown as the first demonstrating scenario's demonstrations are (issue 28's diagnosis).
+    DEMONSTRATING = [s for s in NAMED if s.cfg["train"].get("demonstrations", 0)]
+
+    rule soft_return:
+        input:
+            run_configs=[f"{RUNS}/{s.run_hash}/config.yaml" for s in NAMED],
+            models=[f for s in NAMED for f in run_files(s, "model.pt")],
+        output:
+            csv=f"{MAIN.figures}/soft_return.csv",
+            md=f"{MAIN.figures}/soft_return.md",
+        params:
+            policies=" ".join(
+                f"--policy {s.name}/{variant}/seed{seed}:{RUNS}/{s.run_hash}/config.yaml:"
+                f"{RUNS}/{s.run_hash}/{variant}/seed{seed}/model.pt"
+                for s in NAMED
+                for variant in s.cfg["variants"]
+                for seed in s.cfg["seeds"]
+            ),
+            demonstrated=f"--demonstrated {RUNS}/{DEMONSTRATING[0].run_hash}/config.yaml" if DEMONSTRATING else "",
+        log:
+            f"{LOGS}/soft_return.log",
+        shell:
+            "python -m replication soft-return {params.policies} {params.demonstrated}"
+            " --out-csv {output.csv} --out-md {output.md} > {log} 2>&1"
 
 else:
 

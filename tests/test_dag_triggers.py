@@ -196,6 +196,22 @@ def test_the_screening_summary_has_a_row_per_scenario_and_critic_and_redraws_its
     assert {name: (done_dag / name).read_bytes() for name in outputs} == before, "the ranked chart's bytes included"
 
 
+def test_the_soft_return_of_every_screened_policy_is_written_on_request_only(done_dag):
+    write_scenarios(done_dag, tight_stats="stats: {bootstrap_samples: 100}\n", other_seed="stats: {seed: 54321}\n")
+    listing = overlay(done_dag, "screening.yaml", "scenarios: [tight_stats, other_seed]\n")
+    assert "soft_return" not in planned(done_dag, listing, target="scenarios"), "a diagnosis, asked for by its file"
+    target = "results/smoke/figures/soft_return.csv"
+    result = snakemake(done_dag, "-j1", target, *SMOKE, listing)
+    assert "rule train:" not in result.stdout + result.stderr, "it reads the runs the scenarios share"
+    table = pd.read_csv(done_dag / target)
+    smoke = config.load([done_dag / "config.yaml", done_dag / "tests/smoke.yaml"])
+    expected = {
+        f"{s}/{v}/seed{k}" for s in ("tight_stats", "other_seed") for v in smoke["variants"] for k in smoke["seeds"]
+    }
+    assert set(table["policy"]) == expected and table["q_realised"].notna().any()
+    assert (done_dag / "results/smoke/figures/soft_return.md").read_text().startswith("# Under SAC's objective")
+
+
 @pytest.mark.slow
 def test_a_screening_with_a_control_writes_what_the_critic_adds(done_dag):
     scenarios = done_dag / "paper" / "scenarios"
