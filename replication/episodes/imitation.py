@@ -16,8 +16,8 @@ from replication.config import config_hash
 from replication.contracts import FINAL_EVAL_FILE
 from replication.episodes import evaluation
 from replication.learn import imitation
-from replication.learn.train import machine_provenance, write_provenance
 from replication.outputs import write_text
+from replication.provenance import machine_provenance, write_provenance
 
 NAME = "imitation"  # its policy name in final_eval.csv and reference.csv
 

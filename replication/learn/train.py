@@ -12,12 +12,9 @@ import dataclasses
 import json
 import math
 import os
-import platform
-import subprocess
 import sys
 import time
 from collections.abc import Callable, Mapping
-from importlib import metadata
 from pathlib import Path
 
 import gymnasium as gym
@@ -26,7 +23,6 @@ import pandas as pd
 import torch
 from tqdm import tqdm
 
-from replication import numeric_profile
 from replication.config import config_hash
 from replication.contracts import (
     DIAGNOSTICS_FILE,
@@ -35,7 +31,6 @@ from replication.contracts import (
     EVAL_COLUMNS,
     EVAL_FILE,
     MODEL_FILE,
-    PROVENANCE_FILE,
 )
 from replication.errors import CheckpointError, ConfigError, NonFiniteLoss
 from replication.learn.imitation import Demonstrations, with_training_noise
@@ -44,6 +39,7 @@ from replication.learn.replay import NStepWindow, ReplayBuffer
 from replication.learn.sac import SAC, SACParams
 from replication.learn.seeding import derive_seed
 from replication.outputs import atomic_path, write_text
+from replication.provenance import machine_provenance, write_provenance
 from replication.spec import judged
 from replication.world import controllers
 from replication.world.env import MultiUAVEnv
@@ -516,58 +512,6 @@ def rollout(agent: SAC, env: gym.Env, env_seed: int, on_step: Callable | None = 
             on_step(steps, obs, action, float(reward), info)
         if terminated or truncated:
             return total, steps, info
-
-
-def write_provenance(out_dir: Path, provenance: Mapping) -> None:
-    """A run's provenance.json (ours, a peer's or the imitation's), written atomically with sorted keys."""
-    write_text(Path(out_dir) / PROVENANCE_FILE, json.dumps(provenance, indent=1, sort_keys=True) + "\n")
-
-
-def machine_provenance(extra_packages: tuple[str, ...] = ()) -> dict:
-    """Where a run ran: git state, package versions, Python, CPU and torch threads (provenance.json's fields)."""
-    commit, dirty = _git_state()
-    packages = ("torch", "numpy", "gymnasium", "pandas", "replication", *extra_packages)
-    return {
-        "git_commit": commit,
-        "git_dirty": dirty,
-        "packages": {p: _version(p) for p in packages},
-        "python": platform.python_version(),
-        "cpu": _cpu_name(),
-        "cpu_capability": torch.backends.cpu.get_cpu_capability(),
-        "torch_threads": torch.get_num_threads(),
-        "numeric_profile": numeric_profile.in_effect(),
-    }
-
-
-def _version(package: str) -> str | None:
-    try:
-        return metadata.version(package)
-    except metadata.PackageNotFoundError:
-        return None
-
-
-def _cpu_name() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
-
-
-def _git_state() -> tuple[str | None, bool | None]:
-    root = Path(__file__).resolve().parents[2]  # the repository of an editable install
-    try:
-        commit = subprocess.run(
-            ["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, check=True
-        ).stdout.strip()
-        status = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"], cwd=root, capture_output=True, text=True
-        ).stdout
-        return commit, bool(status.strip())
-    except (OSError, subprocess.CalledProcessError):
-        return None, None
 
 
 def run(

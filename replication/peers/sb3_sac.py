@@ -26,8 +26,8 @@ from replication.episodes import evaluation
 from replication.errors import ConfigError
 from replication.learn.sac import AUTO_ALPHA, INITIAL_ALPHA
 from replication.learn.seeding import derive_seed
-from replication.learn.train import machine_provenance, write_provenance
 from replication.outputs import write_text
+from replication.provenance import machine_provenance, write_provenance
 from replication.world.env import MultiUAVEnv
 
 ENTROPY = {  # learner (contracts.PEER_LEARNERS) -> its entropy coefficient: the paper's fixed alpha, or SB3's tuning
