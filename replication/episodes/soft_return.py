@@ -22,7 +22,7 @@ import pandas as pd
 import torch
 
 from replication.errors import ConfigError
-from replication.learn.imitation import with_training_noise
+from replication.learn.exploration import scripted_episode
 from replication.learn.sac import AUTO_ALPHA, SAC
 from replication.learn.seeding import derive_seed
 from replication.world import controllers
@@ -100,14 +100,10 @@ def demonstrated_episode(env: MultiUAVEnv, env_seed: int, cfg: Mapping, rng: np.
     gamma, scale, _, per_agent = _objective(cfg)
     expert = controllers.scripted(env.params)
     bias = np.asarray(cfg["exploration"]["action_bias"], dtype=np.float32)
-    obs, info = env.reset(seed=env_seed)
-    rewards = []
-    while True:
-        action = with_training_noise(expert(obs), rng, cfg["exploration"], bias)
-        obs, reward, terminated, truncated, info = env.step(action)
-        rewards.append(scale * _rewards(reward, info, len(obs), per_agent))
-        if terminated or truncated:
-            break
+    rewards, info = [], {}
+    for step in scripted_episode(env, expert, env_seed, rng, cfg["exploration"], bias):
+        rewards.append(scale * _rewards(step.reward, step.info, len(step.obs), per_agent))
+        info = step.info
     rewards = np.array(rewards)
     discount = gamma ** np.arange(len(rewards))[:, None]
     nan = float("nan")

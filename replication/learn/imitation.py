@@ -18,6 +18,7 @@ import torch
 from torch.nn import functional as F
 
 from replication.learn.actor import Actor
+from replication.learn.exploration import scripted_episode
 from replication.learn.seeding import derive_seed
 from replication.world import controllers
 from replication.world.env import MultiUAVEnv
@@ -34,15 +35,6 @@ class Demonstrations:
     episodes: int
 
 
-def with_training_noise(action: np.ndarray, rng: np.random.Generator, exploration: Mapping, bias) -> np.ndarray:
-    """An expert's action as the training flies it: Gaussian noise, or with the pulse probability a uniform draw
-    plus the speed bias, clipped to [-1, 1] (float32)."""
-    noisy = action + rng.normal(0.0, exploration["noise_std"], size=action.shape)
-    pulse = rng.random(len(action)) < exploration["pulse_prob"]
-    uniform = rng.uniform(-1.0, 1.0, size=action.shape) + bias
-    return np.clip(np.where(pulse[:, None], uniform, noisy), -1.0, 1.0).astype(np.float32)
-
-
 def collect(cfg: Mapping, seed: int, samples: int) -> Demonstrations:
     """``samples`` env steps of ``scripted`` flown with the training's pulse and noise, labelled with its actions."""
     env = MultiUAVEnv(config=cfg["env"])
@@ -52,16 +44,13 @@ def collect(cfg: Mapping, seed: int, samples: int) -> Demonstrations:
     rng = np.random.default_rng(derive_seed(seed, PURPOSE, 0))
     obs_rows, action_rows, episode = [], [], 0
     while len(obs_rows) < samples:
-        obs, _ = env.reset(seed=derive_seed(seed, PURPOSE, 1, episode))
+        steps = scripted_episode(env, expert, derive_seed(seed, PURPOSE, 1, episode), rng, exploration, bias)
         episode += 1
-        done = False
-        while not done and len(obs_rows) < samples:
-            label = expert(obs)
-            flown = with_training_noise(label, rng, exploration, bias)
-            obs_rows.append(obs)
-            action_rows.append(label)
-            obs, _, terminated, truncated, _ = env.step(flown)
-            done = terminated or truncated
+        for step in steps:
+            obs_rows.append(step.obs)
+            action_rows.append(step.label)
+            if len(obs_rows) == samples:
+                break
     return Demonstrations(np.stack(obs_rows), np.stack(action_rows), episode)
 
 

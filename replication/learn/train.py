@@ -33,7 +33,8 @@ from replication.contracts import (
     MODEL_FILE,
 )
 from replication.errors import CheckpointError, ConfigError, NonFiniteLoss
-from replication.learn.imitation import Demonstrations, with_training_noise
+from replication.learn.exploration import scripted_episode, uniform_action, with_training_noise
+from replication.learn.imitation import Demonstrations
 from replication.learn.model import save_model
 from replication.learn.replay import NStepWindow, ReplayBuffer
 from replication.learn.sac import SAC, SACParams
@@ -160,24 +161,15 @@ class Trainer:
         self.demonstrations: Demonstrations | None = None
 
     # ------------------------------------------------------------------ acting
-    def _exploration_action(self, size: int) -> np.ndarray:
-        bias = np.asarray(self.schedule.action_bias)
-        return self.rng.uniform(-1.0, 1.0, size=(size, self.act_dim)) + bias
-
     def _train_action(self, obs: np.ndarray) -> np.ndarray:
+        bias = np.asarray(self.schedule.action_bias)
         if self.env_steps < self.schedule.warmup_steps:
-            action = self._exploration_action(self.n_agents)
-        elif self.schedule.noise_placement == "before_tanh":
-            sample = self.agent.act_before_squash(torch.from_numpy(obs)).numpy()
-            noisy = np.tanh(sample + self.rng.normal(0.0, self.schedule.noise_std, size=sample.shape))
-            pulse = self.rng.random(self.n_agents) < self.schedule.pulse_prob
-            action = np.where(pulse[:, None], self._exploration_action(self.n_agents), noisy)
-        else:
-            policy = self.agent.act(torch.from_numpy(obs)).numpy()
-            noisy = policy + self.rng.normal(0.0, self.schedule.noise_std, size=policy.shape)
-            pulse = self.rng.random(self.n_agents) < self.schedule.pulse_prob
-            action = np.where(pulse[:, None], self._exploration_action(self.n_agents), noisy)
-        return np.clip(action, -1.0, 1.0).astype(np.float32)
+            action = uniform_action(self.rng, (self.n_agents, self.act_dim), bias)
+            return np.clip(action, -1.0, 1.0).astype(np.float32)
+        before_tanh = self.schedule.noise_placement == "before_tanh"
+        act = self.agent.act_before_squash if before_tanh else self.agent.act
+        sample = act(torch.from_numpy(obs)).numpy()
+        return with_training_noise(sample, self.rng, self.cfg["exploration"], bias, squash=before_tanh)
 
     # ------------------------------------------------------------------ learning
     def _batch(self) -> tuple[torch.Tensor, ...]:
@@ -288,25 +280,20 @@ class Trainer:
         there (the label, as the imitation reference's), for the actor's behaviour-cloning term."""
         env = (self.env_factory or uav_env_factory(self.cfg))()
         expert = controllers.scripted(env.params)
-        exploration = self.cfg["exploration"]
-        bias = np.asarray(exploration["action_bias"], dtype=np.float32)
+        bias = np.asarray(self.cfg["exploration"]["action_bias"], dtype=np.float32)
         rng = np.random.default_rng(derive_seed(self.seed, DEMONSTRATION_PURPOSE))
         seen, labels = [], []
         for k in range(self.schedule.demonstrations):
-            obs, _ = env.reset(seed=derive_seed(self.seed, DEMONSTRATION_PURPOSE, k))
-            while True:
-                label = expert(obs)
-                seen.append(obs)
-                labels.append(label)
-                action = with_training_noise(label, rng, exploration, bias)
-                next_obs, reward, terminated, truncated, info = env.step(action)
-                over = terminated or truncated
-                reward = self._stored_reward(reward, info)
-                self._store(obs, action, reward, next_obs, terminated, over, self.demonstration_buffer)
+            layout = derive_seed(self.seed, DEMONSTRATION_PURPOSE, k)
+            for step in scripted_episode(env, expert, layout, rng, self.cfg["exploration"], bias):
+                seen.append(step.obs)
+                labels.append(step.label)
+                over = step.terminated or step.truncated
+                reward = self._stored_reward(step.reward, step.info)
+                self._store(
+                    step.obs, step.action, reward, step.next_obs, step.terminated, over, self.demonstration_buffer
+                )
                 self.demonstration_steps += 1
-                obs = next_obs
-                if over:
-                    break
         if self.agent.params.demonstration_bc:
             self.demonstrations = Demonstrations(np.stack(seen), np.stack(labels), self.schedule.demonstrations)
 
