@@ -56,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     write_text(args.out_csv, csv_text(table))
     header = (
         "| policy | outcome | episodes | steps | reward part | entropy part | soft return | Q | realised | Q bias "
-        "| Q vs realised, corr. |"
+        "| Q vs realised, corr. | critic's pull toward scripted, cos |"
     )
     lines = [
         "# Under SAC's objective: soft return from the start, and the critic's Q against what followed",
@@ -65,10 +65,20 @@ def run(args: argparse.Namespace) -> int:
         "episodes (replication/episodes/soft_return.py says what each column is).",
         "",
         header,
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in table.itertuples():
-        cells = (r.steps, r.reward_part, r.entropy_part, r.soft_return, r.q_predicted, r.q_realised, r.q_bias, r.q_corr)
+        cells = (
+            r.steps,
+            r.reward_part,
+            r.entropy_part,
+            r.soft_return,
+            r.q_predicted,
+            r.q_realised,
+            r.q_bias,
+            r.q_corr,
+            r.grad_to_scripted,
+        )
         lines.append(f"| {r.policy} | {r.outcome} | {r.episodes} | " + " | ".join(map(format_number, cells)) + " |")
     write_text(args.out_md, "\n".join(lines) + "\n")
     print(f"soft return of {len(policies)} policies on {len(seeds)} layouts -> {args.out_csv}, {args.out_md}")

@@ -8,7 +8,11 @@ on held-out layouts in its training env, and each episode gives:
   scale * r_t + sum_{k>t} gamma^(k-t) (scale * r_k - alpha log pi_k) (Q's own target, without the entropy of
   a_t), as means (``q_predicted``, ``q_realised``, their difference ``q_bias``) and as the correlation over
   every visited step and agent (``q_corr``: does the critic tell the better states from the worse?); an
-  episode cut by the step limit lacks its tail there, so its realised values are too low.
+  episode cut by the step limit lacks its tail there, so its realised values are too low;
+- where the actor's gradient points (``grad_to_scripted``): at every visited step, the cosine between the critic's
+  gradient in the actor's loss (d Q / d a at the action drawn, through each agent's own action where
+  ``sac.actor_gradient`` is ``own``) and the step from that action to the scripted controller's: +1 where the
+  critic pulls each UAV the way the demonstrations fly, 0 where its pull is unrelated (mean over steps, agents).
 The scripted controller flown with the training's noise (the demonstrated behaviour) gets the reward part only:
 it has no log-probability.
 """
@@ -41,6 +45,7 @@ COLUMNS = [
     "q_realised",
     "q_bias",
     "q_corr",
+    "grad_to_scripted",
 ]
 
 
@@ -68,13 +73,15 @@ def _rewards(reward: float, info: Mapping, n: int, per_agent: bool) -> np.ndarra
 def policy_episode(agent: SAC, env: MultiUAVEnv, env_seed: int, cfg: Mapping) -> dict:
     """One stochastic-policy episode: its soft return's two parts and the critic's fit along it."""
     gamma, scale, alpha, per_agent = _objective(cfg)
+    expert = controllers.scripted(env.params)
     obs, info = env.reset(seed=env_seed)
-    rewards, entropies, predicted = [], [], []
+    rewards, entropies, predicted, pulls = [], [], [], []
     while True:
         with torch.no_grad():
             observed = torch.from_numpy(obs)[None]
             action, log_prob = agent.actor.sample(observed)
             predicted.append(agent.critic(observed, action)[0].min(dim=0).values[0].numpy())
+        pulls.append(_pull_to_scripted(agent, observed, action, expert(obs)))
         obs, reward, terminated, truncated, info = env.step(action[0].numpy())
         rewards.append(scale * _rewards(reward, info, len(obs), per_agent))
         entropies.append(-alpha * log_prob[0].numpy())
@@ -92,7 +99,18 @@ def policy_episode(agent: SAC, env: MultiUAVEnv, env_seed: int, cfg: Mapping) ->
         "q_realised": float(realised.mean()),
         "predicted": predicted.ravel(),
         "realised": realised.ravel(),
+        "grad_to_scripted": float(np.mean(pulls)),
     }
+
+
+def _pull_to_scripted(agent: SAC, observed: torch.Tensor, action: torch.Tensor, scripted: np.ndarray) -> np.ndarray:
+    """Per agent, the cosine between the actor loss's critic gradient at ``action`` (1, N, act) and the step from
+    ``action`` to the scripted controller's action there (0 where either is zero)."""
+    drawn = action.detach().requires_grad_(True)
+    q = agent.policy_q(observed, drawn).min(dim=0).values
+    (gradient,) = torch.autograd.grad(q.sum(), drawn)
+    toward = torch.from_numpy(scripted)[None] - drawn.detach()
+    return torch.nn.functional.cosine_similarity(gradient, toward, dim=-1)[0].numpy()
 
 
 def demonstrated_episode(env: MultiUAVEnv, env_seed: int, cfg: Mapping, rng: np.random.Generator) -> dict:
@@ -116,6 +134,7 @@ def demonstrated_episode(env: MultiUAVEnv, env_seed: int, cfg: Mapping, rng: np.
         "q_realised": nan,
         "predicted": np.array([]),
         "realised": np.array([]),
+        "grad_to_scripted": nan,
     }
 
 
@@ -124,7 +143,7 @@ def summarise(policy: str, episodes: pd.DataFrame) -> pd.DataFrame:
     groups = [("all", episodes), *sorted(episodes.groupby("outcome"), key=lambda g: g[0])]
     rows = []
     for outcome, part in groups:
-        means = part[["steps", "reward_part", "entropy_part", "q_predicted", "q_realised"]].mean()
+        means = part[["steps", "reward_part", "entropy_part", "q_predicted", "q_realised", "grad_to_scripted"]].mean()
         predicted, realised = np.concatenate(part["predicted"].tolist()), np.concatenate(part["realised"].tolist())
         rows.append(
             {
