@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 
 from replication import config
-from replication.errors import ConfigError, NonFiniteLoss
+from replication.errors import CheckpointError, ConfigError, NonFiniteLoss
 from replication.learn import train
 from replication.world.env import MultiUAVEnv
 
@@ -126,7 +126,7 @@ def test_checkpoint_of_another_run_is_refused_and_nothing_is_overwritten(tmp_pat
 def test_corrupt_checkpoint_is_refused(tmp_path, cfg):
     checkpoint = tmp_path / "ck.pt"
     checkpoint.write_bytes(b"not a checkpoint")
-    with pytest.raises(train.CheckpointError, match="unreadable"):
+    with pytest.raises(CheckpointError, match="unreadable"):
         train.run(cfg, "attention", 0, tmp_path / "out", checkpoint=checkpoint, progress=False)
     assert checkpoint.read_bytes() == b"not a checkpoint"
     assert not (tmp_path / "out").exists()

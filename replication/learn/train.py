@@ -32,20 +32,20 @@ from replication.contracts import (
     EVAL_FILE,
     MODEL_FILE,
 )
-from replication.errors import CheckpointError, ConfigError, NonFiniteLoss
+from replication.errors import ConfigError, NonFiniteLoss
+from replication.learn import checkpoint as checkpoint_file
 from replication.learn.exploration import scripted_episode, uniform_action, with_training_noise
 from replication.learn.imitation import Demonstrations
 from replication.learn.model import save_model
 from replication.learn.replay import NStepWindow, ReplayBuffer
 from replication.learn.sac import SAC, SACParams
 from replication.learn.seeding import derive_seed
-from replication.outputs import atomic_path, write_text
+from replication.outputs import write_text
 from replication.provenance import machine_provenance, write_provenance
 from replication.spec import judged
 from replication.world import controllers
 from replication.world.env import MultiUAVEnv
 
-CHECKPOINT_FORMAT = 2  # 2: diagnostics rows
 EVAL_PURPOSE = "eval"  # evaluation env seeds depend on this purpose only: the same for every run
 DEMONSTRATION_PURPOSE = "demonstrations"  # layouts and noise of the scripted episodes seeded into the replay
 
@@ -352,7 +352,6 @@ class Trainer:
     def checkpoint_state(self, elapsed: float = 0.0) -> dict:
         """Everything a resumed run needs; ``elapsed`` is this session's wall time so far."""
         return {
-            "format": CHECKPOINT_FORMAT,
             "config_hash": self.hash,
             "variant": self.variant,
             "seed": self.seed,
@@ -385,26 +384,11 @@ class Trainer:
         }
 
     def save_checkpoint(self, path: Path, elapsed: float = 0.0) -> None:
-        with atomic_path(path) as tmp:
-            torch.save(self.checkpoint_state(elapsed), tmp)
+        checkpoint_file.save(path, self.checkpoint_state(elapsed))
 
     def load_checkpoint(self, path: Path) -> None:
         """Restore every piece of run state; refuse a checkpoint of another run."""
-        try:
-            state = torch.load(path, weights_only=True)
-        except Exception as exc:  # corrupt or truncated file
-            raise CheckpointError(
-                f"checkpoint {path} is unreadable ({type(exc).__name__}); delete it to start the run afresh"
-            ) from exc
-        if not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT:
-            raise CheckpointError(f"checkpoint {path} is not a format-{CHECKPOINT_FORMAT} training checkpoint")
-        mine = {"variant": self.variant, "seed": self.seed, "config_hash": self.hash}
-        for key, value in mine.items():
-            if state.get(key) != value:
-                raise CheckpointError(
-                    f"checkpoint {path} belongs to another run: its {key} is {state.get(key)!r}, this run's is "
-                    f"{value!r}; delete it or pass another --checkpoint"
-                )
+        state = checkpoint_file.load(path, {"variant": self.variant, "seed": self.seed, "config_hash": self.hash})
         self.agent.load_state_dict(state["agent"])
         self.buffer.load_state_dict(state["buffer"])
         self.rng.bit_generator.state = json.loads(state["numpy_rng"])
