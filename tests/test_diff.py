@@ -109,3 +109,12 @@ def test_a_changed_curve_figure_is_drawn_over_its_old_source_data_in_grey(tmp_pa
     plain = np.asarray(Image.open(folder / "success_rate.png").convert("RGB"))
     grey = np.all(overlay == 153, axis=2).sum()  # matplotlib's "0.6"
     assert overlay.shape == plain.shape and grey > 100 and grey > 10 * np.all(plain == 153, axis=2).sum()
+
+
+def test_rows_whose_key_cell_is_empty_are_still_matched():
+    from replication.analysis import table_diff
+
+    old = pd.DataFrame({"policy": ["straight", None], "success": [0.5, 0.9]})
+    new = pd.DataFrame({"policy": ["straight", None], "success": [0.5, 0.8]})
+    numbers = table_diff.compare("t.csv", old, new)["numbers"]
+    assert numbers[["row", "old", "new"]].values.tolist() == [["", 0.9, 0.8]]

@@ -25,7 +25,8 @@ EMPTY = {  # compare()'s three tables with no rows
 
 def _keyed(frame: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
     """``frame`` indexed by its key columns plus an occurrence count (so repeated keys stay apart)."""
-    label = frame[keys].astype(str).agg(" / ".join, axis=1) if keys else pd.Series("", index=frame.index)
+    text = frame[keys].map(lambda v: "" if pd.isna(v) else str(v))  # an empty key cell reads as ""
+    label = text.agg(" / ".join, axis=1) if keys else pd.Series("", index=frame.index)
     occurrence = label.groupby(label).cumcount()
     index = [f"{k}#{n}" if n else k for k, n in zip(label, occurrence, strict=True)]
     return frame.set_axis(index or [f"#{i}" for i in range(len(frame))], axis=0)
