@@ -16,10 +16,11 @@ record: {seeds: [0]}
 regimes: []
 # The learned regime and its control; the cloning weight annealed to 0 by episode 150 (the last half is SAC's
 # own); Nair et al.'s Q filter (the critic decides what to clone), alone and annealed; RLPD's symmetric sampling
-# (half of every batch from the demonstrations, LayerNorm critics) without cloning and with annealed cloning.
+# (half of every batch from the demonstrations, LayerNorm critics) with annealed cloning. The same without cloning
+# (ct_sym50_ln) is a scenario file outside this list: 0.41 held-out on 2 baseline seeds in a first run here.
 # Then, from the soft-return measurement (the critic's Q barely tells a crash from a success), the annealed row with
 # what sharpens a critic: 5-step returns, a ten times smaller alpha, four LayerNorm-ed critic steps per env step.
 # The two best rows of the first ten (ct_q_filter, ct_q_filter_until150) also train the attention critic.
 scenarios: [competent, learned, ct_critic_free, ct_bc_until150, ct_bc_until150_critic_free, ct_q_filter,
-  ct_q_filter_critic_free, ct_q_filter_until150, ct_sym50_ln, ct_sym50_ln_bc_until150,
+  ct_q_filter_critic_free, ct_q_filter_until150, ct_sym50_ln_bc_until150,
   ct_sym50_ln_bc_until150_critic_free, ct_bc_until150_n5, ct_bc_until150_alpha002, ct_bc_until150_utd4_ln]
