@@ -42,7 +42,8 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     found = {"numbers": [], "verdicts": [], "rows": []}
     figures = []
-    for path in sorted(old_files & new_files):
+    both = old_files & new_files
+    for path in sorted(both):
         before, after = old.read_bytes(path), new.read_bytes(path)
         if before == after:
             continue
@@ -57,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
         elif path.endswith(".png"):
             image = out / "images" / path
             source = source_data.path_for(path).as_posix()
-            if Path(path).stem in curves.FIGURE_STEMS and source in old_files & new_files:
+            if Path(path).stem in curves.FIGURE_STEMS and source in both:
                 overlay(Path(path).stem, old.read_bytes(source), new.read_bytes(source), args.old, image)
                 shown = f"new over {args.old} (grey)"
             else:
