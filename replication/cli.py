@@ -27,6 +27,7 @@ COMMANDS = {
     "table": "replication.commands.table",
     "claims": "replication.commands.claims",
     "summary": "replication.commands.summary",
+    "critic-adds": "replication.commands.critic_adds",
     "soft-return": "replication.commands.soft_return",
     "redraw": "replication.commands.redraw",
     "verdicts": "replication.commands.verdicts",

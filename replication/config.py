@@ -211,6 +211,7 @@ SECTIONS: dict[str, tuple[str, ...]] = {
     "figure": ("stats", "variants"),
     "diagnostics-figure": ("stats", "variants"),
     "summary": ("stats",),
+    "critic-adds": ("stats",),
     "team-size": ("stats",),
     "peer-table": ("stats",),
     "table": ("departures", "stats", "train", "variants"),

@@ -134,13 +134,13 @@ def _with_q_term(cfg: dict) -> dict:
     return {**sections, "sac": {k: v for k, v in cfg["sac"].items() if k != "critic_free_actor"}}
 
 
-def critic_free_controls(scenarios: list[Scenario]) -> dict[str, str]:
-    """{control: its twin} for each scenario with ``sac.critic_free_actor: true``: the scenario whose runs are the
-    same but for the actor's Q term. A control without its twin among ``scenarios`` stops the DAG."""
-    controls = {}
+def critic_free_controls(scenarios: list[Scenario]) -> list[tuple[Scenario, Scenario]]:
+    """(control, its twin) for each scenario with ``sac.critic_free_actor: true``: the first of ``scenarios`` (the
+    main config among them) whose runs are the same but for the actor's Q term. A control without one stops the DAG."""
+    controls = []
     for control in (s for s in scenarios if s.cfg["sac"].get("critic_free_actor")):
         twins = [
-            s.name
+            s
             for s in scenarios
             if not s.cfg["sac"].get("critic_free_actor") and _with_q_term(s.cfg) == _with_q_term(control.cfg)
         ]
@@ -149,8 +149,13 @@ def critic_free_controls(scenarios: list[Scenario]) -> dict[str, str]:
                 f"scenario {control.name}: a critic-free control (sac.critic_free_actor: true), but no scenario "
                 "here trains the same runs with the actor's Q term; add that scenario to `scenarios`"
             )
-        controls[control.name] = twins[0]
+        controls.append((control, twins[0]))
     return controls
+
+
+def adds_name(s: Scenario) -> str:
+    """A scenario's name in critic_adds: the main config is named after its figures folder (learned, ...)."""
+    return os.path.basename(s.figures) if s is MAIN else s.name
 
 
 def run_files(s: Scenario, name: str) -> list[str]:
@@ -203,7 +208,8 @@ def summary_targets() -> list[str]:
         figure = "summary_success" if config["study"] == "screening" else "success_vs_n"
         files += [f"{MAIN.figures}/{figure}.{ext}" for ext in ("png", "svg", "source.csv")]
         files += [f"{MAIN.figures}/effect_vs_n.csv"] if config["study"] == "team_size" else []
-        files += [f"{MAIN.figures}/critic_adds.{ext}" for ext in ("csv", "md", "png", "svg")] if CONTROLS else []
+    if CONTROLS:
+        files += [f"{MAIN.figures}/critic_adds.{ext}" for ext in ("csv", "md", "png", "svg")]
     if config["regimes"]:
         files += [f"{MAIN.figures}/verdicts.{ext}" for ext in ("md", "csv", "png", "svg")]
     return files
@@ -248,5 +254,5 @@ def sections_hash(command: str):
     return lambda w: rc.config_hash(judged_config(scenario_of(w).cfg), rc.SECTIONS[command])
 
 
-# A screening's critic-free controls and the scenarios they are the controls of (critic_free_controls).
-CONTROLS = critic_free_controls(NAMED) if config["study"] == "screening" else {}
+# A screening's critic-free controls and the scenarios (or the main config) they are the controls of.
+CONTROLS = critic_free_controls([*NAMED, MAIN]) if config["study"] == "screening" else []

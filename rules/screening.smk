@@ -7,11 +7,6 @@
 
 
 if config["study"] == "screening":
-    # With critic-free controls among the scenarios (CONTROLS), the summary adds what the critic teaches.
-    CRITIC_ADDS = (
-        {f"adds_{ext}": f"{MAIN.figures}/critic_adds.{ext}" for ext in ("csv", "md", "png", "svg")} if CONTROLS else {}
-    )
-
     rule summary:
         input:
             config=f"{MAIN.results}/config/summary.yaml",
@@ -26,23 +21,42 @@ if config["study"] == "screening":
             png=report(f"{MAIN.figures}/summary_success.png", caption="report/summary.rst", category="Screening"),
             svg=f"{MAIN.figures}/summary_success.svg",
             source=f"{MAIN.figures}/summary_success.source.csv",
-            **CRITIC_ADDS,
         params:
             scenarios=[f"{s.name}:{RUNS}/{s.run_hash}/config.yaml:{s.results}/episodes.parquet" for s in NAMED],
             runs=[f"{s.name}:{os.path.dirname(f)}" for s in NAMED for f in run_files(s, "final_eval.csv")],
             sections_hash=rc.config_hash(config, rc.SECTIONS["summary"]),
             # Scenarios that depart from the paper, with the keys they change: the summary marks their rows.
             departures=" ".join(f"--departures {s.name}={','.join(sorted(s.cfg['departures']))}" for s in NAMED if s.cfg["departures"]),
-            controls="".join(f" --control {c}={twin}" for c, twin in sorted(CONTROLS.items())),
-            adds=lambda w, output: " ".join(f"--out-{k.replace('_', '-')} {output[k]}" for k in CRITIC_ADDS),
         log:
             f"{LOGS}/summary.log",
         shell:
             "python -m replication summary --config {input.config} --reference {input.reference}"
-            " --scenario {params.scenarios} --run {params.runs} {params.departures}{params.controls}"
+            " --scenario {params.scenarios} --run {params.runs} {params.departures}"
             " --out-csv {output.csv} --out-md {output.md} --out-source {output.source}"
-            " --out-png {output.png} --out-svg {output.svg} {params.adds}"
+            " --out-png {output.png} --out-svg {output.svg}"
             " > {log} 2>&1"
+
+    # Each critic-free control (CONTROLS) beside the scenario it controls: what the critic teaches, paired by seed.
+    ADDS_PAIRS = sorted(CONTROLS, key=lambda pair: adds_name(pair[0]))
+
+    rule critic_adds:
+        input:
+            config=f"{MAIN.results}/config/critic-adds.yaml",
+            finals=[f for pair in ADDS_PAIRS for s in pair for f in run_files(s, "final_eval.csv")],
+        output:
+            csv=f"{MAIN.figures}/critic_adds.csv",
+            md=f"{MAIN.figures}/critic_adds.md",
+            png=f"{MAIN.figures}/critic_adds.png",
+            svg=f"{MAIN.figures}/critic_adds.svg",
+        params:
+            runs=[f"{adds_name(s)}:{os.path.dirname(f)}" for pair in ADDS_PAIRS for s in pair for f in run_files(s, "final_eval.csv")],
+            controls=" ".join(f"--control {adds_name(c)}={adds_name(twin)}" for c, twin in ADDS_PAIRS),
+            sections_hash=rc.config_hash(config, rc.SECTIONS["critic-adds"]),
+        log:
+            f"{LOGS}/critic_adds.log",
+        shell:
+            "python -m replication critic-adds --config {input.config} --run {params.runs} {params.controls}"
+            " --out-csv {output.csv} --out-md {output.md} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
 
     # Asked for by its file, not part of `scenarios`: every scenario's policies under SAC's own objective, beside the
     # scripted controller flown as the first demonstrating scenario's demonstrations are (issue 28's diagnosis).

@@ -1,5 +1,5 @@
-"""What the critic adds: a scenario's held-out success minus its critic-free control's, paired by seed; the
-summary writes it where a screening holds controls, and a control without its twin stops the DAG."""
+"""What the critic adds: a scenario's held-out success minus its critic-free control's, paired by seed; the DAG
+writes it where a screening holds controls, and a control without its twin stops the DAG."""
 
 import pandas as pd
 import pytest
@@ -65,7 +65,8 @@ def test_the_chart_is_drawn_from_its_csv_alone_byte_for_byte(tmp_path):
 
 def test_a_critic_free_control_without_its_twin_stops_the_dag_before_any_job(tmp_path):
     repo = copy_repo(tmp_path)
-    (repo / "paper" / "scenarios" / "lonely_free.yaml").write_text("sac: {critic_free_actor: true, gamma: 0.98}\n")
+    lonely = "sac: {critic_free_actor: true, actor_gradient: own}\n"  # no scenario and not the main config trains it
+    (repo / "paper" / "scenarios" / "lonely_free.yaml").write_text(lonely)
     (repo / "screening.yaml").write_text("scenarios: [lonely_free]\n")
     result = snakemake(repo, "-n", "--configfile", "tests/smoke.yaml", "screening.yaml", check=False)
     assert result.returncode != 0

@@ -227,6 +227,13 @@ def test_a_screening_with_a_control_writes_what_the_critic_adds(done_dag):
     pairs = table[["scenario", "control", "variant", "n_seeds"]].values.tolist()
     assert pairs == [["same", "same_free", "baseline", 1]]
     assert (done_dag / "results/smoke/figures/critic_adds.png").stat().st_size > 5_000
+    # The main config is a twin too (the learned regime beside its control), named after its figures folder.
+    (scenarios / "main_free.yaml").write_text((scenarios / "same_free.yaml").read_text())
+    (done_dag / "screening.yaml").write_text("scenarios: [main_free]\n")
+    result = snakemake(done_dag, "-j2", target, *SMOKE, "screening.yaml")
+    assert "rule train:" not in result.stdout + result.stderr, "the control's runs are same_free's"
+    table = pd.read_csv(done_dag / target)
+    assert table[["scenario", "control", "variant"]].values.tolist() == [["figures", "main_free", "baseline"]]
 
 
 @pytest.mark.parametrize(

@@ -26,16 +26,6 @@ def add_parser(subparsers) -> None:
         metavar="NAME=KEY[,KEY...]",
         help="a scenario that departs from the paper and the paper values it changes; repeat for each",
     )
-    p.add_argument(
-        "--control",
-        action="append",
-        default=[],
-        metavar="CONTROL=SCENARIO",
-        help="a critic-free control (sac.critic_free_actor) and the scenario it is the control of; repeat for each. "
-        "With any, --out-adds-* are written: what the critic adds",
-    )
-    for ext in ("csv", "md", "png", "svg"):
-        p.add_argument(f"--out-adds-{ext}", metavar="PATH", help=f"critic_adds.{ext} (with --control)")
     p.add_argument("--out-csv", required=True, metavar="PATH")
     p.add_argument("--out-md", required=True, metavar="PATH")
     p.add_argument("--out-source", metavar="CSV", help="write the chart's source data there and draw from that file")
@@ -53,21 +43,6 @@ def run(args: argparse.Namespace) -> int:
     from replication.outputs import save_figure, write_text
 
     runs = runs_by_name(args.run)
-    controls = {}
-    for token in args.control:
-        control, sep, scenario = token.partition("=")
-        if not sep or not control or not scenario:
-            raise ConfigError(f"--control: got {token!r}, expected CONTROL=SCENARIO")
-        controls[control] = scenario
-    outputs = [args.out_adds_csv, args.out_adds_md, args.out_adds_png, args.out_adds_svg]
-    if controls and None in outputs:
-        raise ConfigError(
-            "--control: given without every one of --out-adds-csv, --out-adds-md, --out-adds-png, "
-            "--out-adds-svg (where what the critic adds is written)"
-        )
-    unknown = sorted({n for pair in controls.items() for n in pair} - set(runs))
-    if unknown:
-        raise ConfigError(f"--control: got scenario(s) {', '.join(unknown)}, expected names given with --run")
     references = aggregate.load_reference(args.reference)
     straight = screening.reference_success(references, "straight")
     rows, seeds = [], []
@@ -92,12 +67,5 @@ def run(args: argparse.Namespace) -> int:
     ranked = screening.source_data(pd.concat(seeds, ignore_index=True), references)
     ranked = source_data.through(ranked, args.out_source, screening.SOURCE_COLUMNS)
     save_figure(screening.draw(ranked), args.out_png, args.out_svg)
-    if controls:
-        from replication.analysis import critic_adds
-
-        adds = critic_adds.rows(pd.concat(seeds, ignore_index=True), controls, cfg["stats"])
-        write_text(args.out_adds_csv, critic_adds.to_csv(adds))
-        write_text(args.out_adds_md, critic_adds.to_markdown(adds))
-        save_figure(critic_adds.render(critic_adds.read(args.out_adds_csv)), args.out_adds_png, args.out_adds_svg)
     print(f"summary of {len(seeds)} scenarios -> {args.out_csv}, {args.out_md}")
     return 0
