@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from replication import cli
-from replication.analysis import aggregate, claims, table
+from replication.analysis import aggregate, claims, claims_file, table
 from replication.commands import aggregate as aggregate_cmd
 from replication.commands import claims as claims_cmd
 from replication.commands import figures as figures_cmd
@@ -267,12 +267,12 @@ def test_claims_without_runs_mark_the_provenance_claim_not_checked(tables, tmp_p
 
 
 def test_window_scaling():
-    assert claims.scale_window((101, 300), 300, 300) == (101, 300)
-    assert claims.scale_window((1, 100), 300, 300) == (1, 100)
-    assert claims.scale_window((1, 100), 300, 12) == (1, 4)
-    assert claims.scale_window((101, 300), 300, 12) == (5, 12)
-    assert claims.scale_window((101, 300), 300, 60) == (21, 60)
-    assert claims.scale_window((1, 100), 300, 1) == (1, 1)
+    assert claims_file.scale_window((101, 300), 300, 300) == (101, 300)
+    assert claims_file.scale_window((1, 100), 300, 300) == (1, 100)
+    assert claims_file.scale_window((1, 100), 300, 12) == (1, 4)
+    assert claims_file.scale_window((101, 300), 300, 12) == (5, 12)
+    assert claims_file.scale_window((101, 300), 300, 60) == (21, 60)
+    assert claims_file.scale_window((1, 100), 300, 1) == (1, 1)
 
 
 def test_verdict_rule():
@@ -291,17 +291,17 @@ def test_malformed_claims_file_is_refused(tmp_path):
     data["claims"][0]["direction"] = "attention >= baseline"
     path = tmp_path / "claims.yaml"
     path.write_text(yaml.safe_dump(data))
-    with pytest.raises(claims.ClaimsError, match="reward_late.*direction"):
-        claims.load_claims(path)
+    with pytest.raises(claims_file.ClaimsError, match="reward_late.*direction"):
+        claims_file.load_claims(path)
     data = yaml.safe_load(CLAIMS.read_text())
     data["claims"][1]["window"] = [0, 400]
     path.write_text(yaml.safe_dump(data))
-    with pytest.raises(claims.ClaimsError, match="window"):
-        claims.load_claims(path)
+    with pytest.raises(claims_file.ClaimsError, match="window"):
+        claims_file.load_claims(path)
 
 
 def test_every_claim_has_a_paraphrase_a_section_and_a_direction():
-    parsed = claims.load_claims(CLAIMS)
+    parsed = claims_file.load_claims(CLAIMS)
     ids = {c.id for c in parsed.claims}
     for needed in ("reward_late", "reward_early", "steps_all", "success_rate", "reward_overall", "coverage"):
         assert needed in ids

@@ -40,12 +40,12 @@ def test_every_registered_critic_resolves_to_a_class():
 
 
 def test_the_claims_schema_lists_the_measures_tables_and_directions_the_code_knows():
-    from replication.analysis import claims
+    from replication.analysis import claims_file
 
-    claim = config.schema(claims.CLAIMS_SCHEMA)["$defs"]["claim"]["properties"]
-    assert claim["measure"]["enum"] == list(claims.MEASURES)
-    assert claim["table"]["enum"] == list(claims.TABLES)
-    assert claim["direction"]["enum"] == [*claims.COMPARISONS, *claims.TRENDS]
+    claim = config.schema(claims_file.CLAIMS_SCHEMA)["$defs"]["claim"]["properties"]
+    assert claim["measure"]["enum"] == list(claims_file.MEASURES)
+    assert claim["table"]["enum"] == list(claims_file.TABLES)
+    assert claim["direction"]["enum"] == [*claims_file.COMPARISONS, *claims_file.TRENDS]
 
 
 def test_the_schemas_ship_with_the_package():

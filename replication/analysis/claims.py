@@ -6,8 +6,7 @@ variants (or one variant against 0) as a difference of means over seeds with a 9
 plus the probability of the claimed order for a random pair of runs (ties half). The verdict follows
 :data:`VERDICT_RULE`, written word for word into ``claims.md``.
 
-Windows are given in paper episodes (``paper_episodes``, 300) and scaled to the runs' length, so the same
-file checks paper-scale and smoke runs: see :func:`scale_window`.
+The claims file is read by ``claims_file``; ``claims_report`` writes the results as claims.csv and claims.md.
 """
 
 from __future__ import annotations
@@ -15,24 +14,17 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from replication.analysis import stats
 from replication.analysis.aggregate import episode_count, per_run, window_means, with_derived
-from replication.analysis.formats import csv_text, format_number
-from replication.config import read_yaml, schema, schema_problems
+from replication.analysis.claims_file import VARIANTS, Claim, ClaimsFile, scale_window
+from replication.analysis.formats import format_number
 from replication.errors import ClaimsError, ReplicationError
 from replication.variants import COMPARED, CONTROL, TREATMENT
 
-VARIANTS = COMPARED  # (treatment, control): every comparison is treatment - control
-COMPARISONS = {f"{TREATMENT} > {CONTROL}": 1, f"{CONTROL} > {TREATMENT}": -1}
-TRENDS = {"increasing": 1, "decreasing": -1}
-MEASURES = ("mean", "slope", "std_change", "episodes_to_threshold", "run_total")
-TABLES = ("episodes", "eval", "provenance")
-CLAIMS_SCHEMA = "claims.schema.json"  # beside config.schema.json
 VERDICTS = ("supported", "not supported", "inconclusive", "not checked")
 MIN_SEEDS = 2  # below this no CI is possible and the verdict is inconclusive
 FEW_SEEDS = 5  # below this the percentile bootstrap under-covers: verdicts are flagged as provisional
@@ -70,135 +62,6 @@ VERDICT_RULE = (
     "of the other (ties count half; for a one-variant claim, the share of seeds whose statistic lies on the "
     "claimed side of 0), with its bootstrap CI. No correction for multiple comparisons is made."
 )
-
-
-@dataclasses.dataclass(frozen=True)
-class Claim:
-    id: str
-    text: str
-    where: str
-    measure: str
-    table: str
-    metric: str
-    window: tuple[int, int]
-    direction: str
-    how: str
-    variant: str | None = None
-    reference_window: tuple[int, int] | None = None
-
-    @property
-    def within(self) -> bool:
-        """A claim about one variant on its own (a trend), not a comparison of the two."""
-        return self.direction in TRENDS
-
-    @property
-    def sign(self) -> int:
-        return COMPARISONS.get(self.direction) or TRENDS[self.direction]
-
-
-@dataclasses.dataclass(frozen=True)
-class ClaimsFile:
-    paper_episodes: int
-    threshold_fraction: float
-    claims: list[Claim]
-
-
-def _window(value, where: str, paper_episodes: int) -> tuple[int, int]:
-    ok = (
-        isinstance(value, list)
-        and len(value) == 2
-        and all(isinstance(v, int) and not isinstance(v, bool) for v in value)
-        and 1 <= value[0] <= value[1] <= paper_episodes
-    )
-    if not ok:
-        raise ClaimsError(f"{where}: got {value!r}, expected [first, last] with 1 <= first <= last <= {paper_episodes}")
-    return int(value[0]), int(value[1])
-
-
-def _location(data, path: list) -> str:
-    """A schema error's place in the claims file: ``claim 3 (reward_late) direction`` or a top-level key."""
-    if len(path) >= 2 and path[0] == "claims":
-        item = data["claims"][path[1]]
-        named = f" ({item['id']})" if isinstance(item, dict) and "id" in item else ""
-        return " ".join([f"claim {path[1] + 1}{named}", ".".join(map(str, path[2:]))]).strip()
-    return ".".join(map(str, path)) or "<top level>"
-
-
-def _rule_broken(item: Mapping) -> str | None:
-    """The first rule tying a claim's fields together that ``item`` breaks (the schema checks each field)."""
-    within = item["direction"] in TRENDS
-    rules = (
-        (
-            (item["measure"] == "run_total") != (item["table"] == "provenance"),
-            "measure run_total goes with table provenance, and only it",
-        ),
-        (
-            within != (item["measure"] in ("slope", "std_change")),
-            "measures slope and std_change (and only they) take increasing/decreasing",
-        ),
-        (
-            within and item.get("variant") not in VARIANTS,
-            f"variant: got {item.get('variant')!r}, expected one of {', '.join(VARIANTS)}",
-        ),
-        (not within and "variant" in item, "variant is only for increasing/decreasing claims"),
-        (
-            (item["measure"] == "std_change") != ("reference_window" in item),
-            "reference_window is required by measure std_change, and only by it",
-        ),
-    )
-    return next((message for broken, message in rules if broken), None)
-
-
-def _claim(item: Mapping, label: str, paper_episodes: int) -> Claim:
-    reference = item.get("reference_window")
-    return Claim(
-        id=item["id"],
-        text=item["text"].strip(),
-        where=item["where"],
-        measure=item["measure"],
-        table=item["table"],
-        metric=item["metric"],
-        window=_window(item["window"], f"{label}: window", paper_episodes),
-        direction=item["direction"],
-        how=" ".join(item["how"].split()),
-        variant=item.get("variant"),
-        reference_window=None
-        if reference is None
-        else _window(reference, f"{label}: reference_window", paper_episodes),
-    )
-
-
-def load_claims(path: str | Path) -> ClaimsFile:
-    """Read ``paper/claims.yaml`` and check it against ``claims.schema.json`` and the rules between fields.
-
-    Every problem names the claim (number and id) and the field.
-    """
-    path = Path(path)
-    data = read_yaml(path, "claims file", ClaimsError)
-    problems = schema_problems(data, schema(CLAIMS_SCHEMA), key=lambda where: _location(data, where))
-    if problems:
-        raise ClaimsError(f"invalid claims file {path}:\n  " + "\n  ".join(problems))
-    claims, seen = [], set()
-    for k, item in enumerate(data["claims"]):
-        label = f"{path}: claim {k + 1} ({item['id']})"
-        broken = "duplicate id" if item["id"] in seen else _rule_broken(item)
-        if broken:
-            raise ClaimsError(f"{label}: {broken}")
-        seen.add(item["id"])
-        claims.append(_claim(item, label, data["paper_episodes"]))
-    return ClaimsFile(data["paper_episodes"], float(data.get("threshold_fraction", 0.5)), claims)
-
-
-def scale_window(window: tuple[int, int], paper_episodes: int, n_episodes: int) -> tuple[int, int]:
-    """Paper episodes [first, last] -> the run's episodes, rounding half up; never empty.
-
-    first' = floor((first - 1) * n / P + 1/2) + 1 and last' = floor(last * n / P + 1/2), so consecutive paper
-    windows stay consecutive and at n = P the window is unchanged.
-    """
-    first = math.floor((window[0] - 1) * n_episodes / paper_episodes + 0.5) + 1
-    last = math.floor(window[1] * n_episodes / paper_episodes + 0.5)
-    first = min(max(first, 1), n_episodes)
-    return first, min(max(last, first), n_episodes)
 
 
 # ---------------------------------------------------------------------------------------------- per-seed values
@@ -391,96 +254,6 @@ def check(
     for column in (f"n_seeds_{v}" for v in COMPARED):
         frame[column] = frame[column].astype("Int64")
     return frame
-
-
-# ---------------------------------------------------------------------------------------------- outputs
-def to_csv(results: pd.DataFrame) -> str:
-    return csv_text(results)
-
-
-def _cell(text: str) -> str:
-    return str(text).replace("|", "\\|").replace("\n", " ")
-
-
-def _seeds(row) -> str:
-    parts = [str(row[f"n_seeds_{v}"]) for v in VARIANTS if not pd.isna(row[f"n_seeds_{v}"])]
-    return "/".join(parts) if parts else "\u2014"
-
-
-def _results_row(row: Mapping, claim: Claim) -> str:
-    """One line of the markdown results table."""
-    if pd.isna(row["difference"]):
-        effect, prob = "\u2014", "\u2014"
-    else:
-        effect = f"{format_number(row['difference'])} [{format_number(row['ci_low'])}, {format_number(row['ci_high'])}]"
-        prob = (
-            f"{format_number(row['prob_claimed_order'])} "
-            f"[{format_number(row['prob_ci_low'])}, {format_number(row['prob_ci_high'])}]"
-        )
-    cells = (
-        row["id"],
-        f"{claim.text} ({row['direction']})",
-        row["where"],
-        f"{row['measure']} ({row['table']}.{row['metric']})",
-        f"{row['window']} \u2192 {row['episodes']}",
-        *(format_number(row[v]) for v in COMPARED),
-        effect,
-        prob,
-        _seeds(row),
-        f"**{row['verdict']}**",
-    )
-    return "| " + " | ".join(_cell(c) for c in cells) + " |"
-
-
-def to_markdown(
-    claims_file: ClaimsFile,
-    results: pd.DataFrame,
-    stats_cfg: Mapping,
-    n_episodes: int,
-    seeds: Mapping[str, int],
-    heldout: str | None = None,
-) -> str:
-    """claims.md; ``heldout`` (``analysis.heldout.sentence``) says, in the header, whether the learners learned."""
-    counts = results["verdict"].value_counts()
-    summary = ", ".join(f"{int(counts.get(v, 0))} {v}" for v in VERDICTS if counts.get(v, 0))
-    by_id = {c.id: c for c in claims_file.claims}
-    runs = ", ".join(f"{v}: {n} seeds" for v, n in seeds.items())
-    lines = [
-        "# The paper's claims, checked",
-        "",
-        f"Runs of {n_episodes} training episodes ({runs}); {stats_cfg['bootstrap_samples']} bootstrap resamples, "
-        f"seed {stats_cfg['seed']}. {len(results)} claims: {summary}.",
-        "",
-        *([heldout, ""] if heldout else []),
-        "## Verdict rule",
-        "",
-        VERDICT_RULE,
-        "",
-        "## Windows",
-        "",
-        f"Claim windows are written in paper episodes (1\u2013{claims_file.paper_episodes}) and scaled to the "
-        f"runs' {n_episodes} episodes: paper episodes [a, b] become run episodes "
-        f"floor((a \u2212 1)\u00b7n/{claims_file.paper_episodes} + \u00bd) + 1 to "
-        f"floor(b\u00b7n/{claims_file.paper_episodes} + \u00bd). The column *episodes* shows the run episodes used. "
-        f"Convergence (episodes_to_threshold): each run's return in bins of {stats_cfg['bin_episodes']} episodes; "
-        f"the threshold is {format_number(claims_file.threshold_fraction)} of the way from the pooled (all runs of "
-        "both variants) first-bin mean to the best pooled bin mean; a run's value is the last episode of its first "
-        "bin at or above the threshold.",
-        "",
-        "## Results",
-        "",
-        "| id | claim | where | measure (metric) | paper window \u2192 episodes | attention | baseline "
-        "| effect [95% CI] | P(claimed order) [95% CI] | n seeds | verdict |",
-        "|---|---|---|---|---|---:|---:|---:|---:|---:|---|",
-    ]
-    lines += [_results_row(row, by_id[row["id"]]) for row in results.to_dict("records")]
-    lines += ["", "## How each claim is measured", ""]
-    for row in results.to_dict("records"):
-        claim = by_id[row["id"]]
-        note = f" Note: {row['note']}." if isinstance(row["note"], str) and row["note"] else ""
-        lines.append(f"- **{claim.id}** ({row['verdict']}): {claim.how}{note}")
-    lines.append("")
-    return "\n".join(lines)
 
 
 def seeds_per_variant(episodes: pd.DataFrame, order: Sequence[str] = VARIANTS) -> dict[str, int]:

@@ -30,25 +30,25 @@ def add_parser(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config, command="claims")
     from replication import departures
-    from replication.analysis import aggregate, claims
+    from replication.analysis import aggregate, claims, claims_file, claims_report
     from replication.outputs import write_text
 
-    claims_file = claims.load_claims(args.claims)
+    claimed = claims_file.load_claims(args.claims)
     episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
     provenance = None
     if args.runs:  # the training-compute claim counts the update's FLOPs with torch: only with --runs
         from replication.checks.bench import with_train_gflop
 
         provenance = with_train_gflop(aggregate.read_provenance(args.runs), cfg)
-    results = claims.check(claims_file, episodes, evals, cfg["stats"], provenance)
+    results = claims.check(claimed, episodes, evals, cfg["stats"], provenance)
     heldout_line = None
     if args.reference and args.runs:
         from replication.analysis import heldout
 
         finals, references = aggregate.load_final_evals(args.runs), aggregate.load_reference(args.reference)
         heldout_line = heldout.sentence(finals, references, cfg["stats"], cfg["variants"])
-    markdown = claims.to_markdown(
-        claims_file,
+    markdown = claims_report.to_markdown(
+        claimed,
         results,
         cfg["stats"],
         aggregate.episode_count(episodes),
@@ -56,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
         heldout_line,
     )
     write_text(args.out_md, departures.with_note(markdown, cfg["departures"]))
-    write_text(args.out_csv, claims.to_csv(results))
+    write_text(args.out_csv, claims_report.to_csv(results))
     counts = results["verdict"].value_counts()
     print(f"{len(results)} claims ({', '.join(f'{n} {v}' for v, n in counts.items())}) -> {args.out_md}")
     return 0
