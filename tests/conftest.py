@@ -57,6 +57,8 @@ def dag_builds(request, tmp_path_factory, worker_id):
     shared = _shared_folder(tmp_path_factory, worker_id) / "dags"
     shared.mkdir(exist_ok=True)
     needed = [n for n in DAG_BUILDS if any(n in item.fixturenames for item in request.session.items)]
+    if why_bytes_cannot_match() is None:  # the committed fingerprint stands in for a second build (smoke_replay)
+        needed = [n for n in needed if n != "smoke_replay"]
     started = []
     with FileLock(shared / "start.lock"):
         for name in needed:
@@ -93,8 +95,23 @@ def smoke_dag(dag_builds):
 
 @pytest.fixture(scope="session")
 def smoke_replay(dag_builds):
-    """A second copy in which the smoke DAG ran from scratch on its own, for test_dag's byte-for-byte replay."""
+    """A second copy in which the smoke DAG ran from scratch on its own, for test_dag's byte-for-byte replay; built
+    only where this machine is not expected to give the committed fingerprint, which otherwise checks more."""
+    if "smoke_replay" not in dag_builds:
+        pytest.skip(
+            "this machine is expected to give the committed fingerprint: test_fingerprint compares the smoke DAG's "
+            "bytes with the committed ones, which a second build from nothing here could only repeat"
+        )
     return _finished(dag_builds, "smoke_replay")
+
+
+def why_bytes_cannot_match() -> str | None:
+    """Why this machine is not expected to give the committed bytes (``replication doctor``'s reason), or None."""
+    from replication.checks import doctor
+
+    mismatches = doctor.version_mismatches(doctor.pinned_versions(ROOT / "constraints.txt"))
+    expected, why = doctor.expectation(doctor.cpu(), mismatches, ROOT)
+    return None if expected else why
 
 
 @pytest.fixture(scope="session")

@@ -99,11 +99,6 @@ def test_smoke_dag_from_scratch_again_gives_identical_bytes(smoke_dag, smoke_rep
     for name in DETERMINISTIC:
         assert (repo / SMOKE_FIGURES / name).read_bytes() == first[name], f"{name} differs between two runs"
     assert (repo / "results/smoke/episodes.parquet").read_bytes() == first["episodes.parquet"]
-    # Nothing left to do, and re-running the cheap rules reproduces the same files.
-    assert "Nothing to be done" in snakemake(repo, "-n", "--configfile", "tests/smoke.yaml").stdout
-    snakemake(repo, "-j2", "--configfile", "tests/smoke.yaml", "--forcerun", "aggregate")
-    for name in DETERMINISTIC:
-        assert (repo / SMOKE_FIGURES / name).read_bytes() == first[name], f"{name} differs after --forcerun"
 
 
 @pytest.mark.slow

@@ -89,6 +89,17 @@ def test_a_one_key_overlay_plans_exactly_the_rules_that_read_it(smoke_dag, secti
 
 
 @pytest.mark.slow
+def test_a_finished_dag_has_nothing_to_do_and_a_forced_aggregate_writes_the_same_bytes(done_dag):
+    assert planned(done_dag) == {}
+    smoke = done_dag / "results" / "smoke"
+    outputs = [smoke / "episodes.parquet", *sorted((smoke / "figures").glob("*.*"))]
+    before = {path: path.read_bytes() for path in outputs}
+    snakemake(done_dag, "-j2", *SMOKE, "--forcerun", "aggregate")  # and everything downstream of it
+    changed = [str(path.relative_to(smoke)) for path in outputs if path.read_bytes() != before[path]]
+    assert changed == [], "a rerun of the cheap rules changed these bytes"
+
+
+@pytest.mark.slow
 def test_a_stats_change_rewrites_the_table_and_retrains_nothing(done_dag):
     smoke = done_dag / "results" / "smoke"
     runs = {p: p.stat().st_mtime_ns for p in (smoke / "runs").rglob("episodes.csv")}
@@ -197,17 +208,16 @@ def test_the_screening_summary_has_a_row_per_scenario_and_critic_and_redraws_its
 
 
 def test_the_soft_return_of_every_screened_policy_is_written_on_request_only(done_dag):
-    write_scenarios(done_dag, tight_stats="stats: {bootstrap_samples: 100}\n", other_seed="stats: {seed: 54321}\n")
-    listing = overlay(done_dag, "screening.yaml", "scenarios: [tight_stats, other_seed]\n")
+    # One scenario sharing the smoke runs: each policy is 100 held-out rollouts, the test's whole cost.
+    write_scenarios(done_dag, tight_stats="stats: {bootstrap_samples: 100}\n")
+    listing = overlay(done_dag, "screening.yaml", "scenarios: [tight_stats]\n")
     assert "soft_return" not in planned(done_dag, listing, target="scenarios"), "a diagnosis, asked for by its file"
     target = "results/smoke/figures/soft_return.csv"
     result = snakemake(done_dag, "-j1", target, *SMOKE, listing)
     assert "rule train:" not in result.stdout + result.stderr, "it reads the runs the scenarios share"
     table = pd.read_csv(done_dag / target)
     smoke = config.load([done_dag / "config.yaml", done_dag / "tests/smoke.yaml"])
-    expected = {
-        f"{s}/{v}/seed{k}" for s in ("tight_stats", "other_seed") for v in smoke["variants"] for k in smoke["seeds"]
-    }
+    expected = {f"tight_stats/{v}/seed{k}" for v in smoke["variants"] for k in smoke["seeds"]}
     assert set(table["policy"]) == expected and table["q_realised"].notna().any()
     assert (done_dag / "results/smoke/figures/soft_return.md").read_text().startswith("# Under SAC's objective")
 

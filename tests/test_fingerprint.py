@@ -8,7 +8,7 @@ import subprocess
 import sys
 
 import pytest
-from conftest import ROOT
+from conftest import ROOT, why_bytes_cannot_match
 
 from replication import numeric_profile
 from replication.checks import doctor, fingerprint
@@ -17,16 +17,9 @@ PROFILE = numeric_profile.in_effect()["name"]
 COMMITTED = fingerprint.path_for(PROFILE, ROOT)
 
 
-def _why_bytes_cannot_match() -> str | None:
-    """Why this machine is not expected to give the committed bytes (doctor's reason), or None where it is."""
-    mismatches = doctor.version_mismatches(doctor.pinned_versions(ROOT / "constraints.txt"))
-    expected, why = doctor.expectation(doctor.cpu(), mismatches, ROOT)
-    return None if expected else why
-
-
 @pytest.mark.slow
 def test_the_smoke_dag_gives_the_committed_bytes(smoke_dag):
-    reason = _why_bytes_cannot_match()
+    reason = why_bytes_cannot_match()
     if reason:
         pytest.skip(reason)
     lines = fingerprint.differences(fingerprint.read(COMMITTED), fingerprint.hashes(smoke_dag / "results" / "smoke"))
@@ -125,4 +118,4 @@ def test_doctor_says_whether_this_machine_should_give_the_committed_bytes():
     text, expected = doctor.report(ROOT)
     assert "profile:   avx2" in text or PROFILE != "avx2"
     assert f"committed bytes expected here: {'yes' if expected else 'no'}" in text
-    assert expected == (_why_bytes_cannot_match() is None)
+    assert expected == (why_bytes_cannot_match() is None)

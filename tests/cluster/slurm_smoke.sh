@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The cluster path, tested (issue #21): the smoke DAG through profiles/slurm on a throwaway single-node SLURM
-# on this machine, its outputs byte-identical to a local smoke run.
+# on this machine, its outputs byte-identical to the committed fingerprint where `replication doctor` expects
+# this machine to give it, and to a local smoke run beside it elsewhere.
 #
 #   tests/cluster/slurm_smoke.sh                      passes, or names the files that differ and fails
 #   tests/cluster/slurm_smoke.sh --partition nosuch   a deliberate failure: the jobs cannot be submitted
@@ -330,14 +331,25 @@ CLUSTER_CMD=(snakemake --workflow-profile profiles/slurm --profile profiles/slur
     --configfile tests/smoke.yaml --default-resources "${DEFAULTS[@]}" "slurm_partition=$PARTITION"
     --slurm-init-seconds-before-status-checks 5)
 LOCAL_CMD=(snakemake -j2 --configfile tests/smoke.yaml)
+# What the SLURM run's bytes are compared with: where `replication doctor` expects this machine to give the
+# committed fingerprint (tests/fingerprint/), that fingerprint; elsewhere a local smoke run beside it.
+if (cd "$T/cluster" && python -c 'import sys; from replication.checks import doctor; sys.exit(not doctor.report(".")[1])'); then
+    REFERENCE=fingerprint
+else
+    REFERENCE=local
+fi
 say "cluster run in $T/cluster: ${CLUSTER_CMD[*]}"
-say "local run in $T/local:   ${LOCAL_CMD[*]}"
 (cd "$T/cluster" && exec env "$TAG" PYTHONPATH="$T/cluster" setsid timeout "$RUN_TIMEOUT" "${CLUSTER_CMD[@]}") \
     >"$T/cluster.log" 2>&1 &
 CLUSTER_RUN_PID=$!
-(cd "$T/local" && exec env "$TAG" PYTHONPATH="$T/local" setsid timeout "$RUN_TIMEOUT" "${LOCAL_CMD[@]}") \
-    >"$T/local.log" 2>&1 &
-LOCAL_RUN_PID=$!
+if [ "$REFERENCE" = local ]; then
+    say "local run in $T/local:   ${LOCAL_CMD[*]}"
+    (cd "$T/local" && exec env "$TAG" PYTHONPATH="$T/local" setsid timeout "$RUN_TIMEOUT" "${LOCAL_CMD[@]}") \
+        >"$T/local.log" 2>&1 &
+    LOCAL_RUN_PID=$!
+else
+    say "no local run: this machine is expected to give the committed fingerprint, the SLURM run is checked against it"
+fi
 
 cluster_rc=0
 wait "$CLUSTER_RUN_PID" || cluster_rc=$?
@@ -354,13 +366,15 @@ if [ "$cluster_rc" -ne 0 ]; then
     fi
     fail "the SLURM run failed (exit $cluster_rc)${reason:+: $reason}; see $T/cluster.log and the job logs in $T/cluster/.snakemake/slurm_logs"
 fi
-local_rc=0
-wait "$LOCAL_RUN_PID" || local_rc=$?
-LOCAL_RUN_PID=
-say "local run finished (exit $local_rc)"
-if [ "$local_rc" -ne 0 ]; then
-    grep -v '^\s*$' "$T/local.log" | tail -n 25 >&2
-    fail "the local smoke run failed (exit $local_rc); see $T/local.log"
+if [ "$REFERENCE" = local ]; then
+    local_rc=0
+    wait "$LOCAL_RUN_PID" || local_rc=$?
+    LOCAL_RUN_PID=
+    say "local run finished (exit $local_rc)"
+    if [ "$local_rc" -ne 0 ]; then
+        grep -v '^\s*$' "$T/local.log" | tail -n 25 >&2
+        fail "the local smoke run failed (exit $local_rc); see $T/local.log"
+    fi
 fi
 
 # The jobs really went through SLURM: squeue keeps finished jobs for MinJobAge.
@@ -379,6 +393,12 @@ deterministic() {
         ! -path '*/logs/*' ! -path '*/benchmarks/*' ! -path '*/.snakemake/*' | sed 's|^\./||' | LC_ALL=C sort)
 }
 [ -d "$T/cluster/results/smoke" ] || fail "the SLURM run wrote no results/smoke/"
+if [ "$REFERENCE" = fingerprint ]; then
+    checked=$(cd "$T/cluster" && python -m replication fingerprint --check results/smoke) ||
+        { echo "$checked" >&2; fail "the SLURM run's outputs differ from the committed fingerprint (listed above)"; }
+    say "PASS: $checked; $SLURM_VERSION, snakemake-executor-plugin-slurm $PLUGIN_VERSION"
+    exit 0
+fi
 [ -d "$T/local/results/smoke" ] || fail "the local run wrote no results/smoke/"
 deterministic "$T/cluster" >"$T/cluster.files"
 deterministic "$T/local" >"$T/local.files"
