@@ -17,7 +17,8 @@ from replication.learn import train
 from replication.learn.replay import NStepWindow
 from replication.learn.sac import INITIAL_ALPHA, SAC, SACParams
 from replication.spec import judged, load_spec
-from replication.world.env import EnvParams, MultiUAVEnv, RewardParams
+from replication.world.env import MultiUAVEnv
+from replication.world.params import EnvParams, RewardParams
 
 SPEC = load_spec(ROOT / "paper" / "spec.yaml")
 SMOKE = ("--configfile", "tests/smoke.yaml")

@@ -15,7 +15,9 @@ from gymnasium.utils.env_checker import check_env
 import replication
 from replication.contracts import OUTCOMES, RUNNING
 from replication.world import rewards
-from replication.world.env import TARGET_COLOR, UAV_COLORS, EnvParams, MultiUAVEnv, RewardParams
+from replication.world.env import MultiUAVEnv
+from replication.world.params import EnvParams, RewardParams
+from replication.world.rendering import TARGET_COLOR, UAV_COLORS
 
 ROOT = Path(__file__).resolve().parent.parent
 SLOW = np.array([-1.0, 0.0])  # speed change -5 (floored at 5 px/step), no turn

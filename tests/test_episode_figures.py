@@ -11,7 +11,7 @@ from replication.episodes import figures as episode_figures
 from replication.episodes import traces
 from replication.errors import ModelError
 from replication.learn import train
-from replication.world.env import UAV_COLORS
+from replication.world.rendering import UAV_COLORS
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE = [str(ROOT / "config.yaml"), str(ROOT / "tests" / "smoke.yaml")]

@@ -13,7 +13,8 @@ from replication import config
 from replication.contracts import DIAGNOSTIC_COLUMNS
 from replication.learn import train
 from replication.learn.replay import ReplayBuffer
-from replication.world.env import EnvParams, MultiUAVEnv, RewardParams
+from replication.world.env import MultiUAVEnv
+from replication.world.params import EnvParams, RewardParams
 
 # sha256 of episodes.csv and eval.csv of the smoke config, seed 0, recorded before the knobs existed (commit
 # e0f7865). Training bits depend on the CPU's vector width, so the check runs where that matches.

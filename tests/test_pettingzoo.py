@@ -9,8 +9,9 @@ import pytest
 from pettingzoo.test import parallel_api_test
 
 from replication.world import rewards
-from replication.world.env import EnvParams, MultiUAVEnv
+from replication.world.env import MultiUAVEnv
 from replication.world.parallel_env import MultiUAVParallelEnv, parallel_env
+from replication.world.params import EnvParams
 
 
 def test_parallel_api_test_passes_without_warnings():

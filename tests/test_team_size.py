@@ -13,8 +13,10 @@ from replication.episodes import figures, recording
 from replication.episodes.evaluation import reference_controllers
 from replication.learn import train
 from replication.learn.sac import SAC, SACParams
-from replication.world.env import UAV_COLORS, EnvParams, MultiUAVEnv
+from replication.world.env import MultiUAVEnv
 from replication.world.parallel_env import parallel_env
+from replication.world.params import EnvParams
+from replication.world.rendering import UAV_COLORS
 
 TEAMS = (5, 8)
 

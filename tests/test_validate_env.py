@@ -16,7 +16,8 @@ from replication import config
 from replication import spec as spec_module
 from replication.checks import validate_env as validate
 from replication.contracts import OUTCOMES
-from replication.world.env import EnvParams, MultiUAVEnv
+from replication.world.env import MultiUAVEnv
+from replication.world.params import EnvParams
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = spec_module.load_spec(ROOT / "paper" / "spec.yaml")

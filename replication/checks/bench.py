@@ -21,7 +21,8 @@ from torch.utils.flop_counter import FlopCounterMode
 from replication.checks.timing import best_of, median_step_us
 from replication.learn.sac import SAC, SACParams
 from replication.variants import VARIANTS
-from replication.world.env import EnvParams, MultiUAVEnv
+from replication.world.env import MultiUAVEnv
+from replication.world.params import EnvParams
 
 MATMULS = {"mm", "bmm", "addmm", "baddbmm"}
 

@@ -23,7 +23,8 @@ from replication.config import config_hash
 from replication.contracts import OUTCOMES
 from replication.errors import CheckEnvError, SpecMismatch
 from replication.spec import same_value
-from replication.world.env import EnvParams, MultiUAVEnv
+from replication.world.env import MultiUAVEnv
+from replication.world.params import EnvParams
 
 RANDOM_EPISODES = 100
 ACTION_SEED = 0  # seed of the numpy Generator drawing the random policy's actions

@@ -37,7 +37,7 @@ from replication.episodes.traces import (
 from replication.errors import ModelError, RecordError
 from replication.learn.train import eval_env_seeds
 from replication.outputs import save_figure
-from replication.world.env import OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS
+from replication.world.rendering import OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS
 
 _RC = {  # while drawing; saving uses replication.outputs.save_figure (fixed SVG hash salt, no metadata)
     "font.size": 9,

@@ -21,7 +21,8 @@ from replication.learn.model import load_model
 from replication.learn.sac import SAC
 from replication.learn.train import rollout, uav_env_factory
 from replication.world import rewards
-from replication.world.env import EnvParams, MultiUAVEnv
+from replication.world.env import MultiUAVEnv
+from replication.world.params import EnvParams
 
 NEAR_GAP_PX = 20.0  # near collision: edge-to-edge gap to an obstacle or UAV below two UAV radii (default 10 px)
 

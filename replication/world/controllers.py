@@ -14,7 +14,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from replication.world.env import EnvParams
+from replication.world.params import EnvParams
 
 Controller = Callable[[np.ndarray], np.ndarray]
 

@@ -1,4 +1,7 @@
-"""The multi-UAV navigation world of the paper's §3.1-3.2 as a Gymnasium environment."""
+"""The multi-UAV navigation world of the paper's §3.1-3.2 as a Gymnasium environment: its layouts, motion,
+collisions, reward and observation, one step at a time (its constants are ``params``, its picture ``rendering``).
+
+It stays one module past 350 lines: reset, step and the observation share the episode's state arrays in place."""
 
 from __future__ import annotations
 
@@ -14,84 +17,8 @@ from gymnasium import spaces
 from replication.contracts import RUNNING, TERMINAL
 from replication.errors import ConfigError
 from replication.world import rewards
-
-# Red, yellow, blue as in the paper's Fig. 1, then five more for teams of up to 8 (none green or grey: the target
-# and the obstacles).
-UAV_COLORS = (
-    (220, 40, 40),
-    (235, 190, 20),
-    (40, 90, 220),
-    (150, 60, 190),
-    (240, 120, 30),
-    (30, 170, 170),
-    (200, 80, 160),
-    (110, 70, 30),
-)
-TARGET_COLOR = (60, 170, 70)
-OBSTACLE_COLOR = (140, 140, 140)
-
-
-@dataclasses.dataclass(frozen=True)
-class RewardParams:
-    """Reward constants; the defaults are config.yaml's (a test keeps them equal)."""
-
-    divisor: float = 15.0
-    alignment_coef: float = 3.0
-    speed_coef: float = 2.0
-    v_opt: float = 20.0
-    movement_coef: float = 1.5
-    progress_coef: float = 10.0
-    distance_coef: float = 1.0
-    completion_bonus: float = 200.0
-    task_completion_bonus: float = 50.0
-    formation_coef: float = 0.5
-    formation_distance: float = 100.0
-    collision_penalty: float = 150.0
-    boundary_coef: float = 2.0
-    boundary_decay: float = 20.0
-    motion_reward: str = "commanded"  # speed and movement terms on the "commanded" speed or the actual "displacement"
-    proximity_coef: float = 0.0  # departure: potential-based proximity shaping c (the paper's reward has none)
-    proximity_distance: float = 60.0  # assumed with it: d_0, the gap (px) below which the potential falls
-    shaping_gamma: float = 0.98  # the discount of the shaping term F = gamma Phi(s') - Phi(s): sac.gamma
-
-
-@dataclasses.dataclass(frozen=True)
-class EnvParams:
-    """World constants; the defaults are config.yaml's ``env`` section (a test keeps them equal)."""
-
-    world_width: float = 800.0
-    world_height: float = 600.0
-    n_uavs: int = 3
-    uav_radius: float = 10.0
-    speed_min: float = 5.0
-    speed_max: float = 30.0
-    max_speed_change: float = 5.0
-    max_turn_rate: float = math.pi / 6
-    n_obstacles: int = 5
-    obstacle_radius: float = 20.0
-    target_radius: float = 40.0
-    max_steps: int = 300
-    start_clearance: float = 30.0
-    target_start_distance: float = 250.0
-    coverage_cell: float = 40.0
-    obstacle_order: str = "placement"  # obstacles in the observation: "placement" order or "nearest" first
-    observation_frame: str = "world"  # offsets as world (dx/W, dy/H) or "heading" (forward/left over D)
-    obstacle_gap_scale: float = 0.0  # 0: obstacle gaps over D; > 0: gap / this many px, capped at 1
-    lethal_walls: bool = False  # a UAV touching a wall ends the episode as a collision (collision_wall)
-    on_collision: str = "terminate"  # the paper's: a collision ends the episode; departure: "push_back"
-    reward: RewardParams = RewardParams()
-
-    @classmethod
-    def from_config(cls, env_cfg: Mapping[str, Any]) -> EnvParams:
-        """Build from a config ``env`` mapping (already schema-validated)."""
-        values = dict(env_cfg)
-        reward = RewardParams(**values.pop("reward", {}))
-        return cls(reward=reward, **values)
-
-    @property
-    def obs_dim(self) -> int:
-        """Own state (5) + target (3) + each obstacle (3) + each other UAV (4)."""
-        return 5 + 3 + 3 * self.n_obstacles + 4 * (self.n_uavs - 1)
+from replication.world.params import EnvParams, RewardParams
+from replication.world.rendering import draw_frame
 
 
 class MultiUAVEnv(gym.Env):
@@ -341,22 +268,26 @@ class MultiUAVEnv(gym.Env):
         nearest_uav = nearest_uav_gap + self._uav_diameter  # centre distance; inf for a lone UAV
         moved = speed if start is None else np.hypot(*(pos - start).T)  # px this step
 
-        terms = np.empty((len(self.term_names), p.n_uavs))
-        terms[0] = rewards.alignment_reward(cos_h, sin_h, delta[:, 0], target_dist, r.alignment_coef)
-        terms[1] = rewards.speed_reward(moved, r.v_opt, self._speed_max, r.speed_coef)
-        terms[2] = rewards.movement_reward(moved, self._speed_max, r.movement_coef)
-        terms[3] = rewards.progress_reward(prev_dist, target_dist, self._speed_max, r.progress_coef)
-        terms[4] = rewards.completion_reward(reached, r.completion_bonus)
-        terms[5] = rewards.distance_penalty(target_dist, self._diagonal, r.distance_coef)
-        terms[6] = rewards.task_completion_reward(self._outcome == "success", r.task_completion_bonus)
-        terms[7] = rewards.formation_reward(nearest_uav, r.formation_distance, r.formation_coef)
-        terms[8] = rewards.collision_penalty(collided, r.collision_penalty)
-        terms[9] = rewards.boundary_penalty(wall_gap, r.boundary_coef, r.boundary_decay)
+        by_name = {
+            "alignment": rewards.alignment_reward(cos_h, sin_h, delta[:, 0], target_dist, r.alignment_coef),
+            "speed": rewards.speed_reward(moved, r.v_opt, self._speed_max, r.speed_coef),
+            "movement": rewards.movement_reward(moved, self._speed_max, r.movement_coef),
+            "progress": rewards.progress_reward(prev_dist, target_dist, self._speed_max, r.progress_coef),
+            "completion": rewards.completion_reward(reached, r.completion_bonus),
+            "distance": rewards.distance_penalty(target_dist, self._diagonal, r.distance_coef),
+            "task_completion": rewards.task_completion_reward(self._outcome == "success", r.task_completion_bonus),
+            "formation": rewards.formation_reward(nearest_uav, r.formation_distance, r.formation_coef),
+            "collision": rewards.collision_penalty(collided, r.collision_penalty),
+            "boundary": rewards.boundary_penalty(wall_gap, r.boundary_coef, r.boundary_decay),
+        }
         terminated = self._outcome in TERMINAL
         if self._shaped:  # a terminal state's potential is 0, so the shaped optimum is the paper reward's
             potential = np.zeros(p.n_uavs) if terminated else self._proximity_potential(gap)
-            terms[10] = rewards.shaping_reward(potential, self._potential, r.shaping_gamma)
+            by_name[rewards.SHAPING_TERM] = rewards.shaping_reward(potential, self._potential, r.shaping_gamma)
             self._potential = potential
+        terms = np.empty((len(self.term_names), p.n_uavs))  # rows in term_names order: the sum's order is fixed
+        for row, name in zip(terms, self.term_names, strict=True):
+            row[:] = by_name[name]
         reward = float(terms.sum()) / p.reward.divisor
         truncated = self._outcome == "timeout"
         obs = self._observation(delta, gap, cos_h, sin_h)
@@ -491,24 +422,3 @@ class MultiUAVEnv(gym.Env):
         if self.render_mode != "rgb_array":
             return None
         return draw_frame(self.params, self._pos, self._heading, self._target, self._obstacles)
-
-
-def draw_frame(params: EnvParams, pos, heading, target, obstacles) -> np.ndarray:
-    """An (H, W, 3) uint8 picture in the style of the paper's Fig. 1."""
-    h, w = int(params.world_height), int(params.world_width)
-    frame = np.full((h, w, 3), 255, dtype=np.uint8)
-    ys, xs = np.ogrid[:h, :w]
-
-    def disc(cx, cy, radius, color):
-        frame[(xs - cx) ** 2 + (ys - cy) ** 2 <= radius**2] = color
-
-    for ox, oy, orad in obstacles:
-        disc(ox, oy, orad, OBSTACLE_COLOR)
-    disc(target[0], target[1], target[2], TARGET_COLOR)
-    for i, (x, y) in enumerate(pos):
-        color = UAV_COLORS[i % len(UAV_COLORS)]
-        disc(x, y, params.uav_radius, color)
-        tip = np.array([x, y]) + 2 * params.uav_radius * np.array([math.cos(heading[i]), math.sin(heading[i])])
-        for s in np.linspace(0.0, 1.0, 20):
-            disc(x + s * (tip[0] - x), y + s * (tip[1] - y), 2, color)
-    return frame

@@ -33,7 +33,8 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from replication.world.env import EnvParams, MultiUAVEnv
+from replication.world.env import MultiUAVEnv
+from replication.world.params import EnvParams
 
 
 class MultiUAVParallelEnv(ParallelEnv):
