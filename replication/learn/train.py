@@ -4,6 +4,10 @@ Outputs in ``out_dir``: ``episodes.csv`` (one row per training episode), ``eval.
 evaluation on the fixed held-out env seeds), ``model.pt`` and ``provenance.json``; all written
 atomically at the end. The CSVs hold no wall-clock values, so identical runs give identical bytes.
 A checkpoint every ``checkpoint_every`` episodes holds everything needed to resume byte-identically.
+
+It stays one module past 350 lines: the Trainer owns every piece of a run's state (replay, demonstrations, rng,
+counters) that its checkpoint must capture; what touches none of it lives in ``exploration``, ``checkpoint`` and
+``replication.provenance``.
 """
 
 from __future__ import annotations
