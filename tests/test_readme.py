@@ -1,10 +1,12 @@
 """The README's result at a glance reads the committed figures: its images exist, its verdict matrix is the one
-figures/verdicts.csv gives, and its two set-up-and-go commands are the ones CI runs."""
+figures/verdicts.csv gives, and its two set-up-and-go commands are the ones CI runs; docs/dag.md's rule graph is
+the one snakemake draws."""
 
 import re
 from pathlib import Path
 
 import pandas as pd
+from conftest import copy_repo, snakemake
 
 from replication.analysis import verdicts
 
@@ -29,3 +31,14 @@ def test_the_readme_test_command_is_the_one_ci_runs():
     ci = (ROOT / ".ci" / "run").read_text()
     command = re.search(r"python -m pytest[^\n`]*", ci).group(0).replace(" -q", "")
     assert command in README
+
+
+def test_the_rule_graph_of_docs_dag_md_is_the_one_snakemake_draws(tmp_path):
+    drawn = snakemake(copy_repo(tmp_path), "--rulegraph", "mermaid-js").stdout
+    committed = re.search(r"```mermaid\n(.*?)```", (ROOT / "docs" / "dag.md").read_text(), re.S).group(1)
+    # Snakemake lists the edges in no fixed order: compare the nodes in order and the edges as a set.
+    def parts(graph: str) -> tuple[list[str], set[str]]:
+        lines = graph.splitlines()
+        return [x for x in lines if "-->" not in x], {x for x in lines if "-->" in x}
+
+    assert parts(committed) == parts(drawn), "docs/dag.md's graph is stale: paste `snakemake --rulegraph mermaid-js`"
