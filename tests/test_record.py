@@ -292,5 +292,6 @@ def test_the_committed_recording_holds_every_entity_the_readme_lists():
         ]
         expected.append(f"/{e}/events")
         assert sorted(set(expected) - entities) == []
+    entity_table = (ROOT / "docs" / "recordings.md").read_text()
     for listed in ("world/uav_<i>/position", "world/attention/head_<h>", "reward/uav_<i>/<term>", "events"):
-        assert listed in readme
+        assert listed in entity_table

@@ -281,17 +281,23 @@ class MultiUAVEnv(gym.Env):
             "boundary": rewards.boundary_penalty(wall_gap, r.boundary_coef, r.boundary_decay),
         }
         terminated = self._outcome in TERMINAL
-        if self._shaped:  # a terminal state's potential is 0, so the shaped optimum is the paper reward's
-            potential = np.zeros(p.n_uavs) if terminated else self._proximity_potential(gap)
-            by_name[rewards.SHAPING_TERM] = rewards.shaping_reward(potential, self._potential, r.shaping_gamma)
-            self._potential = potential
-        terms = np.empty((len(self.term_names), p.n_uavs))  # rows in term_names order: the sum's order is fixed
-        for row, name in zip(terms, self.term_names, strict=True):
-            row[:] = by_name[name]
+        terms = self._reward_table(by_name, gap, terminated)
         reward = float(terms.sum()) / p.reward.divisor
         truncated = self._outcome == "timeout"
         obs = self._observation(delta, gap, cos_h, sin_h)
         return obs, reward, terminated, truncated, self._info(terms, wall_gap <= 0, collided)
+
+    def _reward_table(self, by_name: dict[str, np.ndarray], gap: np.ndarray, terminated: bool) -> np.ndarray:
+        """(terms, N): each term's row in ``term_names`` order, so the reward's sum runs in a fixed order; with
+        proximity shaping (a departure) its term is added from the step's potential."""
+        if self._shaped:  # a terminal state's potential is 0, so the shaped optimum is the paper reward's
+            potential = np.zeros(self.params.n_uavs) if terminated else self._proximity_potential(gap)
+            by_name[rewards.SHAPING_TERM] = rewards.shaping_reward(potential, self._potential, self._k.shaping_gamma)
+            self._potential = potential
+        terms = np.empty((len(self.term_names), self.params.n_uavs))
+        for row, name in zip(terms, self.term_names, strict=True):
+            row[:] = by_name[name]
+        return terms
 
     def _hits(self, gap: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Which UAVs hit an obstacle, another UAV, or (with ``lethal_walls``) a wall, from the edge gaps."""
