@@ -16,7 +16,8 @@ regimes:                          # assumed: committed figure folders whose verd
   - {name: literal_10_seeds, figures: figures/ten_seeds}
   - {name: competent_5_seeds, figures: figures/competent, configuration: competent,
      replicates: [figures/replicates/intel-avx512-322f09f/competent, figures/replicates/amd-avx2-native-322f09f/competent]}
-  - {name: learned_5_seeds, figures: figures/learned}                     # paper/learned.yaml (departs)
+  - {name: learned_5_seeds, figures: figures/learned,                    # paper/learned.yaml (departs)
+     replicates: [figures/replicates/intel-avx512-322f09f/learned]}
 departures: {}                    # assumed: none; an overlay lists each paper value it changes, key -> reason
 variants: [attention, baseline]   # paper §4: critic with multi-head attention vs classical double Q-network
 seeds: [0, 1, 2, 3, 4]            # assumed: the paper reports one run; 5 seeds give a 95% CI
