@@ -268,7 +268,8 @@ SHOWCASE_MAX_BYTES = 2_000_000
 
 
 def test_the_committed_recording_holds_every_entity_the_readme_lists():
-    """figures/showcase_attention.rrd (rule showcase): small, two episodes, each with the entities docs/recordings.md lists."""
+    """figures/showcase_attention.rrd (rule showcase): small, two episodes, each with the entities that
+    docs/recordings.md lists; the README names the file."""
     assert SHOWCASE.stat().st_size <= SHOWCASE_MAX_BYTES
     readme = (ROOT / "README.md").read_text()
     assert "figures/showcase_attention.rrd" in readme, "the README's rerun section names the committed recording"
