@@ -118,6 +118,7 @@ class MultiUAVEnv(gym.Env):
         self._set_step_constants()
         self._shaped = p.reward.proximity_coef != 0
         self.term_names = rewards.TERM_NAMES + ((rewards.SHAPING_TERM,) if self._shaped else ())
+        self._term_row = {name: k for k, name in enumerate(self.term_names)}  # a term's row of the reward table
         self._potential = np.zeros(n)
         self._action_shape = self.action_space.shape
         speed_range = p.speed_max - p.speed_min
@@ -268,36 +269,28 @@ class MultiUAVEnv(gym.Env):
         nearest_uav = nearest_uav_gap + self._uav_diameter  # centre distance; inf for a lone UAV
         moved = speed if start is None else np.hypot(*(pos - start).T)  # px this step
 
-        by_name = {
-            "alignment": rewards.alignment_reward(cos_h, sin_h, delta[:, 0], target_dist, r.alignment_coef),
-            "speed": rewards.speed_reward(moved, r.v_opt, self._speed_max, r.speed_coef),
-            "movement": rewards.movement_reward(moved, self._speed_max, r.movement_coef),
-            "progress": rewards.progress_reward(prev_dist, target_dist, self._speed_max, r.progress_coef),
-            "completion": rewards.completion_reward(reached, r.completion_bonus),
-            "distance": rewards.distance_penalty(target_dist, self._diagonal, r.distance_coef),
-            "task_completion": rewards.task_completion_reward(self._outcome == "success", r.task_completion_bonus),
-            "formation": rewards.formation_reward(nearest_uav, r.formation_distance, r.formation_coef),
-            "collision": rewards.collision_penalty(collided, r.collision_penalty),
-            "boundary": rewards.boundary_penalty(wall_gap, r.boundary_coef, r.boundary_decay),
-        }
+        terms = np.empty((len(self.term_names), p.n_uavs))  # one row per term, filled by name
+        row = self._term_row
+        terms[row["alignment"]] = rewards.alignment_reward(cos_h, sin_h, delta[:, 0], target_dist, r.alignment_coef)
+        terms[row["speed"]] = rewards.speed_reward(moved, r.v_opt, self._speed_max, r.speed_coef)
+        terms[row["movement"]] = rewards.movement_reward(moved, self._speed_max, r.movement_coef)
+        terms[row["progress"]] = rewards.progress_reward(prev_dist, target_dist, self._speed_max, r.progress_coef)
+        terms[row["completion"]] = rewards.completion_reward(reached, r.completion_bonus)
+        terms[row["distance"]] = rewards.distance_penalty(target_dist, self._diagonal, r.distance_coef)
+        success = self._outcome == "success"
+        terms[row["task_completion"]] = rewards.task_completion_reward(success, r.task_completion_bonus)
+        terms[row["formation"]] = rewards.formation_reward(nearest_uav, r.formation_distance, r.formation_coef)
+        terms[row["collision"]] = rewards.collision_penalty(collided, r.collision_penalty)
+        terms[row["boundary"]] = rewards.boundary_penalty(wall_gap, r.boundary_coef, r.boundary_decay)
         terminated = self._outcome in TERMINAL
-        terms = self._reward_table(by_name, gap, terminated)
+        if self._shaped:  # a terminal state's potential is 0, so the shaped optimum is the paper reward's
+            potential = np.zeros(p.n_uavs) if terminated else self._proximity_potential(gap)
+            terms[row[rewards.SHAPING_TERM]] = rewards.shaping_reward(potential, self._potential, r.shaping_gamma)
+            self._potential = potential
         reward = float(terms.sum()) / p.reward.divisor
         truncated = self._outcome == "timeout"
         obs = self._observation(delta, gap, cos_h, sin_h)
         return obs, reward, terminated, truncated, self._info(terms, wall_gap <= 0, collided)
-
-    def _reward_table(self, by_name: dict[str, np.ndarray], gap: np.ndarray, terminated: bool) -> np.ndarray:
-        """(terms, N): each term's row in ``term_names`` order, so the reward's sum runs in a fixed order; with
-        proximity shaping (a departure) its term is added from the step's potential."""
-        if self._shaped:  # a terminal state's potential is 0, so the shaped optimum is the paper reward's
-            potential = np.zeros(self.params.n_uavs) if terminated else self._proximity_potential(gap)
-            by_name[rewards.SHAPING_TERM] = rewards.shaping_reward(potential, self._potential, self._k.shaping_gamma)
-            self._potential = potential
-        terms = np.empty((len(self.term_names), self.params.n_uavs))
-        for row, name in zip(terms, self.term_names, strict=True):
-            row[:] = by_name[name]
-        return terms
 
     def _hits(self, gap: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Which UAVs hit an obstacle, another UAV, or (with ``lethal_walls``) a wall, from the edge gaps."""
