@@ -316,7 +316,7 @@ def test_the_verdict_matrix_refuses_a_table_without_held_out_success():
 
     claims = pd.DataFrame(
         {"id": ["c"], "difference": [0.1], "ci_low": [0.0], "ci_high": [0.2], "verdict": ["supported"]}
-        | {"n_seeds_attention": [5], "n_seeds_baseline": [5]}
+        | {"measure": ["mean"], "metric": ["return"], "n_seeds_attention": [5], "n_seeds_baseline": [5]}
         | {"prob_claimed_order": [0.8], "prob_ci_low": [0.6], "prob_ci_high": [1.0]}
     )
     no_peers = pd.DataFrame()
@@ -338,6 +338,7 @@ def test_a_verdict_held_only_where_every_replicate_gives_the_same_one():
         return pd.DataFrame(
             {"id": ["a", "b"], "difference": [0.1, 0.2], "ci_low": [0.0, 0.1], "ci_high": [0.2, 0.3]}
             | {"verdict": list(words), "n_seeds_attention": [5, 5], "n_seeds_baseline": [5, 5]}
+            | {"measure": ["mean", "mean"], "metric": ["return", "success"]}
             | {"prob_claimed_order": [0.8, 0.9], "prob_ci_low": [0.6, 0.7], "prob_ci_high": [1.0, 1.0]}
         )
 
@@ -357,7 +358,8 @@ def test_a_verdict_held_only_where_every_replicate_gives_the_same_one():
     assert verdicts.held_counts(replicated) == (1, 1)
     markdown = verdicts.to_markdown(replicated)
     assert "**1 held** in every replicate and **1 moved**" in markdown
-    assert "**inconclusive** (n=5; moved: not supported in 1 of 2)" in markdown
-    assert "**supported** (n=5; held 2/2)" in markdown
+    assert "+20.0 pp [+10.0, +30.0] **inconclusive** (n=5; moved: not supported in 1 of 2)" in markdown
+    assert "+0.100 [0.000, +0.200] **supported** (n=5; held 2/2)" in markdown
+    assert "attention=30.0% [20.0, 40.0]" in markdown, "the success row in percentages"
     assert "| b | inconclusive* | inconclusive |" in verdicts.to_compact_markdown(replicated)
     forest.render(replicated)  # draws the moved mark without a row count mismatch

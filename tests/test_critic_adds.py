@@ -39,7 +39,7 @@ def test_the_critic_adds_the_paired_difference_per_critic_with_a_ci_over_seeds()
     assert baseline["ci_low"] <= 0.2 <= baseline["ci_high"] and baseline["ci_low"] >= 0.0  # diffs 0.4, 0.2, 0
     assert table.loc["attention", ["critic_adds", "ci_low", "ci_high"]].tolist() == [0.0, 0.0, 0.0]
     markdown = critic_adds.to_markdown(table.reset_index())
-    assert "| learned | learned_free | baseline | 3 | 0.8 | 0.6 | 0.2 |" in markdown
+    assert "| learned | learned_free | baseline | 3 | 80.0% | 60.0% | +20.0 pp [0.0, +33.3] |" in markdown
 
 
 def test_a_control_without_shared_seeds_is_named(tmp_path):

@@ -18,6 +18,8 @@ from collections.abc import Mapping
 import pandas as pd
 from scipy import stats
 
+from replication.analysis.formats import format_number, format_number_ci, format_points, format_rate_ci, is_rate
+
 Z95 = stats.norm.ppf(0.975)
 FAMILY_ALPHA = 0.05  # the chance, over all metrics of a comparison, of calling one that agrees a disagreement
 DETERMINISTIC = ("random", "straight", "scripted")  # reference policies with no training: same numbers up to ulps
@@ -134,8 +136,11 @@ def to_markdown(
 ) -> str:
     """The agreement report: the answer, the verdicts that differ, the metrics beyond noise, then every metric."""
 
-    def ci(pair) -> str:
-        return f"[{pair[0]:.4g}, {pair[1]:.4g}]"
+    def with_ci(metric: str, mean: float, pair) -> str:
+        return (format_rate_ci if is_rate(metric) else format_number_ci)(mean, *pair)
+
+    def difference(metric: str, d: float) -> str:
+        return format_points(d) if is_rate(metric) else format_number(d, signed=True)
 
     lines = [
         "# Agreement of a rerun with the committed results",
@@ -171,8 +176,9 @@ def to_markdown(
         "|---|---|---|---|---|---:|---:|---|",
     ]
     lines += [
-        f"| {r.folder} | {r.variant} | {r.metric} | {r.committed:.4g} {ci(r.committed_ci)} | {r.rerun:.4g} "
-        f"{ci(r.rerun_ci)} | {r.difference:+.4g} | {r.z:+.2f} | {'yes' if r.agrees else '**no**'} |"
+        f"| {r.folder} | {r.variant} | {r.metric} | {with_ci(r.metric, r.committed, r.committed_ci)} | "
+        f"{with_ci(r.metric, r.rerun, r.rerun_ci)} | {difference(r.metric, r.difference)} | {r.z:+.2f} | "
+        f"{'yes' if r.agrees else '**no**'} |"
         for r in metrics.itertuples()
     ]
     return "\n".join(lines) + "\n"

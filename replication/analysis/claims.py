@@ -21,7 +21,7 @@ import pandas as pd
 from replication.analysis import stats
 from replication.analysis.aggregate import episode_count, per_run, window_means, with_derived
 from replication.analysis.claims_file import VARIANTS, Claim, ClaimsFile, scale_window
-from replication.analysis.formats import format_number
+from replication.analysis.formats import csv_number
 from replication.errors import ClaimsError, ReplicationError
 from replication.variants import COMPARED, CONTROL, TREATMENT
 
@@ -127,7 +127,7 @@ def seed_values(data: Data, claim: Claim, variant: str, first: int, last: int) -
     censored = last + bin_size
     out = np.where(reached.any(axis=1), ends[reached.argmax(axis=1)] + first - 1, censored).astype(float)
     n_censored = int((~reached.any(axis=1)).sum())
-    note = f"threshold {format_number(threshold)}"
+    note = f"threshold {csv_number(threshold)}"
     if n_censored:
         note += f"; {n_censored} {variant} run(s) never reached it (counted as {censored})"
     return out, note

@@ -9,7 +9,17 @@ import pandas as pd
 
 from replication.analysis.claims import VERDICT_RULE, VERDICTS
 from replication.analysis.claims_file import VARIANTS, Claim, ClaimsFile
-from replication.analysis.formats import csv_text, format_number
+from replication.analysis.formats import (
+    DASH,
+    csv_text,
+    format_count,
+    format_number,
+    format_number_ci,
+    format_points_ci,
+    format_rate,
+    format_share_ci,
+    is_rate,
+)
 from replication.variants import COMPARED
 
 
@@ -26,23 +36,31 @@ def _seeds(row) -> str:
     return "/".join(parts) if parts else "\u2014"
 
 
+def claim_formatters(measure: str, metric: str):
+    """How a claim's per-variant values and its effect [CI] print: rates as percentages (effects in points),
+    episodes to a threshold as whole episodes, anything else (a run's GFLOP among them) as a quantity."""
+    if measure == "episodes_to_threshold":
+        return format_count, lambda d, lo, hi: format_number_ci(d, lo, hi, signed=True, decimals=0)
+    if measure == "mean" and is_rate(metric):
+        return format_rate, format_points_ci
+    return format_number, lambda d, lo, hi: format_number_ci(d, lo, hi, signed=True)
+
+
 def _results_row(row: Mapping, claim: Claim) -> str:
     """One line of the markdown results table."""
+    value, effect_of = claim_formatters(row["measure"], row["metric"])
     if pd.isna(row["difference"]):
-        effect, prob = "\u2014", "\u2014"
+        effect, prob = DASH, DASH
     else:
-        effect = f"{format_number(row['difference'])} [{format_number(row['ci_low'])}, {format_number(row['ci_high'])}]"
-        prob = (
-            f"{format_number(row['prob_claimed_order'])} "
-            f"[{format_number(row['prob_ci_low'])}, {format_number(row['prob_ci_high'])}]"
-        )
+        effect = effect_of(row["difference"], row["ci_low"], row["ci_high"])
+        prob = format_share_ci(row["prob_claimed_order"], row["prob_ci_low"], row["prob_ci_high"])
     cells = (
         row["id"],
         f"{claim.text} ({row['direction']})",
         row["where"],
         f"{row['measure']} ({row['table']}.{row['metric']})",
         f"{row['window']} \u2192 {row['episodes']}",
-        *(format_number(row[v]) for v in COMPARED),
+        *(value(row[v]) for v in COMPARED),
         effect,
         prob,
         _seeds(row),
@@ -82,14 +100,14 @@ def to_markdown(
         f"floor((a \u2212 1)\u00b7n/{claims_file.paper_episodes} + \u00bd) + 1 to "
         f"floor(b\u00b7n/{claims_file.paper_episodes} + \u00bd). The column *episodes* shows the run episodes used. "
         f"Convergence (episodes_to_threshold): each run's return in bins of {stats_cfg['bin_episodes']} episodes; "
-        f"the threshold is {format_number(claims_file.threshold_fraction)} of the way from the pooled (all runs of "
+        f"the threshold is {claims_file.threshold_fraction:g} of the way from the pooled (all runs of "
         "both variants) first-bin mean to the best pooled bin mean; a run's value is the last episode of its first "
         "bin at or above the threshold.",
         "",
         "## Results",
         "",
         "| id | claim | where | measure (metric) | paper window \u2192 episodes | attention | baseline "
-        "| effect [95% CI] | P(claimed order) [95% CI] | n seeds | verdict |",
+        "| effect [95% CI] | P(claimed order) [95% CI] | seeds | verdict |",
         "|---|---|---|---|---|---:|---:|---:|---:|---:|---|",
     ]
     lines += [_results_row(row, by_id[row["id"]]) for row in results.to_dict("records")]

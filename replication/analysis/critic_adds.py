@@ -18,7 +18,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from replication.analysis import curves, stats
-from replication.analysis.formats import csv_text, format_number
+from replication.analysis.formats import csv_text, format_points_ci, format_rate
 from replication.errors import RunFileError
 from replication.outputs import DPI, FIGURE_RC
 
@@ -69,14 +69,13 @@ def to_markdown(table: pd.DataFrame) -> str:
         "held-out set under the paper's episode rules; the difference is paired by seed, its 95% CI a bootstrap "
         "over seeds.",
         "",
-        "| scenario | control | critic | seeds | with Q term | without | critic adds | 95% CI |",
-        "|---|---|---|---:|---:|---:|---:|---|",
+        "| scenario | control | critic | seeds | held-out success with Q term | without | critic adds [95% CI] |",
+        "|---|---|---|---:|---:|---:|---:|",
     ]
     for r in table.itertuples():
         lines.append(
-            f"| {r.scenario} | {r.control} | {r.variant} | {r.n_seeds} | {format_number(r.with_q)} | "
-            f"{format_number(r.without_q)} | {format_number(r.critic_adds)} | "
-            f"[{format_number(r.ci_low)}, {format_number(r.ci_high)}] |"
+            f"| {r.scenario} | {r.control} | {r.variant} | {r.n_seeds} | {format_rate(r.with_q)} | "
+            f"{format_rate(r.without_q)} | {format_points_ci(r.critic_adds, r.ci_low, r.ci_high)} |"
         )
     return "\n".join(lines) + "\n"
 

@@ -12,7 +12,7 @@ from collections.abc import Mapping, Sequence
 import pandas as pd
 
 from replication.analysis import stats
-from replication.analysis.formats import format_number
+from replication.analysis.formats import format_number, format_rate, format_rate_ci
 from replication.analysis.table import CSV_COLUMNS as TABLE_COLUMNS
 from replication.contracts import COLLISIONS
 
@@ -68,14 +68,20 @@ def sentence(finals: pd.DataFrame, references: pd.DataFrame, stats_cfg: Mapping,
     """One line: each variant's final held-out success (mean [95% CI] over seeds) beside the references'."""
     episodes = int(references["episodes"].iloc[0])
     trained = "; ".join(
-        f"{v} {format_number(m)} [{format_number(lo)}, {format_number(hi)}] ({n} seeds)"
+        f"{v} {format_rate_ci(m, lo, hi)} ({n} seeds)"
         for v, m, lo, hi, n in success_by_variant(finals, stats_cfg, order)
     )
-    refs = ", ".join(f"{r.policy} {format_number(r.success_rate)}" for r in references.itertuples())
+    refs = ", ".join(f"{r.policy} {format_rate(r.success_rate)}" for r in references.itertuples())
     return (
         f"Final deterministic policies on the held-out set ({episodes} env seeds): success {trained}. "
         f"Reference controllers on the same seeds: {refs}."
     )
+
+
+def _cells(success: float, collision: float, timeout: float, mean_return: float, mean_steps: float) -> str:
+    """A row's rates as percentages, its return and steps as quantities."""
+    rates = [format_rate(float(x)) for x in (success, collision, timeout)]
+    return " | ".join([*rates, format_number(float(mean_return)), format_number(float(mean_steps))])
 
 
 def markdown_block(finals: pd.DataFrame, references: pd.DataFrame, stats_cfg: Mapping, order: Sequence[str]) -> str:
@@ -92,13 +98,10 @@ def markdown_block(finals: pd.DataFrame, references: pd.DataFrame, stats_cfg: Ma
     for variant in [v for v in order if v in set(seeds["variant"])]:
         part = seeds[seeds["variant"] == variant]
         means = part[["success_rate", "collision_rate", "timeout_rate", "mean_return", "mean_steps"]].mean()
-        cells = " | ".join(format_number(float(v)) for v in means)
+        cells = _cells(*means)
         lines.append(f"| {variant} (mean of {len(part)} seeds) | {int(part['episodes'].iloc[0])} | {cells} |")
     for r in references.itertuples():
-        cells = " | ".join(
-            format_number(float(v))
-            for v in (r.success_rate, r.collision_rate, r.timeout_rate, r.mean_return, r.mean_steps)
-        )
+        cells = _cells(r.success_rate, r.collision_rate, r.timeout_rate, r.mean_return, r.mean_steps)
         lines.append(f"| {reference_label(r.policy)} | {r.episodes} | {cells} |")
     lines.append("")
     return "\n".join(lines)

@@ -14,7 +14,7 @@ from pathlib import Path
 import pandas as pd
 
 from replication.analysis import aggregate, heldout, stats
-from replication.analysis.formats import csv_text, format_number
+from replication.analysis.formats import csv_text, format_count, format_number, format_rate, format_rate_ci
 
 COLUMNS = [
     "configuration",
@@ -75,23 +75,19 @@ def to_markdown(frame: pd.DataFrame) -> str:
         "team reward), with the paper's fixed entropy coefficient 0.2, and sb3_sac_auto the same with SB3's "
         "automatic entropy tuning. Every learner trains for the env steps of our baseline runs of the configuration.",
         "",
-        "| configuration | learner | seeds | env steps | held-out success | collision | steps | wall (s) |",
+        "| configuration | learner | seeds | env steps | held-out success [95% CI] | collision | steps | wall (s) |",
         "|---|---|---:|---:|---:|---:|---:|---:|",
     ]
     for r in frame.itertuples():
-        success = (
-            f"{format_number(r.heldout_success)} [{format_number(r.heldout_success_low)}, "
-            f"{format_number(r.heldout_success_high)}]"
-        )
         cells = [
             r.configuration,
             r.learner,
             str(r.n_seeds),
-            f"{r.env_steps:.0f}",
-            success,
-            format_number(r.collision_rate),
+            format_count(r.env_steps),
+            format_rate_ci(r.heldout_success, r.heldout_success_low, r.heldout_success_high),
+            format_rate(r.collision_rate),
             format_number(r.mean_steps),
-            f"{r.wall_seconds:.0f}",
+            format_count(r.wall_seconds),
         ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

@@ -20,7 +20,7 @@ from matplotlib.figure import Figure
 
 from replication.analysis import curves, heldout, stats
 from replication.analysis.aggregate import episode_count, per_run
-from replication.analysis.formats import csv_text, format_number
+from replication.analysis.formats import csv_text, format_count, format_number, format_rate
 from replication.departures import judged_note
 from replication.errors import RunFileError
 from replication.outputs import DPI, FIGURE_RC
@@ -108,7 +108,7 @@ def to_csv(summary: pd.DataFrame) -> str:
 
 def to_markdown(summary: pd.DataFrame, references: pd.DataFrame) -> str:
     """summary.md: the table, best held-out success first, with the reference levels."""
-    refs = ", ".join(f"{r.policy} {format_number(r.success_rate)}" for r in references.itertuples())
+    refs = ", ".join(f"{r.policy} {format_rate(r.success_rate)}" for r in references.itertuples())
     ordered = summary.sort_values(["eval_success_rate", "scenario", "variant"], ascending=[False, True, True])
     departs = DEPARTURES_COLUMN in summary
     lines = [
@@ -129,16 +129,24 @@ def to_markdown(summary: pd.DataFrame, references: pd.DataFrame) -> str:
         "Training passes straight: the last episode of the first training bin whose success, mean over seeds,"
         " reaches the straight controller's (training episodes carry exploration noise).",
         "",
-        "| scenario | variant | seeds | episodes | success | collision | return | steps | wall share | GFLOP/run "
+        "| scenario | variant | seeds | episodes | held-out success | collision | return | steps | wall share "
+        "| GFLOP/run "
         "| training passes straight |" + (" departs from the paper in |" if departs else ""),
         "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|" + ("---|" if departs else ""),
     ]
     for r in ordered.itertuples():
-        cells = (r.eval_success_rate, r.eval_collision_rate, r.eval_return, r.eval_steps, r.wall_share, r.train_gflop)
+        cells = (
+            format_rate(r.eval_success_rate),
+            format_rate(r.eval_collision_rate),
+            format_number(r.eval_return),
+            format_number(r.eval_steps),
+            format_rate(r.wall_share),
+            format_count(r.train_gflop),
+        )
         keys = getattr(r, DEPARTURES_COLUMN, "") if departs else ""
         lines.append(
             f"| {r.scenario} | {r.variant} | {r.n_seeds} | {r.episodes} | "
-            + " | ".join(format_number(float(c)) for c in cells)
+            + " | ".join(cells)
             + f" | {_episode_or_never(r.passes_straight_episode)} |"
             + (f" {', '.join(f'`{k}`' for k in keys.split()) or 'nothing'} |" if departs else "")
         )

@@ -23,7 +23,16 @@ import pandas as pd
 
 from replication.analysis import stats
 from replication.analysis.aggregate import episode_count, variants_in, window_means, with_derived
-from replication.analysis.formats import csv_text, format_number
+from replication.analysis.formats import (
+    csv_text,
+    format_number,
+    format_number_ci,
+    format_points_ci,
+    format_rate,
+    format_rate_ci,
+    format_share_ci,
+    is_rate,
+)
 from replication.errors import RunFileError
 from replication.variants import CONTROL, TREATMENT
 
@@ -138,6 +147,7 @@ def to_csv(results: Results, heldout_rows: pd.DataFrame | None = None) -> str:
 def to_markdown(results: Results, stats_cfg: Mapping, eval_episodes: int | None = None) -> str:
     first, last = results.window
     descriptions = {m.name: m.description for m in METRICS}
+    rates = {m.name for m in METRICS if is_rate(m.column)}
     held_out = f" on {eval_episodes} held-out env seeds" if eval_episodes else ""
     lines = [
         "# Table 1: results per variant",
@@ -156,15 +166,14 @@ def to_markdown(results: Results, stats_cfg: Mapping, eval_episodes: int | None 
         lines += [
             f"## {variant} (n = {int(part['n_seeds'].iloc[0])} seeds)",
             "",
-            "| metric | what | mean | 95% CI | IQM | n seeds |",
-            "|---|---|---:|---:|---:|---:|",
+            "| metric | what | mean [95% CI] | IQM | seeds |",
+            "|---|---|---:|---:|---:|",
         ]
         for row in part.itertuples(index=False):
-            lines.append(
-                f"| {row.metric} | {descriptions[row.metric]} | {format_number(row.mean)} | "
-                f"[{format_number(row.ci_low)}, {format_number(row.ci_high)}] | {format_number(row.iqm)} | "
-                f"{row.n_seeds} |"
-            )
+            rate = row.metric in rates
+            mean = (format_rate_ci if rate else format_number_ci)(row.mean, row.ci_low, row.ci_high)
+            iqm = format_rate(row.iqm) if rate else format_number(row.iqm)
+            lines.append(f"| {row.metric} | {descriptions[row.metric]} | {mean} | {iqm} | {row.n_seeds} |")
         lines.append("")
     if not results.differences.empty:
         lines += [
@@ -175,14 +184,14 @@ def to_markdown(results: Results, stats_cfg: Mapping, eval_episodes: int | None 
             "in which the attention run is better, ties counting half. Better is lower for "
             "collision_rate_last100 and higher for every other metric.",
             "",
-            "| metric | attention \u2212 baseline | 95% CI | P(attention better) | 95% CI |",
-            "|---|---:|---:|---:|---:|",
+            "| metric | attention \u2212 baseline [95% CI] | P(attention better) [95% CI] |",
+            "|---|---:|---:|",
         ]
         for row in results.differences.itertuples(index=False):
-            lines.append(
-                f"| {row.metric} | {format_number(row.difference)} | "
-                f"[{format_number(row.ci_low)}, {format_number(row.ci_high)}] | {format_number(row.p_better)} | "
-                f"[{format_number(row.p_low)}, {format_number(row.p_high)}] |"
-            )
+            if row.metric in rates:
+                difference = format_points_ci(row.difference, row.ci_low, row.ci_high)
+            else:
+                difference = format_number_ci(row.difference, row.ci_low, row.ci_high, signed=True)
+            lines.append(f"| {row.metric} | {difference} | {format_share_ci(row.p_better, row.p_low, row.p_high)} |")
         lines.append("")
     return "\n".join(lines)

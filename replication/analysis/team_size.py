@@ -19,7 +19,14 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from replication.analysis import curves, heldout, stats
-from replication.analysis.formats import csv_text, format_number
+from replication.analysis.formats import (
+    csv_text,
+    format_count,
+    format_number,
+    format_points_ci,
+    format_rate,
+    format_rate_ci,
+)
 from replication.outputs import FIGURE_RC
 from replication.variants import CONTROL, TREATMENT
 
@@ -152,32 +159,30 @@ def to_markdown(
         "mean held-out episode length; GFLOP and wall: per training run.",
         "",
         "| N | variant | seeds | held-out success [95% CI] | UAV–UAV collisions | obstacle collisions | steps "
-        "| GFLOP/run | wall s/run |",
-        "|---:|---|---:|---|---:|---:|---:|---:|---:|",
+        "| GFLOP/run | wall (s) |",
+        "|---:|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in table.itertuples():
-        ci = f"{format_number(r.heldout_success)} [{format_number(r.heldout_success_ci_low)}, "
-        ci += f"{format_number(r.heldout_success_ci_high)}]"
-        cells = (r.uav_collision_rate, r.obstacle_collision_rate, r.steps, r.train_gflop, r.wall_seconds)
-        lines.append(
-            f"| {r.n_uavs} | {r.variant} | {r.n_seeds} | {ci} | " + " | ".join(map(format_number, cells)) + " |"
+        cells = (
+            format_rate_ci(r.heldout_success, r.heldout_success_ci_low, r.heldout_success_ci_high),
+            format_rate(r.uav_collision_rate),
+            format_rate(r.obstacle_collision_rate),
+            format_number(r.steps),
+            format_count(r.train_gflop),
+            format_count(r.wall_seconds),
         )
+        lines.append(f"| {r.n_uavs} | {r.variant} | {r.n_seeds} | " + " | ".join(cells) + " |")
     lines += ["", "Reference controllers on the same held-out seeds (success):", ""]
     for n, refs in sorted(references.items()):
-        lines.append(
-            f"- N = {n}: " + ", ".join(f"{r.policy} {format_number(r.success_rate)}" for r in refs.itertuples())
-        )
-    lines += ["", "## The attention effect per N", "", "| N | attention − baseline [95% CI] |", "|---:|---|"]
+        lines.append(f"- N = {n}: " + ", ".join(f"{r.policy} {format_rate(r.success_rate)}" for r in refs.itertuples()))
+    lines += ["", "## The attention effect per N", "", "| N | attention − baseline [95% CI] |", "|---:|---:|"]
     for r in effect.itertuples():
-        lines.append(
-            f"| {r.n_uavs} | {format_number(r.effect)} [{format_number(r.ci_low)}, {format_number(r.ci_high)}] |"
-        )
+        lines.append(f"| {r.n_uavs} | {format_points_ci(r.effect, r.ci_low, r.ci_high)} |")
     word = grown["verdict"] + (" (contradicted)" if grown["contradicted"] else "")
     lines += [
         "",
         f"**Claim: {GROWTH_CLAIM}. Verdict: {word}.** Slope of the effect against N: "
-        f"{format_number(grown['slope'])} per UAV "
-        f"[{format_number(grown['ci_low'])}, {format_number(grown['ci_high'])}] "
+        f"{format_points_ci(grown['slope'], grown['ci_low'], grown['ci_high'])} per UAV "
         "(least squares over the team sizes; the seeds of every N and critic resampled independently; the claims' "
         "verdict rule).",
     ]

@@ -14,7 +14,8 @@ from collections.abc import Mapping
 
 import pandas as pd
 
-from replication.analysis.formats import csv_text, format_number
+from replication.analysis.claims_report import claim_formatters
+from replication.analysis.formats import csv_number, csv_text, format_rate, format_rate_ci
 from replication.analysis.heldout import HELDOUT_METRIC
 from replication.errors import RunFileError
 
@@ -36,6 +37,7 @@ COLUMNS = [
 # A regime's tables: claims.csv, table1_results.csv, reference.csv and its configuration's rows of peer.csv.
 Regime = tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]
 REFERENCE_POLICIES = ("scripted", "imitation", "straight")
+CELL = "cell"  # a column of the long table that only the markdown prints (the effect as a reader reads it)
 MOVED_MARK = "*"  # after a verdict that moved in a replicate: the README's matrix and the forest plot
 
 
@@ -52,15 +54,15 @@ def _success_cell(regime: str, table: pd.DataFrame) -> dict:
     }
 
 
-def _success_text(success: dict, refs: pd.Series, peers: pd.DataFrame) -> str:
-    trained = " ".join(
-        f"{v}={format_number(m)} [{format_number(lo)}, {format_number(hi)}]" for v, (m, lo, hi) in success.items()
-    )
-    text = trained + "; " + " ".join(f"{p}={format_number(float(refs[p]))}" for p in REFERENCE_POLICIES if p in refs)
+def _success_text(success: dict, refs: pd.Series, peers: pd.DataFrame, rate=csv_number, rate_ci=None) -> str:
+    """The success row: each variant's, each reference's and each peer's held-out success; for the CSV by default,
+    for the markdown with ``rate`` and ``rate_ci`` (percentages)."""
+    rate_ci = rate_ci or (lambda m, lo, hi: f"{rate(m)} [{rate(lo)}, {rate(hi)}]")
+    trained = " ".join(f"{v}={rate_ci(m, lo, hi)}" for v, (m, lo, hi) in success.items())
+    text = trained + "; " + " ".join(f"{p}={rate(float(refs[p]))}" for p in REFERENCE_POLICIES if p in refs)
     if not peers.empty:
         text += "; peers " + " ".join(
-            f"{r.learner}={format_number(r.heldout_success)} [{format_number(r.heldout_success_low)}, "
-            f"{format_number(r.heldout_success_high)}]"
+            f"{r.learner}={rate_ci(r.heldout_success, r.heldout_success_low, r.heldout_success_high)}"
             for r in peers.itertuples()
         )
     return text
@@ -82,9 +84,11 @@ def matrix(regimes: Mapping[str, Regime]) -> pd.DataFrame:
                 "ci_high": float("nan"),
                 "verdict": _success_text(success, refs, peers),
                 "n_seeds": int(table["n_seeds"].max()),
+                CELL: _success_text(success, refs, peers, format_rate, format_rate_ci),
             }
         )
         for c in claims.itertuples():
+            effect_of = claim_formatters(c.measure, c.metric)[1]
             rows.append(
                 {
                     "claim": c.id,
@@ -97,9 +101,10 @@ def matrix(regimes: Mapping[str, Regime]) -> pd.DataFrame:
                     "prob_claimed": float(c.prob_claimed_order),
                     "prob_low": float(c.prob_ci_low),
                     "prob_high": float(c.prob_ci_high),
+                    CELL: effect_of(float(c.difference), float(c.ci_low), float(c.ci_high)),
                 }
             )
-    return pd.DataFrame(rows, columns=COLUMNS)
+    return pd.DataFrame(rows, columns=[*COLUMNS, CELL])
 
 
 def with_replicates(long: pd.DataFrame, replicates: Mapping[str, list[pd.DataFrame]]) -> pd.DataFrame:
@@ -137,7 +142,7 @@ def held_counts(long: pd.DataFrame) -> tuple[int, int]:
 
 
 def to_csv(long: pd.DataFrame) -> str:
-    return csv_text(long)
+    return csv_text(long.drop(columns=[CELL], errors="ignore"))
 
 
 def read(path) -> pd.DataFrame:
@@ -173,10 +178,9 @@ def to_markdown(long: pd.DataFrame) -> str:
             if r is None:
                 cells.append("—")
             elif claim == SUCCESS_ROW:
-                cells.append(f"{r.verdict} (n={r.n_seeds})")
+                cells.append(f"{getattr(r, CELL)} (n={r.n_seeds})")
             else:
-                ci = f"[{format_number(r.ci_low)}, {format_number(r.ci_high)}]"
-                cells.append(f"{format_number(r.effect)} {ci} **{r.verdict}** (n={r.n_seeds}{_held_text(r)})")
+                cells.append(f"{getattr(r, CELL)} **{r.verdict}** (n={r.n_seeds}{_held_text(r)})")
         lines.append(f"| {claim} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
