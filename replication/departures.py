@@ -92,6 +92,14 @@ def with_note(markdown: str, keys, spec: Mapping[str, Mapping] | None = None) ->
     return f"{title}\n\n{note(keys, spec)}\n{rest}"
 
 
+DEPARTS_LABEL = " (departs: "
+
+
 def column_label(name: str, n_departures: int) -> str:
     """A regime's column header in the verdicts matrix: ``learned_5_seeds (departs: 3)`` where it departs."""
-    return f"{name} (departs: {n_departures})" if n_departures else name
+    return f"{name}{DEPARTS_LABEL}{n_departures})" if n_departures else name
+
+
+def regime_name(label: str) -> str:
+    """The regime's name (config.yaml ``regimes[].name``) in its ``column_label``."""
+    return label.split(DEPARTS_LABEL)[0]

@@ -17,6 +17,7 @@ import pandas as pd
 from replication.analysis.claims_report import claim_formatters
 from replication.analysis.formats import csv_number, csv_text, format_rate, format_rate_ci
 from replication.analysis.heldout import HELDOUT_METRIC
+from replication.departures import regime_name
 from replication.errors import RunFileError
 
 SUCCESS_ROW = "heldout_success"
@@ -41,7 +42,7 @@ CELL = "cell"  # a column of the long table that only the markdown prints (the e
 MOVED_MARK = "*"  # after a verdict that moved in a replicate: the README's matrix and the forest plot
 
 
-def _success_cell(regime: str, table: pd.DataFrame) -> dict:
+def success_cell(regime: str, table: pd.DataFrame) -> dict:
     """Each variant's final held-out success (mean, CI low, CI high over seeds) from a table1_results.csv."""
     rows = table[table["metric"] == HELDOUT_METRIC].set_index("variant")
     if rows.empty:
@@ -73,7 +74,7 @@ def matrix(regimes: Mapping[str, Regime]) -> pd.DataFrame:
     rows = []
     for regime, (claims, table, references, peers) in regimes.items():
         refs = references.set_index("policy")["success_rate"]
-        success = _success_cell(regime, table)
+        success = success_cell(regime, table)
         nan = (float("nan"),) * 3
         rows.append(
             {
@@ -207,6 +208,28 @@ def _replicate_lines(long: pd.DataFrame) -> list[str]:
         f"every replicate and **{moved} moved** (marked *moved*: read those as not firm).",
         "",
     ]
+
+
+def to_glance_markdown(long: pd.DataFrame, success: Mapping[str, Mapping[str, tuple[float, float, float]]]) -> str:
+    """The README's answer at a glance: per regime, each critic's final held-out success [95% CI] ({regime name:
+    {variant: (mean, low, high)}}, ``success_cell`` of its table1_results.csv) and its claims counted by verdict,
+    with how many held in every replicate where it has replicates."""
+    lines = [
+        "| regime | held-out success, attention | baseline | claims: supported / not / inconclusive "
+        "| held on another CPU |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for regime in dict.fromkeys(long["regime"]):
+        cell = success[regime_name(regime)]
+        rows = long[(long["regime"] == regime) & (long["claim"] != SUCCESS_ROW)]
+        counts = " / ".join(
+            str(int((rows["verdict"] == v).sum())) for v in ("supported", "not supported", "inconclusive")
+        )
+        held, moved_ = held_counts(rows)
+        replicated = f"{held} of {held + moved_}" if held + moved_ else "\u2014"
+        rates = [format_rate_ci(*cell[v]) if v in cell else "\u2014" for v in ("attention", "baseline")]
+        lines.append(f"| {regime} | {rates[0]} | {rates[1]} | {counts} | {replicated} |")
+    return "\n".join(lines) + "\n"
 
 
 def to_compact_markdown(long: pd.DataFrame) -> str:
