@@ -39,8 +39,6 @@ localrules:
     table,
     claims,
     reference,
-    summary,
-    team_size,
     verdicts,
     peers,
     peer_table,
@@ -62,8 +60,10 @@ rule scenarios:
 
 # Not part of `all`: it reads only what is committed (each figure's source data beside it) and writes the figures.
 rule redraw:
+    log:
+        f"{LOGS}/redraw.log",
     shell:
-        "python -m replication redraw figures"
+        "python -m replication redraw figures > {log} 2>&1"
 
 
 include: "rules/peers.smk"

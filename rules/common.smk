@@ -23,6 +23,7 @@ from snakemake.utils import validate
 import replication.config as rc
 import replication.checks.validate_env as rv
 import replication.spec as rs
+from replication.contracts import PEER_LEARNERS
 from replication.outputs import write_text
 
 SPEC = "paper/spec.yaml"
@@ -256,3 +257,52 @@ def sections_hash(command: str):
 
 # A screening's critic-free controls and the scenarios (or the main config) they are the controls of.
 CONTROLS = critic_free_controls([*NAMED, MAIN]) if config["study"] == "screening" else []
+
+
+# The peer stage's names and input functions (rules/peers.smk).
+IMITATION_SEED = 0
+PEER_TABLE = f"{MAIN.figures}/peer.csv"
+
+
+wildcard_constraints:
+    learner="|".join(PEER_LEARNERS),
+
+
+def peer_label(s: Scenario) -> str:
+    """The configuration's name in peer.csv: the main config is the literal one, a scenario goes by its name."""
+    return "literal" if s is MAIN else s.name
+
+
+def baseline_runs(s: Scenario) -> list[str]:
+    """The scenario's baseline run folders: their mean env steps and update rounds are the peers' budget."""
+    return expand(f"{RUNS}/{s.run_hash}/baseline/seed{{seed}}", seed=s.cfg["seeds"])
+
+
+def peer_runs(s: Scenario) -> list[str]:
+    return expand(f"{s.results}/peers/{{learner}}/seed{{seed}}", learner=PEER_LEARNERS, seed=s.cfg["seeds"])
+
+
+def _committed_peer_table() -> str:
+    """SHA-256 of the committed peer table, or empty without one: the rerun trigger of its readers."""
+    if not os.path.isfile(PEER_TABLE):
+        return ""
+    with open(PEER_TABLE, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()[:16]
+
+
+PEER_TABLE_HASH = _committed_peer_table()  # read once, when the DAG is built
+
+
+def peer_arguments(s: Scenario) -> str:
+    """``--peer TABLE --configuration NAME`` for a reader of the committed peer table, or empty without one."""
+    return f"--peer {PEER_TABLE} --configuration {peer_label(s)}" if PEER_TABLE_HASH else ""
+
+
+def run_config_of(w) -> str:
+    """Input function: the run config (runs/<hash>/config.yaml) of the job's scenario."""
+    return f"{RUNS}/{BY_RESULTS[w.results].run_hash}/config.yaml"
+
+
+def budget_provenance(w) -> list[str]:
+    """Input function: the provenance.json of the job's scenario's baseline runs, whose means are the budget."""
+    return [f"{d}/provenance.json" for d in baseline_runs(BY_RESULTS[w.results])]

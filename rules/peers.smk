@@ -4,54 +4,7 @@
 # runs every peer and writes {figures}/peer.csv beside our two critics' rows; the success curves and the verdicts
 # read that committed table when it is there (a param holding its hash: a new table redraws them).
 
-from replication.contracts import PEER_LEARNERS
-
-IMITATION_SEED = 0
-PEER_TABLE = f"{MAIN.figures}/peer.csv"
-
-
-wildcard_constraints:
-    learner="|".join(PEER_LEARNERS),
-
-
-def peer_label(s: Scenario) -> str:
-    """The configuration's name in peer.csv: the main config is the literal one, a scenario goes by its name."""
-    return "literal" if s is MAIN else s.name
-
-
-def baseline_runs(s: Scenario) -> list[str]:
-    """The scenario's baseline run folders: their mean env steps and update rounds are the peers' budget."""
-    return expand(f"{RUNS}/{s.run_hash}/baseline/seed{{seed}}", seed=s.cfg["seeds"])
-
-
-def peer_runs(s: Scenario) -> list[str]:
-    return expand(f"{s.results}/peers/{{learner}}/seed{{seed}}", learner=PEER_LEARNERS, seed=s.cfg["seeds"])
-
-
-def _committed_peer_table() -> str:
-    """SHA-256 of the committed peer table, or empty without one: the rerun trigger of its readers."""
-    if not os.path.isfile(PEER_TABLE):
-        return ""
-    with open(PEER_TABLE, "rb") as f:
-        return hashlib.sha256(f.read()).hexdigest()[:16]
-
-
-PEER_TABLE_HASH = _committed_peer_table()  # read once, when the DAG is built
-
-
-def peer_arguments(s: Scenario) -> str:
-    """``--peer TABLE --configuration NAME`` for a reader of the committed peer table, or empty without one."""
-    return f"--peer {PEER_TABLE} --configuration {peer_label(s)}" if PEER_TABLE_HASH else ""
-
-
-def run_config_of(w) -> str:
-    """Input function: the run config (runs/<hash>/config.yaml) of the job's scenario."""
-    return f"{RUNS}/{BY_RESULTS[w.results].run_hash}/config.yaml"
-
-
-def budget_provenance(w) -> list[str]:
-    """Input function: the provenance.json of the job's scenario's baseline runs, whose means are the budget."""
-    return [f"{d}/provenance.json" for d in baseline_runs(BY_RESULTS[w.results])]
+# Its names and input functions are in rules/common.smk (`snakemake --lint`: rules apart from functions).
 
 
 rule peers:

@@ -7,6 +7,10 @@
 
 
 if config["study"] == "screening":
+
+    localrules:
+        summary,
+
     rule summary:
         input:
             config=f"{MAIN.results}/config/summary.yaml",
@@ -85,6 +89,9 @@ if config["study"] == "screening":
             " --out-csv {output.csv} --out-md {output.md} > {log} 2>&1"
 
 else:
+
+    localrules:
+        team_size,
 
     rule team_size:
         input:
