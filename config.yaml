@@ -8,7 +8,7 @@ figures: figures                  # assumed: folder of the committed figures and
 runs: results/runs                # assumed: training runs, shared by every overlay: runs/<hash>/<variant>/seed<seed>
 scenarios: [competent]            # assumed: paper/scenarios/NAME.yaml run beside this config (the best screened one)
 study: screening                  # assumed: the summary of the named scenarios is a screening (or team_size)
-allow_resized: false              # assumed: resized budgets are refused (tests/smoke.yaml and paper/long_budget.yaml allow them)
+allow_resized: false              # assumed: resized budgets are refused (tests/smoke.yaml allows its smaller ones)
 regimes:                          # assumed: committed figure folders whose verdicts figures/verdicts.md compares
   - {name: literal_5_seeds, figures: figures, configuration: literal,      # configuration: its rows of figures/peer.csv
      replicates: [figures/replicates/intel-avx512-322f09f,                # the same runs on other CPUs: held or moved
