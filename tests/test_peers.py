@@ -2,6 +2,7 @@
 the paper's values reach SB3 key by key, the peer sees exactly our actor's rows, a short peer run writes files our
 readers accept, and our actor's network fitted to the scripted controller flies far better than random."""
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -85,6 +86,18 @@ def test_a_config_sb3_cannot_express_is_refused_naming_the_keys():
     cfg["sac"]["critic_lr"] = 1e-3
     with pytest.raises(ConfigError, match=r"sac.actor_lr / sac.critic_lr: got 0.0003 and 0.001, expected equal"):
         sb3_sac.sb3_arguments(cfg, "sb3_sac")
+
+
+def test_a_learner_knob_sb3_has_no_argument_for_is_refused_naming_each_key():
+    learned = config.load([ROOT / "config.yaml", ROOT / "paper" / "scenarios" / "learned.yaml"])
+    expected = r"sac.actor_gradient = 'own', sac.demonstration_bc = 10, train.demonstrations = 400: .* \('all', 0.0, 0"
+    with pytest.raises(ConfigError, match=expected):
+        sb3_sac.sb3_arguments(learned, "sb3_sac")
+    for overlay in ("competent", "literal"):  # the configurations the committed peer table trained on
+        cfg = config.load([ROOT / "config.yaml", ROOT / "paper" / "scenarios" / f"{overlay}.yaml"])
+        assert sb3_sac.unexpressed_knobs(cfg) == {}, overlay
+    for key, (owner, name) in sb3_sac.UNEXPRESSED.items():  # each names a field of the dataclass its default is in
+        assert name in {f.name for f in dataclasses.fields(owner)} and key.endswith(f".{name}"), key
 
 
 def test_the_peer_sees_exactly_our_actor_s_rows_and_the_scaled_team_reward(smoke_cfg):

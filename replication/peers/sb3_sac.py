@@ -3,14 +3,17 @@
 One policy sees the concatenated observation rows of every UAV (exactly the rows our actor sees, nothing more)
 and emits the joint action; it learns from the team reward times ``sac.reward_scale``. The paper's §4.1 values
 map one to one where SB3 has an argument for them (:func:`sb3_arguments`); SB3's defaults stand for the rest, its
-own exploration included (no pulse, speed bias or added noise). Training episodes use the same env seeds as our
-runs; the budget is a number of env steps, that of our baseline runs of the same configuration, so the two are
-compared per sample. Outputs follow our run-file contracts where they apply: ``final_eval.csv`` on the held-out
-set and ``provenance.json``.
+own exploration included (no pulse, speed bias or added noise), and being centralised it has one reward, the
+team's, whatever ``sac.reward_assignment`` says. A learner knob of ours that SB3 has no argument for (n-step
+returns, normalised critics, the demonstrations and their terms, ...) is refused where it is off its default.
+Training episodes use the same env seeds as our runs; the budget is a number of env steps, that of our baseline
+runs of the same configuration, so the two are compared per sample. Outputs follow our run-file contracts where
+they apply: ``final_eval.csv`` on the held-out set and ``provenance.json``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -24,8 +27,9 @@ from replication.config import config_hash
 from replication.contracts import FINAL_EVAL_FILE
 from replication.episodes import evaluation
 from replication.errors import ConfigError
-from replication.learn.sac import AUTO_ALPHA, INITIAL_ALPHA
+from replication.learn.sac import AUTO_ALPHA, INITIAL_ALPHA, SACParams
 from replication.learn.seeding import derive_seed
+from replication.learn.train import Schedule
 from replication.outputs import write_text
 from replication.provenance import machine_provenance, write_provenance
 from replication.world.env import MultiUAVEnv
@@ -63,10 +67,53 @@ class Centralised(gym.Wrapper):
         return obs.reshape(-1), self.reward_scale * float(reward), terminated, truncated, info
 
 
+# Our learner's knobs that SB3's SAC has no argument for, by config key: at their defaults (the dataclass fields,
+# their one home) the two learners agree; off them the peer would silently train something else.
+UNEXPRESSED = {
+    **{
+        f"sac.{name}": (SACParams, name)
+        for name in (
+            "n_step",
+            "critic_layer_norm",
+            "actor_gradient",
+            "demonstration_bc",
+            "demonstration_bc_until",
+            "demonstration_bc_q_filter",
+            "demonstration_share",
+            "critic_free_actor",
+        )
+    },
+    "train.demonstrations": (Schedule, "demonstrations"),
+}
+
+
+def _default(owner, name: str):
+    return next(f.default for f in dataclasses.fields(owner) if f.name == name)
+
+
+def unexpressed_knobs(cfg: Mapping) -> dict[str, tuple]:
+    """{key: (value, default)} of every learner knob of ``cfg`` that SB3 cannot express and that is off its default."""
+    found = {}
+    for key, (owner, name) in UNEXPRESSED.items():
+        section, _, field = key.partition(".")
+        value, default = cfg.get(section, {}).get(field, _default(owner, name)), _default(owner, name)
+        if value != default:
+            found[key] = (value, default)
+    return found
+
+
 def sb3_arguments(cfg: Mapping, learner: str) -> dict:
     """SB3 ``SAC`` keyword arguments from the config's ``sac`` section: each a value SB3 has one argument for."""
     if learner not in ENTROPY:
         raise ConfigError(f"learner: got {learner!r}, expected one of {', '.join(ENTROPY)}")
+    unexpressed = unexpressed_knobs(cfg)
+    if unexpressed:
+        got = ", ".join(f"{k} = {v!r}" for k, (v, _) in unexpressed.items())
+        expected = ", ".join(f"{d!r}" for _, d in unexpressed.values())
+        raise ConfigError(
+            f"{got}: stable-baselines3's SAC has no argument for {'these' if len(unexpressed) > 1 else 'this'}, "
+            f"expected the default ({expected}) for a peer run"
+        )
     sac = cfg["sac"]
     for a, b in (("actor_lr", "critic_lr"), ("actor_updates", "critic_updates")):
         if sac[a] != sac[b]:
