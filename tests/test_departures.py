@@ -87,22 +87,32 @@ def test_n_step_training_stores_n_step_transitions_and_runs(tmp_path):
 def into_obstacle(**params) -> MultiUAVEnv:
     """UAV 0 flying at full speed into an obstacle 30 px ahead; the others parked far from everything."""
     env = MultiUAVEnv(params=EnvParams(**params))
-    env.reset(seed=0)
-    env._obstacles[:] = [[400.0, 300.0, 20.0]] + [[700.0, 80.0 + 110 * k, 20.0] for k in range(4)]
-    env._bodies[1:6] = env._obstacles[:, :2]
-    env._target[:] = [100.0, 560.0, 40.0]
-    env._bodies[0] = env._target[:2]
-    env._state[:] = [[350.0, 300.0, 30.0, 0.0], [150.0, 100.0, 5.0, 0.0], [150.0, 300.0, 5.0, math.pi]]
+    layout = {
+        "target": [100.0, 560.0],
+        "obstacles": [[400.0, 300.0]] + [[700.0, 80.0 + 110 * k] for k in range(4)],
+        "uavs": [[350.0, 300.0, 30.0, 0.0], [150.0, 100.0, 5.0, 0.0], [150.0, 300.0, 5.0, math.pi]],
+    }
+    env.reset(seed=0, options={"layout": layout})
     return env
+
+
+def gaps(env: MultiUAVEnv) -> np.ndarray:
+    """Edge-to-edge gaps (px) of each UAV to every obstacle and every other UAV, from the env's layout."""
+    p, layout = env.params, env.layout
+    uavs = layout["uavs"][:, :2]
+    to_obstacles = np.hypot(*(uavs[:, None] - layout["obstacles"][None]).transpose(2, 0, 1))
+    to_uavs = np.hypot(*(uavs[:, None] - uavs[None]).transpose(2, 0, 1))
+    np.fill_diagonal(to_uavs, np.inf)
+    return np.hstack([to_obstacles - p.obstacle_radius - p.uav_radius, to_uavs - 2 * p.uav_radius])
 
 
 def test_push_back_returns_the_uav_outside_the_obstacle_and_penalises_it_once():
     env = into_obstacle(on_collision="push_back")
-    before = env._state[:, :2].copy()
+    before = env.layout["uavs"][:, :2]
     _, reward, terminated, truncated, info = env.step(np.zeros((3, 2), np.float32))
     assert not terminated and not truncated and info["outcome"] == "running"
     np.testing.assert_array_equal(info["uav_state"][0, :2], before[0])  # back where it was
-    gap = np.hypot(*(info["uav_state"][0, :2] - env._obstacles[0, :2])) - 20.0 - 10.0
+    gap = np.hypot(*(info["uav_state"][0, :2] - env.layout["obstacles"][0])) - 20.0 - 10.0
     assert gap >= 0
     assert list(info["collided"]) == [True, False, False]
     np.testing.assert_array_equal(info["reward_terms"]["collision"], [-150.0, 0.0, 0.0])
@@ -121,8 +131,7 @@ def test_push_back_episodes_end_only_on_success_or_timeout():
         while True:
             _, _, terminated, truncated, info = env.step(rng.uniform(-1, 1, (3, 2)).astype(np.float32))
             collisions += int(info["collided"].sum())
-            gaps = env._measure()[2][:, 1:]
-            assert np.all(gaps >= 0), "no UAV is ever left inside an obstacle or another UAV"
+            assert np.all(gaps(env) >= 0), "no UAV is ever left inside an obstacle or another UAV"
             if terminated or truncated:
                 break
         assert info["outcome"] in ("success", "timeout")
@@ -164,8 +173,9 @@ def test_proximity_shaping_is_off_by_default_and_per_uav_when_on():
     plain.reset(seed=0)
     assert "proximity" not in plain.step(np.zeros((3, 2), np.float32))[4]["reward_terms"]
     shaped = into_obstacle(reward=RewardParams(proximity_coef=5.0, proximity_distance=60.0))
-    shaped._state[0, 0] = 320.0  # 50 px of gap; after a 25 px step, 25 px: closer, not yet a collision
-    shaped._potential = shaped._proximity_potential(shaped._measure()[2])
+    layout = shaped.layout
+    layout["uavs"][0, 0] = 320.0  # 50 px of gap; after a 25 px step, 25 px: closer, not yet a collision
+    shaped.reset(options={"layout": layout})
     info = shaped.step(np.full((3, 2), [-1.0, 0.0], np.float32))[4]
     assert info["reward_terms"]["proximity"][0] < 0  # UAV 0 closes on its obstacle
     np.testing.assert_allclose(info["agent_rewards"].sum() * 15, sum(v.sum() for v in info["reward_terms"].values()))

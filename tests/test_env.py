@@ -30,24 +30,28 @@ def fresh(seed: int = 0, **params) -> MultiUAVEnv:
     return env
 
 
-def put(env: MultiUAVEnv, i: int, xy, speed: float, heading: float) -> None:
-    """Place UAV i by hand (the state arrays are views into env._state: write them in place)."""
-    env._pos[i] = xy
-    env._speed[i] = speed
-    env._heading[i] = heading
+def put(env: MultiUAVEnv, i: int, xy, speed: float, heading: float):
+    """Place UAV i by hand: the episode restarts on its layout with UAV i moved; returns what reset returns."""
+    layout = env.layout
+    layout["uavs"][i] = [*xy, speed, heading]
+    return env.reset(options={"layout": layout})
+
+
+def pos(env: MultiUAVEnv, i: int) -> np.ndarray:
+    return env.layout["uavs"][i, :2]
 
 
 def safe_spots(env: MultiUAVEnv, count: int, avoid=(), margin: float = 60.0) -> list[np.ndarray]:
     """Grid points at least ``margin`` px (edge to edge) from every obstacle, the target, the walls and each other."""
-    p = env.params
+    p, layout = env.params, env.layout
     chosen: list[np.ndarray] = [np.asarray(a, dtype=float) for a in avoid]
     out = []
     for y in np.arange(80.0, p.world_height - 79.0, 20.0):
         for x in np.arange(80.0, p.world_width - 79.0, 20.0):
             xy = np.array([x, y])
-            if np.hypot(*(xy - env._target[:2])) < env._target[2] + p.uav_radius + margin:
+            if np.hypot(*(xy - layout["target"])) < p.target_radius + p.uav_radius + margin:
                 continue
-            if any(np.hypot(*(xy - o[:2])) < o[2] + p.uav_radius + margin for o in env._obstacles):
+            if any(np.hypot(*(xy - o)) < p.obstacle_radius + p.uav_radius + margin for o in layout["obstacles"]):
                 continue
             if any(np.hypot(*(xy - c)) < 2 * p.uav_radius + margin for c in chosen):
                 continue
@@ -165,12 +169,10 @@ def test_observation_stays_in_space_over_random_rollouts():
 
 def test_observation_layout_first_block():
     env = fresh(3)
-    put(env, 0, (200.0, 150.0), 17.5, 0.0)
-    delta, _, gap = env._measure()
-    obs = env._observation(delta, gap, np.cos(env._heading), np.sin(env._heading))
+    obs, _ = put(env, 0, (200.0, 150.0), 17.5, 0.0)
     # own block: x/W, y/H, (v - v_min)/(v_max - v_min), cos psi, sin psi
     np.testing.assert_allclose(obs[0, :5], [0.25, 0.25, 0.5, 1.0, 0.0], atol=1e-7)
-    dx, dy = env._target[:2] - (200.0, 150.0)
+    dx, dy = env.layout["target"] - (200.0, 150.0)
     np.testing.assert_allclose(obs[0, 5:8], [dx / 800, dy / 600, math.hypot(dx, dy) / 1000], rtol=1e-6)
 
 
@@ -290,9 +292,9 @@ def test_step_reward_is_sum_of_terms_over_divisor_and_terms_match_formulas():
 # ---------------------------------------------------------------------- episode ends
 def test_obstacle_hit_terminates_with_collision_obstacle():
     env = fresh(0)
-    obstacle = env._obstacles[2]
+    obstacle = env.layout["obstacles"][2]
     approach(env, 0, obstacle, 31.0)  # 31 -> 26 px from the centre after one step: overlap (20 + 10 = 30)
-    park(env, [1, 2], avoid=[env._pos[0]])
+    park(env, [1, 2], avoid=[pos(env, 0)])
     _, reward, terminated, truncated, info = env.step(np.array([SLOW] * 3))
     assert terminated and not truncated
     assert info["outcome"] == "collision_obstacle"
@@ -304,8 +306,8 @@ def test_obstacle_hit_terminates_with_collision_obstacle():
 
 def test_near_miss_of_obstacle_is_not_a_collision():
     env = fresh(0)
-    approach(env, 0, env._obstacles[2], 36.0)  # 31 px after the step: gap 1 px
-    park(env, [1, 2], avoid=[env._pos[0]])
+    approach(env, 0, env.layout["obstacles"][2], 36.0)  # 31 px after the step: gap 1 px
+    park(env, [1, 2], avoid=[pos(env, 0)])
     _, _, terminated, truncated, info = env.step(np.array([SLOW] * 3))
     assert not terminated and not truncated and info["outcome"] == "running"
     assert np.all(info["reward_terms"]["collision"] == 0)
@@ -325,8 +327,8 @@ def test_uav_uav_hit_terminates_with_collision_uav():
 
 def test_reaching_target_is_success():
     env = fresh(0)
-    approach(env, 0, env._target, 42.0)  # 37 px from the centre after the step: inside the 40 px target
-    park(env, [1, 2], avoid=[env._pos[0]])
+    approach(env, 0, env.layout["target"], 42.0)  # 37 px from the centre after the step: inside the 40 px target
+    park(env, [1, 2], avoid=[pos(env, 0)])
     _, reward, terminated, truncated, info = env.step(np.array([SLOW] * 3))
     assert terminated and not truncated
     assert info["outcome"] == "success"
@@ -337,9 +339,9 @@ def test_reaching_target_is_success():
 
 def test_collision_in_the_same_step_as_reaching_counts_as_collision():
     env = fresh(0)
-    approach(env, 0, env._target, 42.0)
-    approach(env, 1, env._obstacles[2], 31.0)
-    park(env, [2], avoid=[env._pos[0], env._pos[1]])
+    approach(env, 0, env.layout["target"], 42.0)
+    approach(env, 1, env.layout["obstacles"][2], 31.0)
+    park(env, [2], avoid=[pos(env, 0), pos(env, 1)])
     _, _, terminated, truncated, info = env.step(np.array([SLOW] * 3))
     assert terminated and not truncated
     assert info["outcome"] == "collision_obstacle"
@@ -347,8 +349,8 @@ def test_collision_in_the_same_step_as_reaching_counts_as_collision():
     np.testing.assert_array_equal(info["reward_terms"]["task_completion"], [0.0, 0.0, 0.0])
 
     env = fresh(0)  # the same with a UAV-UAV collision
-    approach(env, 0, env._target, 42.0)
-    a = safe_spots(env, 1, avoid=[env._pos[0]])[0]
+    approach(env, 0, env.layout["target"], 42.0)
+    a = safe_spots(env, 1, avoid=[pos(env, 0)])[0]
     put(env, 1, a, 5.0, 0.0)
     put(env, 2, a + (28.0, 0.0), 5.0, math.pi)
     _, _, terminated, _, info = env.step(np.array([SLOW] * 3))
@@ -370,13 +372,14 @@ def test_action_mapping_speed_and_turn():
     env = fresh(0, max_steps=50)
     park(env, [0, 1, 2])
     for i in range(3):
-        env._speed[i], env._heading[i] = 20.0, 0.0
+        put(env, i, pos(env, i), 20.0, 0.0)
     hold = np.zeros((3, 2))
 
-    start = env._pos[0].copy()
+    start = pos(env, 0).copy()
 
-    def act(row0):  # one step from the same safe spot, keeping speed and heading
-        env._pos[0] = start
+    def act(row0, speed=None):  # one step from the same safe spot, keeping speed (unless given) and heading
+        _, _, v, psi = env.layout["uavs"][0]
+        put(env, 0, start, v if speed is None else speed, psi)
         a = hold.copy()
         a[0] = row0
         return env.step(a)[4]["uav_state"][0]
@@ -392,14 +395,13 @@ def test_action_mapping_speed_and_turn():
     assert math.isclose(act([0.0, -1.0])[3], 0.0, abs_tol=1e-12)
     assert math.isclose(act([0.0, -4.0])[3], -math.pi / 6)  # clipped turn
     assert math.isclose(act([0.0, 0.5])[3], -math.pi / 12)  # half a turn: pi/12
-    env._speed[0] = 7.0
-    assert act([-1.0, 0.0])[2] == 5.0  # floored at v_min
+    assert act([-1.0, 0.0], speed=7.0)[2] == 5.0  # floored at v_min
 
 
 def test_heading_wraps_to_minus_pi_pi():
     env = fresh(0, max_steps=5)
     park(env, [0, 1, 2])
-    env._heading[0] = 3.0
+    put(env, 0, pos(env, 0), env.params.speed_min, 3.0)
     psi = env.step(np.array([[0.0, 1.0], [0.0, 0.0], [0.0, 0.0]]))[4]["uav_state"][0, 3]
     assert math.isclose(psi, 3.0 + math.pi / 6 - 2 * math.pi)
 
@@ -432,3 +434,39 @@ def test_non_finite_action_raises(value):
     a[1, 0] = value
     with pytest.raises(ValueError, match="non-finite"):
         env.step(a)
+
+
+def test_a_layout_given_to_reset_is_the_episode_s_and_round_trips():
+    env = fresh(4)
+    obs, info = env.reset(seed=4)
+    layout = env.layout
+    again, info_again = MultiUAVEnv().reset(options={"layout": layout})
+    np.testing.assert_array_equal(again, obs)  # the same scene, drawn or given, observes the same
+    assert same_info(info, info_again)
+    layout["uavs"][0] = [123.0, 234.0, 11.0, 0.5]
+    env.reset(options={"layout": layout})
+    np.testing.assert_array_equal(env.layout["uavs"][0], [123.0, 234.0, 11.0, 0.5])
+    env.layout["uavs"][0, 0] = 0.0  # a copy: writing it moves nothing
+    assert env.layout["uavs"][0, 0] == 123.0
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (lambda d: d.pop("target"), "layout: no 'target', expected keys target, obstacles, uavs"),
+        (
+            lambda d: d.update(obstacles=d["obstacles"][:4]),
+            r"layout.obstacles: got .* shape \(5, 2\)",
+        ),
+        (
+            lambda d: d["uavs"].__setitem__((1, 2), np.nan),
+            r"layout.uavs: got .* shape \(3, 4\)",
+        ),
+    ],
+)
+def test_a_bad_layout_is_refused_naming_the_key(change, message):
+    env = fresh(0)
+    layout = env.layout
+    change(layout)
+    with pytest.raises(ValueError, match=message):
+        env.reset(options={"layout": layout})

@@ -52,12 +52,12 @@ def test_the_config_defaults_are_today_s_behaviour():
 def pinned_at_wall(**params) -> MultiUAVEnv:
     """UAV 0 at the left wall heading into it at full speed; the others parked far from everything."""
     env = MultiUAVEnv(params=EnvParams(**params))
-    env.reset(seed=0)
-    env._obstacles[:] = [[700.0, 100.0 + 90 * k, 20.0] for k in range(5)]
-    env._bodies[1:6] = env._obstacles[:, :2]
-    env._target[:] = [700.0, 560.0, 40.0]
-    env._bodies[0] = env._target[:2]
-    env._state[:] = [[10.0, 300.0, 30.0, math.pi], [300.0, 150.0, 5.0, 0.0], [300.0, 450.0, 5.0, 0.0]]
+    layout = {
+        "target": [700.0, 560.0],
+        "obstacles": [[700.0, 100.0 + 90 * k] for k in range(5)],
+        "uavs": [[10.0, 300.0, 30.0, math.pi], [300.0, 150.0, 5.0, 0.0], [300.0, 450.0, 5.0, 0.0]],
+    }
+    env.reset(seed=0, options={"layout": layout})
     return env
 
 
@@ -151,6 +151,8 @@ def test_heading_frame_puts_what_lies_ahead_on_the_forward_axis():
 def test_obstacle_gap_scale_spreads_the_near_gaps_over_the_whole_range():
     env = MultiUAVEnv(params=EnvParams(obstacle_gap_scale=100.0))
     obs, _ = env.reset(seed=5)
-    gaps_px = env._measure()[2][:, 1:6]
+    layout, p = env.layout, env.params
+    centres = np.hypot(*(layout["uavs"][:, None, :2] - layout["obstacles"][None]).transpose(2, 0, 1))
+    gaps_px = centres - p.obstacle_radius - p.uav_radius
     assert np.allclose(obs[:, 18:23], np.minimum(gaps_px / 100.0, 1.0), atol=1e-6)
     assert obs[:, 18:23].max() == 1.0

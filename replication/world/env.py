@@ -58,6 +58,7 @@ class MultiUAVEnv(gym.Env):
     Target anywhere with its disc inside the world; obstacles not overlapping the target or each other;
     UAVs at least ``target_start_distance`` from the target; every pair of bodies at least
     ``start_clearance`` px apart (edge to edge). v ~ U[v_min, v_max], psi ~ U[-pi, pi).
+    ``reset(options={"layout": ...})`` starts from a given scene instead (the dict ``env.layout`` returns).
 
     ## Episode end
     Terminated: any UAV hits an obstacle (``collision_obstacle``) or another UAV (``collision_uav``), or,
@@ -186,28 +187,15 @@ class MultiUAVEnv(gym.Env):
         raise ConfigError("could not place all bodies: the world is too crowded for these radii and clearances")
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """A new episode on a random layout, or on ``options["layout"]`` (the dict ``layout`` returns: a test's or
+        a user's hand-made scene; nothing is drawn then)."""
         super().reset(seed=seed)
         p = self.params
-        gap = p.start_clearance
-        tx, ty = self._place(p.target_radius, [])
-        self._target = np.array([tx, ty, p.target_radius])
-        obstacles = []
-        for _ in range(p.n_obstacles):
-            keep_out = [(tx, ty, p.target_radius + p.obstacle_radius + gap)]
-            keep_out += [(ox, oy, 2 * p.obstacle_radius + gap) for ox, oy in obstacles]
-            obstacles.append(tuple(self._place(p.obstacle_radius, keep_out)))
-        uavs = []
-        for _ in range(p.n_uavs):
-            keep_out = [(tx, ty, max(p.target_start_distance, p.target_radius + p.uav_radius + gap))]
-            keep_out += [(ox, oy, p.obstacle_radius + p.uav_radius + gap) for ox, oy in obstacles]
-            keep_out += [(ux, uy, 2 * p.uav_radius + gap) for ux, uy in uavs]
-            uavs.append(tuple(self._place(p.uav_radius, keep_out)))
-        self._obstacles = np.array([(ox, oy, p.obstacle_radius) for ox, oy in obstacles], dtype=float).reshape(
-            p.n_obstacles, 3
-        )
-        self._pos[:] = np.array(uavs, dtype=float)
-        self._speed[:] = self.np_random.uniform(p.speed_min, p.speed_max, size=p.n_uavs)
-        self._heading[:] = self.np_random.uniform(-math.pi, math.pi, size=p.n_uavs)
+        given = (options or {}).get("layout")
+        target, obstacles, uavs = self._random_layout() if given is None else self._checked_layout(given)
+        self._target = np.array([target[0], target[1], p.target_radius])
+        self._obstacles = np.column_stack([obstacles, np.full(p.n_obstacles, float(p.obstacle_radius))])
+        self._state[:] = uavs
         self._bodies[0] = self._target[:2]
         self._bodies[1 : 1 + p.n_obstacles] = self._obstacles[:, :2]
         self._steps = 0
@@ -220,6 +208,52 @@ class MultiUAVEnv(gym.Env):
             self._potential = self._proximity_potential(gap)
         obs = self._observation(delta, gap, np.cos(self._heading), np.sin(self._heading))
         return obs, self._info(np.zeros((len(self.term_names), p.n_uavs)))
+
+    def _random_layout(self) -> tuple[tuple[float, float], np.ndarray, np.ndarray]:
+        """Target, obstacle centres (M, 2) and UAV states (N, 4: x, y, speed, heading) drawn from ``np_random``,
+        each body clear of the ones placed before it."""
+        p = self.params
+        gap = p.start_clearance
+        tx, ty = self._place(p.target_radius, [])
+        obstacles = []
+        for _ in range(p.n_obstacles):
+            keep_out = [(tx, ty, p.target_radius + p.obstacle_radius + gap)]
+            keep_out += [(ox, oy, 2 * p.obstacle_radius + gap) for ox, oy in obstacles]
+            obstacles.append(tuple(self._place(p.obstacle_radius, keep_out)))
+        uavs = []
+        for _ in range(p.n_uavs):
+            keep_out = [(tx, ty, max(p.target_start_distance, p.target_radius + p.uav_radius + gap))]
+            keep_out += [(ox, oy, p.obstacle_radius + p.uav_radius + gap) for ox, oy in obstacles]
+            keep_out += [(ux, uy, 2 * p.uav_radius + gap) for ux, uy in uavs]
+            uavs.append(tuple(self._place(p.uav_radius, keep_out)))
+        speed = self.np_random.uniform(p.speed_min, p.speed_max, size=p.n_uavs)
+        heading = self.np_random.uniform(-math.pi, math.pi, size=p.n_uavs)
+        state = np.column_stack([np.array(uavs, dtype=float).reshape(p.n_uavs, 2), speed, heading])
+        return (tx, ty), np.array(obstacles, dtype=float).reshape(p.n_obstacles, 2), state
+
+    def _checked_layout(self, layout: Mapping) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """A given layout's arrays, or ValueError naming the key, what it got and the shape expected."""
+        p = self.params
+        expected = {"target": (2,), "obstacles": (p.n_obstacles, 2), "uavs": (p.n_uavs, 4)}
+        arrays = {}
+        for key, shape in expected.items():
+            if key not in layout:
+                raise ValueError(f"layout: no {key!r}, expected keys {', '.join(expected)} (see MultiUAVEnv.layout)")
+            a = np.asarray(layout[key], dtype=float)
+            if a.shape != shape or not np.isfinite(a).all():
+                raise ValueError(f"layout.{key}: got {a.tolist()}, expected finite values of shape {shape}")
+            arrays[key] = a
+        return arrays["target"], arrays["obstacles"], arrays["uavs"]
+
+    @property
+    def layout(self) -> dict[str, np.ndarray]:
+        """The episode's scene as copies: ``target`` (x, y), ``obstacles`` (M, 2) centres, ``uavs`` (N, 4) rows of
+        x, y, speed, heading (radians); radii are the params'. ``reset(options={"layout": ...})`` takes it back."""
+        return {
+            "target": self._target[:2].copy(),
+            "obstacles": self._obstacles[:, :2].copy(),
+            "uavs": self._state.copy(),
+        }
 
     # ------------------------------------------------------------------ step
     def _check_action(self, action) -> np.ndarray:
