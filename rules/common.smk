@@ -50,9 +50,8 @@ class Scenario:
 def _fail_on_paper_mismatches(scenario_name: str, cfg: dict) -> None:
     """Stop before any job when a paper value differs and is not listed under `departures` (resizable sizes
     pass where allow_resized is set), or when `departures` names a key that is not a changed paper value."""
-    spec = SPEC_ENTRIES
-    marked, problems = rv.with_departures(spec, rv.compare(spec, cfg), cfg.get("departures", {}))
-    refused = [m for m in marked if not (m.departed or (cfg["allow_resized"] and m.resizable))]
+    judged = rv.judge(SPEC_ENTRIES, cfg, cfg.get("departures", {}), cfg["allow_resized"])
+    refused, problems = judged.refused, judged.problems
     if refused or problems:
         lines = "\n  ".join([*problems, *map(str, refused)])
         what = f"{len(refused)} value(s) differ from the paper" + (" and departures are wrong" if problems else "")

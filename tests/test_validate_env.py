@@ -181,3 +181,23 @@ def test_only_the_spec_entries_a_config_sets_or_requires_bear_on_it():
     assert "sac.demonstration_bc" in applying and "train.demonstrations" in applying  # optional, and set
     assert "sac.demonstration_share" not in applying and "sac.n_step" not in applying  # optional, left out
     assert {k for k, e in SPEC.items() if not e.get("optional")} <= set(applying)
+
+
+def test_one_judgement_sorts_each_difference_into_departed_resized_or_refused():
+    root = Path(__file__).resolve().parent.parent
+    spec = spec_module.load_spec(root / "paper" / "spec.yaml")
+    cfg = config.load([root / "config.yaml"])
+    cfg["sac"]["n_step"] = 3  # listed below: a departure
+    cfg["sac"]["episodes"] = 30  # resizable: let through only with allow_resized
+    cfg["sac"]["gamma"] = 0.9  # neither
+    judged = validate.judge(spec, cfg, {"sac.n_step": "why", "sac.tau": "kept"}, allow_resized=True)
+    assert [m.key for m in judged.departed] == ["sac.n_step"]
+    assert [m.key for m in judged.resized] == ["sac.episodes"]
+    assert [m.key for m in judged.refused] == ["sac.gamma"]
+    assert judged.problems == [
+        "departures.sac.tau: the config keeps the paper's value 0.01; list only the paper values it changes"
+    ]
+    strict = validate.judge(spec, cfg, {"sac.n_step": "why"})
+    assert {m.key for m in strict.refused} == {"sac.episodes", "sac.gamma"} and not strict.problems
+    env_slice = {"env": cfg["env"]}  # a job's slice: only its sections' entries are compared
+    assert validate.judge(spec, env_slice, {}) == validate.Judgement([], [], [], [])

@@ -177,6 +177,33 @@ def with_departures(
     return marked, problems
 
 
+@dataclasses.dataclass(frozen=True)
+class Judgement:
+    """A config judged against the paper: what it departs from, what it resizes, what it may not change."""
+
+    departed: list[Mismatch]  # changed paper values listed under `departures`
+    resized: list[Mismatch]  # smaller sizes and budgets let through by `allow_resized`
+    refused: list[Mismatch]  # every other difference: the config may not run
+    problems: list[str]  # departures that name no changed paper value
+
+
+def judge(
+    spec: Mapping[str, Mapping],
+    cfg: Mapping,
+    departures: Mapping[str, str] | Sequence[str],
+    allow_resized: bool = False,
+    env: MultiUAVEnv | None = None,
+) -> Judgement:
+    """The one judgement of a config (or a job's slice of one) against the spec, for the DAG, ``validate-env``
+    and ``departures`` alike: the spec entries of its sections compared (``env`` adds the live env's values),
+    the listed departures marked, and each difference sorted into departed, resized or refused."""
+    marked, problems = with_departures(spec, compare(within(spec, cfg), cfg, env), departures)
+    departed = [m for m in marked if m.departed]
+    resized = [m for m in marked if m.resizable and not m.departed] if allow_resized else []
+    refused = [m for m in marked if not m.departed and m not in resized]
+    return Judgement(departed, resized, refused, problems)
+
+
 def require_match(mismatches: Sequence[Mismatch]) -> None:
     """Raise SpecMismatch listing every mismatch, one per line, if there is any."""
     if mismatches:

@@ -27,15 +27,14 @@ def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config, command="departures")
     spec = load_spec(args.spec)
     reasons = cfg["departures"]
-    marked, problems = validate.with_departures(spec, validate.compare(validate.within(spec, cfg), cfg), reasons)
-    if problems:
-        raise config.ConfigError("invalid departures:\n  " + "\n  ".join(problems))
+    judged = validate.judge(spec, cfg, reasons)
+    if judged.problems:
+        raise config.ConfigError("invalid departures:\n  " + "\n  ".join(judged.problems))
     rows = departures.table(
         [
             {"key": m.key, "section": m.section, "paper": validate.show(m.paper), "config": validate.show(m.actual)}
             | {"reason": reasons[m.key]}
-            for m in marked
-            if m.departed
+            for m in judged.departed
         ]
     )
     write_text(args.out_md, departures.to_markdown(rows, spec))

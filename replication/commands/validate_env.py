@@ -47,15 +47,13 @@ def run(args: argparse.Namespace) -> int:
     from replication.world.env import MultiUAVEnv
 
     cfg = config.load(args.config, command="validate-env")
-    spec = validate.within(load_spec(args.spec), cfg)  # every entry is checked (an env default included) ...
-    mismatches = validate.compare(spec, cfg, MultiUAVEnv(config=cfg["env"]))
-    mismatches, problems = validate.with_departures(spec, mismatches, args.departure)
-    if problems:
-        raise config.ConfigError("invalid --departure:\n  " + "\n  ".join(problems))
-    departed = [m for m in mismatches if m.departed]
-    resized = [m for m in mismatches if m.resizable and not m.departed] if args.allow_resized else []
-    mismatches = [m for m in mismatches if m not in resized and not m.departed]
-    validate.require_match(mismatches)
+    full_spec = load_spec(args.spec)
+    spec = validate.within(full_spec, cfg)  # every entry is checked (an env default included) ...
+    judged = validate.judge(full_spec, cfg, args.departure, args.allow_resized, MultiUAVEnv(config=cfg["env"]))
+    if judged.problems:
+        raise config.ConfigError("invalid --departure:\n  " + "\n  ".join(judged.problems))
+    departed, resized = judged.departed, judged.resized
+    validate.require_match(judged.refused)
     # ... and only those that bear on this config are listed, so a new optional entry leaves env_spec.json as it is
     summary = validate.report(cfg, validate.applying(spec, cfg), resized, departed=departed)
     write_text(args.out, json.dumps(summary, sort_keys=True, indent=1) + "\n")
