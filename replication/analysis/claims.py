@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from replication.analysis import stats
-from replication.analysis.aggregate import episode_count, per_run, window_means, with_derived
+from replication.analysis.by_run import episode_count, per_run, window_means, with_derived
 from replication.analysis.claims_file import VARIANTS, Claim, ClaimsFile, scale_window
 from replication.analysis.formats import csv_number
 from replication.errors import ClaimsError, ReplicationError

@@ -21,7 +21,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from replication.analysis import heldout, stats
-from replication.analysis.aggregate import episode_count, per_run, variants_in
+from replication.analysis.by_run import episode_count, per_run, variants_in
 from replication.outputs import DPI, FIGURE_RC
 
 SIZE = (9.0, 4.8)  # inches: the right third holds the labels of the held-out levels

@@ -18,7 +18,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from replication.analysis import stats
-from replication.analysis.aggregate import variants_in
+from replication.analysis.by_run import variants_in
 from replication.analysis.curves import OTHER_COLORS, STYLES
 from replication.contracts import DIAGNOSTIC_COLUMNS, DIAGNOSTICS_FILE
 from replication.errors import RunFileError

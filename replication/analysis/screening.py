@@ -19,7 +19,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from replication.analysis import curves, heldout, stats
-from replication.analysis.aggregate import episode_count, per_run
+from replication.analysis.by_run import episode_count, per_run
 from replication.analysis.formats import csv_text, format_count, format_number, format_rate
 from replication.departures import judged_note
 from replication.errors import RunFileError

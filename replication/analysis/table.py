@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 from replication.analysis import stats
-from replication.analysis.aggregate import episode_count, variants_in, window_means, with_derived
+from replication.analysis.by_run import episode_count, variants_in, window_means, with_derived
 from replication.analysis.formats import (
     csv_text,
     format_number,

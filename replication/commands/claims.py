@@ -30,7 +30,7 @@ def add_parser(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     cfg = config.load(args.config, command="claims")
     from replication import departures
-    from replication.analysis import aggregate, claims, claims_file, claims_report
+    from replication.analysis import aggregate, by_run, claims, claims_file, claims_report
     from replication.outputs import write_text
 
     claimed = claims_file.load_claims(args.claims)
@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
         claimed,
         results,
         cfg["stats"],
-        aggregate.episode_count(episodes),
+        by_run.episode_count(episodes),
         claims.seeds_per_variant(episodes),
         heldout_line,
     )
