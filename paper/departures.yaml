@@ -2,8 +2,8 @@
 # departure knobs, each listed under its `departures:` with a reason, on top of the competent configuration,
 # baseline critic x 2 seeds, the paper's 300 episodes:
 #   snakemake -j2 scenarios --configfile paper/departures.yaml
-# The main config here is competent itself (its values below are paper/scenarios/competent.yaml's, a test keeps
-# them equal), so every scenario file names only what it changes. Outputs: results/departures/NAME/,
+# The main config here is competent itself (it extends paper/bases/competent.yaml), so every scenario file names
+# only what it changes. Outputs: results/departures/NAME/,
 # figures/departures/NAME/ and the summary figures/departures/summary.{csv,md}. Every held-out test, reference
 # and claim runs under the paper's episode rules (the first collision ends the episode, the paper's reward).
 results: results/departures
@@ -22,10 +22,4 @@ scenarios: [competent, dep_n_step, dep_alpha_auto, dep_layer_norm, dep_proximity
   own_n_step_ln, own_ln_utd4, own_push_back, own_budget, dep_demonstrations, own_demonstrations,
   own_push_back_penalty, own_penalty, own_sac_exploration, own_demonstrations_bc1,
   learned_demonstrations200, learned]
-env:
-  obstacle_order: nearest
-  observation_frame: heading
-  obstacle_gap_scale: 100
-  reward: {distance_coef: 15, progress_coef: 60, formation_coef: 0, motion_reward: displacement}
-sac: {reward_assignment: per_agent}
-exploration: {noise_placement: before_tanh}
+extends: bases/competent

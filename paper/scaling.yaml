@@ -1,6 +1,6 @@
 # The team-size study (issue "Where attention should matter"): the claims at N = 3, 5 and 8 UAVs, both critics x
-# 3 seeds, the paper's 300 episodes, in the competent configuration (its values below are
-# paper/scenarios/competent.yaml's, a test keeps them equal; the learned regime had not landed when this ran):
+# 3 seeds, the paper's 300 episodes, in the competent configuration (it extends paper/bases/competent.yaml; the
+# learned regime had not landed when this ran):
 #   snakemake -j2 --configfile paper/scaling.yaml
 # The main config is N = 3 (its runs are the competent regime's seeds 0-2); paper/scenarios/team5.yaml and
 # team8.yaml depart from the paper on env.n_uavs only. Outputs: figures/scaling/ (N = 3), figures/scaling/NAME/,
@@ -16,10 +16,4 @@ regimes:
   - {name: n8_3_seeds, figures: figures/scaling/team8}
 study: team_size
 scenarios: [team5, team8]
-env:
-  obstacle_order: nearest
-  observation_frame: heading
-  obstacle_gap_scale: 100
-  reward: {distance_coef: 15, progress_coef: 60, formation_coef: 0, motion_reward: displacement}
-sac: {reward_assignment: per_agent}
-exploration: {noise_placement: before_tanh}
+extends: bases/competent

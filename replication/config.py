@@ -9,6 +9,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from importlib import resources
 from pathlib import Path
@@ -65,13 +66,62 @@ def read_yaml(path: str | Path, what: str, error: type[Exception] = ConfigError)
         raise error(f"{what} {path} is not valid YAML: {exc}") from exc
 
 
-def _read_yaml(path: Path) -> dict:
-    data = read_yaml(path, "config file")
+EXTENDS = "extends"  # a config file's base: the path of another config file, relative to it, without ".yaml"
+
+
+def _read_yaml(path: Path, what: str = "config file") -> dict:
+    data = read_yaml(path, what)
     if data is None:
         return {}
     if not isinstance(data, dict):
-        raise ConfigError(f"config file {path}: top level must be a mapping, got {type(data).__name__}")
+        raise ConfigError(f"{what} {path}: top level must be a mapping, got {type(data).__name__}")
     return data
+
+
+def read_overlay(path: str | Path, what: str = "config file", _chain: tuple[Path, ...] = ()) -> dict:
+    """A config file as a mapping with its ``extends:`` resolved: its base (itself read the same way) merged first,
+    the file's own keys over it. A scenario that names its base means the same however it is run."""
+    path = Path(path)
+    data = _read_yaml(path, what)
+    base = data.pop(EXTENDS, None)
+    if base is None:
+        return data
+    base_path = Path(os.path.normpath(path.parent / f"{base}.yaml")) if isinstance(base, str) else None
+    if base_path is None or not base_path.is_file():
+        raise ConfigError(
+            f"{path}: extends: got {base!r}, expected the path of a config file relative to it, without .yaml"
+            + (f" ({base_path} does not exist)" if base_path else "")
+        )
+    if base_path.resolve() in _chain or base_path.resolve() == path.resolve():
+        raise ConfigError(f"{path}: extends: {base!r} leads back to {base_path} (a cycle)")
+    return deep_merge(read_overlay(base_path, "base file", (*_chain, path.resolve())), data)
+
+
+SCENARIO_DIR = "paper/scenarios"
+SHARED_WITH_MAIN = ("runs", "scenarios", "allow_resized", "regimes", "study")  # a scenario may not set these
+
+
+def scenario_config(main: Mapping, name: str, scenario_dir: str | Path = SCENARIO_DIR) -> dict:
+    """Scenario ``name`` (``<scenario_dir>/<name>.yaml``, its base resolved) over the main config, validated: its
+    folders default to <results>/NAME and <figures>/NAME. What the DAG trains for a name in ``scenarios``."""
+    path = Path(scenario_dir) / f"{name}.yaml"
+    overlay = read_overlay(path, "scenario file")
+    shared = sorted(set(SHARED_WITH_MAIN) & set(overlay))
+    if shared:
+        raise ConfigError(f"{path}: sets {', '.join(shared)}; a scenario shares these with the main config")
+    folders = {"results": f"{main['results']}/{name}", "figures": f"{main['figures']}/{name}", "scenarios": []}
+    try:
+        return validate(deep_merge(deep_merge(main, folders), overlay))
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: {exc}") from exc
+
+
+def merged_as_written(paths: Iterable[str | Path]) -> dict:
+    """The files merged as snakemake merges ``--configfile``s: as written, ``extends:`` keys and all."""
+    merged: dict = {}
+    for path in paths:
+        merged = deep_merge(merged, _read_yaml(Path(path)))
+    return merged
 
 
 def _key_path(path: Sequence) -> str:
@@ -178,7 +228,7 @@ def validate(cfg: Mapping, sections: Iterable[str] | None = None) -> dict:
 
 
 def load(paths: Iterable[str | Path], command: str | None = None) -> dict:
-    """Read, merge (later files win, key by key) and validate config files.
+    """Read (each with its ``extends:`` base), merge (later files win, key by key) and validate config files.
 
     With ``command`` (a key of ``SECTIONS``), only that command's sections are required and only they are
     returned: reading any other section is a KeyError, so a job can never depend on a value its DAG rule's
@@ -189,7 +239,7 @@ def load(paths: Iterable[str | Path], command: str | None = None) -> dict:
         raise ConfigError("no config file given: pass --config config.yaml")
     merged: dict = {}
     for path in paths:
-        merged = deep_merge(merged, _read_yaml(Path(path)))
+        merged = deep_merge(merged, read_overlay(path))
     if command is None:
         return validate(merged)
     sections = SECTIONS[command]

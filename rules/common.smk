@@ -69,17 +69,11 @@ def _scenario(name: str, cfg: dict) -> Scenario:
 
 
 def _overlay_scenario(name: str, main: dict) -> Scenario:
-    """paper/scenarios/NAME.yaml over the main config; its folders default to <results>/NAME, <figures>/NAME."""
-    path = f"{SCENARIO_DIR}/{name}.yaml"
-    overlay = rc.read_yaml(path, "scenario file") or {}
-    shared = sorted({"runs", "scenarios", "allow_resized", "regimes", "study"} & set(overlay))
-    if shared:
-        raise WorkflowError(f"{path}: sets {', '.join(shared)}; a scenario shares these with the main config")
-    folders = {"results": f"{main['results']}/{name}", "figures": f"{main['figures']}/{name}", "scenarios": []}
+    """paper/scenarios/NAME.yaml over the main config (rc.scenario_config); its folders <results>/NAME, <figures>/NAME."""
     try:
-        cfg = rc.validate(rc.deep_merge(rc.deep_merge(main, folders), overlay))
+        cfg = rc.scenario_config(main, name, SCENARIO_DIR)
     except rc.ConfigError as exc:
-        raise WorkflowError(f"{path}: {exc}")
+        raise WorkflowError(str(exc))
     return _scenario(name, cfg)
 
 
@@ -92,18 +86,20 @@ def _unique(scenarios: list[Scenario], folder: str) -> dict[str, Scenario]:
     return by_folder
 
 
-try:  # one line per problem, naming the key, the value and what was expected; then snakemake's own check
-    rc.validate(config)
-except rc.ConfigError as exc:
-    raise WorkflowError(str(exc))
-validate(config, str(rc.schema_path()))
-
-# config.yaml first, then every --configfile, in order: the same merge snakemake did.
+# config.yaml first, then every --configfile, in order: the same merge snakemake did, then (rc.load) each file's
+# `extends:` base put under it. The jobs read config files, so a --config KEY=VALUE override could not reach them.
 CONFIG_FILES = ["config.yaml", *[str(f) for f in workflow.overwrite_configfiles]]
-if rc.load(CONFIG_FILES) != config:
+if rc.merged_as_written(CONFIG_FILES) != config:
     raise WorkflowError(
         "--config KEY=VALUE overrides cannot reach the jobs: put them in a YAML file and pass --configfile FILE"
     )
+try:  # one line per problem, naming the key, the value and what was expected; then snakemake's own check
+    resolved = rc.load(CONFIG_FILES)
+except rc.ConfigError as exc:
+    raise WorkflowError(str(exc))
+config.clear()
+config.update(resolved)
+validate(config, str(rc.schema_path()))
 
 RUNS = config["runs"]
 MAIN = _scenario("main", config)

@@ -409,8 +409,8 @@ def test_claims_table_and_verdicts_of_a_departing_configuration_say_so(smoke_dag
 
 @pytest.mark.parametrize("study", ["departures.yaml", "scaling.yaml"])
 def test_the_studies_build_on_the_competent_configuration(study):
-    competent = yaml.safe_load((ROOT / "paper/scenarios/competent.yaml").read_text())
-    main = yaml.safe_load((ROOT / "paper" / study).read_text())
+    competent = config.read_overlay(ROOT / "paper/scenarios/competent.yaml")
+    main = config.read_overlay(ROOT / "paper" / study)
     assert {k: main[k] for k in competent} == competent
     merged = config.load(["config.yaml", f"paper/{study}"])
     assert config.config_hash(merged) == config.config_hash(

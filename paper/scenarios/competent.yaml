@@ -5,10 +5,4 @@
 # nearest first with gaps over 100 px; speed and movement rewards on the distance moved; a distance penalty of
 # 15 and a progress reward of 60; no formation term; each agent's own reward r_i in its TD target; the
 # exploration noise before the tanh. Same values as scout_best, so their runs are shared.
-env:
-  obstacle_order: nearest
-  observation_frame: heading
-  obstacle_gap_scale: 100
-  reward: {distance_coef: 15, progress_coef: 60, formation_coef: 0, motion_reward: displacement}
-sac: {reward_assignment: per_agent}
-exploration: {noise_placement: before_tanh}
+extends: ../bases/competent

@@ -1,0 +1,76 @@
+"""paper/: a scenario names its base (`extends:`) instead of pasting it, so it means the same however it is run;
+and every (study, scenario) keeps the run hash it had when its values were pasted (tests/run_hashes.json), so
+moving values into a base retrained nothing. A new scenario or study adds its line there:
+`python tests/test_paper_bases.py` rewrites the file."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from replication import config
+
+ROOT = Path(__file__).resolve().parent.parent
+HASHES = ROOT / "tests" / "run_hashes.json"
+STUDIES = {  # a study's config files over config.yaml, as its README command passes them
+    "main": [],
+    "screening": ["paper/screening.yaml"],
+    "departures": ["paper/departures.yaml"],
+    "long_budget": ["paper/long_budget.yaml"],
+    "learned": ["paper/scenarios/learned.yaml", "paper/learned.yaml"],
+    "critic_takeover": ["paper/scenarios/competent.yaml", "paper/critic_takeover.yaml"],
+    "scaling": ["paper/scaling.yaml"],
+    "ten_seeds": ["paper/ten_seeds.yaml"],
+}
+
+
+def run_hashes(root: Path = ROOT) -> dict[str, str]:
+    """{study/scenario: run hash} of every scenario of every study, built the DAG's way (config.scenario_config)."""
+    out = {}
+    for study, files in STUDIES.items():
+        main = config.load([root / "config.yaml", *(root / f for f in files)])
+        out[f"{study}/main"] = config.config_hash(main)
+        for name in main["scenarios"]:
+            scenario = config.scenario_config(main, name, root / "paper" / "scenarios")
+            out[f"{study}/{name}"] = config.config_hash(scenario)
+    return out
+
+
+def write() -> None:
+    HASHES.write_text(json.dumps(run_hashes(), indent=1, sort_keys=True) + "\n")
+
+
+def test_every_scenario_of_every_study_keeps_its_run_hash():
+    committed = json.loads(HASHES.read_text())
+    now = run_hashes()
+    changed = {k: (committed.get(k), v) for k, v in now.items() if committed.get(k) != v}
+    assert not changed, f"run hashes moved (their runs would retrain): {changed}"
+    assert set(committed) == set(now), sorted(set(committed) ^ set(now))
+
+
+def test_a_scenario_that_extends_competent_means_the_same_over_any_main_config():
+    extending = [p for p in sorted((ROOT / "paper" / "scenarios").glob("*.yaml")) if "extends:" in p.read_text()]
+    assert len(extending) >= 10
+    literal = config.load([ROOT / "config.yaml"])
+    competent = config.load([ROOT / "config.yaml", ROOT / "paper" / "bases" / "competent.yaml"])
+    for path in extending:
+        over_literal = config.scenario_config(literal, path.stem, path.parent)
+        over_competent = config.scenario_config(competent, path.stem, path.parent)
+        assert config.config_hash(over_literal) == config.config_hash(over_competent), path.name
+
+
+def test_a_bad_extends_is_refused_naming_the_file(tmp_path):
+    (tmp_path / "a.yaml").write_text("extends: b\nseeds: [0]\n")
+    (tmp_path / "b.yaml").write_text("extends: a\n")
+    with pytest.raises(config.ConfigError, match=r"b.yaml: extends: 'a' leads back to .*a.yaml \(a cycle\)"):
+        config.read_overlay(tmp_path / "a.yaml")
+    (tmp_path / "c.yaml").write_text("extends: missing\n")
+    with pytest.raises(config.ConfigError, match=r"c.yaml: extends: got 'missing', expected the path .* not exist"):
+        config.read_overlay(tmp_path / "c.yaml")
+    (tmp_path / "e.yaml").write_text("extends: 3\n")
+    with pytest.raises(config.ConfigError, match=r"e.yaml: extends: got 3, expected the path"):
+        config.read_overlay(tmp_path / "e.yaml")
+
+
+if __name__ == "__main__":
+    write()
