@@ -45,6 +45,7 @@ COMMANDS = {
     "agree": "replication.commands.agree",
     "diff": "replication.commands.diff",
     "fingerprint": "replication.commands.fingerprint",
+    "scenario-index": "replication.commands.scenario_index",
 }
 ERROR_STATUS = 2
 DIAGNOSES_THE_PROFILE = {"doctor"}  # runs, and says so, where the numeric profile is not in effect

@@ -1,4 +1,5 @@
 # The learned regime (over competent) with the cloning weight falling linearly from 10 to 0 by episode 150.
+extends: ../bases/competent
 sac: {actor_gradient: own, demonstration_bc: 10, demonstration_bc_until: 150}
 train: {demonstrations: 400}
 departures:

@@ -1,4 +1,5 @@
 # ct_bc_until150 (over competent) with a fixed entropy weight of 0.02 instead of the paper's 0.2.
+extends: ../bases/competent
 sac: {actor_gradient: own, demonstration_bc: 10, demonstration_bc_until: 150, alpha: 0.02}
 train: {demonstrations: 400}
 departures:

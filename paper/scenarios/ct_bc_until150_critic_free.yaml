@@ -1,4 +1,5 @@
 # ct_bc_until150 with the actor's Q term off: its control (after episode 150 only the entropy term is left).
+extends: ../bases/competent
 sac: {actor_gradient: own, demonstration_bc: 10, demonstration_bc_until: 150, critic_free_actor: true}
 train: {demonstrations: 400}
 departures:

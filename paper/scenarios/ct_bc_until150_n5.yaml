@@ -1,4 +1,5 @@
 # ct_bc_until150 (over competent) with the TD target sums 5 rewards (sac.n_step), so a crash's cost reaches the steps that lead to it sooner.
+extends: ../bases/competent
 sac: {actor_gradient: own, demonstration_bc: 10, demonstration_bc_until: 150, n_step: 5}
 train: {demonstrations: 400}
 departures:

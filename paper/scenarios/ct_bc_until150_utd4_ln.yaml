@@ -1,4 +1,5 @@
 # ct_bc_until150 (over competent) with four critic steps per env step with LayerNorm critics (RLPD's high update ratio).
+extends: ../bases/competent
 sac: {actor_gradient: own, demonstration_bc: 10, demonstration_bc_until: 150, critic_updates: 4, critic_layer_norm: true}
 train: {demonstrations: 400}
 departures:

@@ -1,4 +1,5 @@
 # The learned regime (over competent) with the actor's Q term off: the control of what its critic teaches.
+extends: ../bases/competent
 sac: {actor_gradient: own, demonstration_bc: 10, critic_free_actor: true}
 train: {demonstrations: 400}
 departures:

@@ -1,4 +1,5 @@
 # The learned regime (over competent) with Nair et al.'s Q filter: a demonstrated action is cloned only where the critic rates it above the policy's.
+extends: ../bases/competent
 sac: {actor_gradient: own, demonstration_bc: 10, demonstration_bc_q_filter: true}
 train: {demonstrations: 400}
 departures:

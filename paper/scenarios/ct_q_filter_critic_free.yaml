@@ -1,4 +1,5 @@
 # ct_q_filter with the actor's Q term off: its control (the critic still chooses what is cloned).
+extends: ../bases/competent
 sac: {actor_gradient: own, demonstration_bc: 10, demonstration_bc_q_filter: true, critic_free_actor: true}
 train: {demonstrations: 400}
 departures:

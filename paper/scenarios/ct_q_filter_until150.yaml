@@ -1,4 +1,5 @@
 # ct_q_filter with the cloning weight falling linearly to 0 by episode 150.
+extends: ../bases/competent
 sac: {actor_gradient: own, demonstration_bc: 10, demonstration_bc_q_filter: true, demonstration_bc_until: 150}
 train: {demonstrations: 400}
 departures:

@@ -1,4 +1,5 @@
 # ct_sym50_ln with a cloning term of weight 10 falling linearly to 0 by episode 150.
+extends: ../bases/competent
 sac: {actor_gradient: own, critic_layer_norm: true, demonstration_share: 0.5, demonstration_bc: 10, demonstration_bc_until: 150}
 train: {demonstrations: 400}
 departures:

@@ -1,4 +1,5 @@
 # ct_sym50_ln_bc_until150 with the actor's Q term off: its control.
+extends: ../bases/competent
 sac: {actor_gradient: own, critic_layer_norm: true, demonstration_share: 0.5, demonstration_bc: 10, demonstration_bc_until: 150, critic_free_actor: true}
 train: {demonstrations: 400}
 departures:

@@ -1,5 +1,6 @@
 # The learned regime's values with half the demonstrations (200 scripted episodes instead of 400): the regime as
 # it first passed 80% (paper/REPLICATION.md, "Where SAC learns the task").
+extends: ../bases/competent
 sac: {actor_gradient: own, demonstration_bc: 10}
 train: {demonstrations: 200}
 departures:

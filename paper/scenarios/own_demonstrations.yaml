@@ -1,4 +1,5 @@
 # own_gradient with the replay seeded with 200 scripted episodes (see dep_demonstrations).
+extends: ../bases/competent
 sac: {actor_gradient: own}
 train: {demonstrations: 200}
 departures:

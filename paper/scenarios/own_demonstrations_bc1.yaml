@@ -1,5 +1,6 @@
 # own_demonstrations with a behaviour-cloning term of weight 1 in the actor loss: MSE between the policy's mode
 # and the scripted controller's clean actions on the 200 demonstration episodes (SAC from demonstrations).
+extends: ../bases/competent
 sac: {actor_gradient: own, demonstration_bc: 1}
 train: {demonstrations: 200}
 departures:

@@ -1,4 +1,5 @@
 # own_gradient with crash-tolerant training episodes: many more samples per episode, near-misses among them.
+extends: ../bases/competent
 sac: {actor_gradient: own}
 env: {on_collision: push_back}
 departures:
