@@ -49,13 +49,13 @@ localrules:
 rule all:
     input:
         [target for s in SCENARIOS for target in targets(s)],
-        summary_targets(),
+        summary_targets,
 
 
 rule scenarios:
     input:
         [target for s in NAMED for target in targets(s)],
-        summary_targets(),
+        summary_targets,
 
 
 # Not part of `all`: it reads only what is committed (each figure's source data beside it) and writes the figures.

@@ -195,17 +195,11 @@ def write_config(path: str, log: str, cfg: dict, sections) -> None:
     write_text(log, f"{path}: sections {', '.join(sections)}\n")
 
 
-def summary_targets() -> list[str]:
-    """The summary of the named scenarios (a screening, or a team-size study with the main config as one team) and
-    the verdicts across regimes (each only when asked for)."""
-    files = []
-    if NAMED:
-        files += [f"{MAIN.figures}/summary.{ext}" for ext in ("csv", "md")]
-        figure = "summary_success" if config["study"] == "screening" else "success_vs_n"
-        files += [f"{MAIN.figures}/{figure}.{ext}" for ext in ("png", "svg", "source.csv")]
-        files += [f"{MAIN.figures}/effect_vs_n.csv"] if config["study"] == "team_size" else []
-    if CONTROLS:
-        files += [f"{MAIN.figures}/critic_adds.{ext}" for ext in ("csv", "md", "png", "svg")]
+def summary_targets(wildcards=None) -> list[str]:
+    """Input function of `all` and `scenarios`: the study's summary of the named scenarios (its kind's outputs,
+    STUDY_SUMMARY, set beside its rule in rules/screening.smk) and the verdicts across regimes, each only when
+    asked for. A function, so that it reads STUDY_SUMMARY once every rule is defined."""
+    files = list(STUDY_SUMMARY) if NAMED else []
     if config["regimes"]:
         files += [f"{MAIN.figures}/verdicts.{ext}" for ext in ("md", "csv", "png", "svg")]
     return files

@@ -40,6 +40,9 @@ if config["study"] == "screening":
             " --out-png {output.png} --out-svg {output.svg}"
             " > {log} 2>&1"
 
+    # What `all` and `scenarios` ask of a screening with named scenarios (summary_targets).
+    STUDY_SUMMARY = list(rules.summary.output)
+
     # Each critic-free control (CONTROLS) beside the scenario it controls: what the critic teaches, paired by seed.
     ADDS_PAIRS = sorted(CONTROLS, key=lambda pair: adds_name(pair[0]))
 
@@ -61,6 +64,8 @@ if config["study"] == "screening":
         shell:
             "python -m replication critic-adds --config {input.config} --run {params.runs} {params.controls}"
             " --out-csv {output.csv} --out-md {output.md} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+
+    STUDY_SUMMARY += list(rules.critic_adds.output) if CONTROLS else []
 
     # Asked for by its file, not part of `scenarios`: every scenario's policies under SAC's own objective, beside the
     # scripted controller flown as the first demonstrating scenario's demonstrations are (issue 28's diagnosis).
@@ -117,6 +122,8 @@ else:
             "python -m replication team-size --config {input.config} --team {params.teams} --run {params.runs}"
             " --out-csv {output.csv} --out-md {output.md} --out-effects {output.effects}"
             " --out-source {output.source} --out-png {output.png} --out-svg {output.svg} > {log} 2>&1"
+
+    STUDY_SUMMARY = list(rules.team_size.output)  # what `all` and `scenarios` ask of a team-size study
 
 
 rule verdicts:
