@@ -73,7 +73,7 @@ def test_a_bad_extends_is_refused_naming_the_file(tmp_path):
 
 
 def test_the_scenario_index_is_the_one_the_files_and_summaries_give():
-    from replication import scenario_index
+    from replication.analysis import scenario_index
 
     committed = (ROOT / scenario_index.INDEX).read_text()
     assert committed == scenario_index.to_markdown(ROOT), "stale: run python -m replication scenario-index"

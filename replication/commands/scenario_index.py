@@ -15,7 +15,7 @@ def add_parser(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from replication import scenario_index
+    from replication.analysis import scenario_index
     from replication.outputs import write_text
 
     out = Path(args.root) / scenario_index.INDEX
