@@ -11,7 +11,7 @@ from conftest import ROOT
 
 from replication import spec
 from replication.learn.sac import SACParams
-from replication.learn.train import Schedule
+from replication.learn.schedule import Schedule
 from replication.world.params import EnvParams, RewardParams
 
 # The dataclass each config section's keys are read into: the home of its optional keys' defaults.

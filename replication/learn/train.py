@@ -6,13 +6,12 @@ atomically at the end. The CSVs hold no wall-clock values, so identical runs giv
 A checkpoint every ``checkpoint_every`` episodes holds everything needed to resume byte-identically.
 
 It stays one module past 350 lines: the Trainer owns every piece of a run's state (replay, demonstrations, rng,
-counters) that its checkpoint must capture; what touches none of it lives in ``exploration``, ``checkpoint`` and
-``replication.provenance``.
+counters) that its checkpoint must capture; what touches none of it lives in ``schedule``, ``exploration``,
+``checkpoint`` and ``replication.provenance``.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 import os
@@ -43,6 +42,7 @@ from replication.learn.imitation import Demonstrations
 from replication.learn.model import save_model
 from replication.learn.replay import NStepWindow, ReplayBuffer
 from replication.learn.sac import SAC, SACParams
+from replication.learn.schedule import Schedule
 from replication.learn.seeding import derive_seed
 from replication.outputs import write_text
 from replication.provenance import machine_provenance, write_provenance
@@ -52,44 +52,6 @@ from replication.world.env import MultiUAVEnv
 
 EVAL_PURPOSE = "eval"  # evaluation env seeds depend on this purpose only: the same for every run
 DEMONSTRATION_PURPOSE = "demonstrations"  # layouts and noise of the scripted episodes seeded into the replay
-
-
-@dataclasses.dataclass(frozen=True)
-class Schedule:
-    """When to explore, update, evaluate and checkpoint (config ``sac``, ``exploration``, ``train``)."""
-
-    episodes: int
-    warmup_steps: int
-    update_every: int
-    critic_updates: int
-    actor_updates: int
-    pulse_prob: float
-    noise_std: float
-    noise_placement: str  # "after_tanh" (added to the squashed action) or "before_tanh" (to the Gaussian sample)
-    action_bias: tuple[float, ...]
-    eval_every: int
-    eval_episodes: int
-    checkpoint_every: int
-    demonstrations: int = 0  # scripted episodes in the replay before training (a departure; the paper's: none)
-
-    @classmethod
-    def from_config(cls, cfg: Mapping) -> Schedule:
-        sac, exploration, train = cfg["sac"], cfg["exploration"], cfg["train"]
-        return cls(
-            episodes=sac["episodes"],
-            warmup_steps=sac["warmup_steps"],
-            update_every=sac["update_every"],
-            critic_updates=sac["critic_updates"],
-            actor_updates=sac["actor_updates"],
-            pulse_prob=exploration["pulse_prob"],
-            noise_std=exploration["noise_std"],
-            noise_placement=exploration["noise_placement"],
-            action_bias=tuple(exploration["action_bias"]),
-            eval_every=train["eval_every"],
-            eval_episodes=train["eval_episodes"],
-            checkpoint_every=train["checkpoint_every"],
-            demonstrations=train.get("demonstrations", 0),
-        )
 
 
 def eval_env_seeds(count: int) -> list[int]:

@@ -28,8 +28,8 @@ from replication.contracts import FINAL_EVAL_FILE
 from replication.episodes import evaluation
 from replication.errors import ConfigError
 from replication.learn.sac import AUTO_ALPHA, INITIAL_ALPHA, SACParams
+from replication.learn.schedule import Schedule
 from replication.learn.seeding import derive_seed
-from replication.learn.train import Schedule
 from replication.outputs import write_text
 from replication.provenance import machine_provenance, write_provenance
 from replication.world.env import MultiUAVEnv

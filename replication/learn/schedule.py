@@ -1,0 +1,45 @@
+"""A run's schedule: when to explore, update, evaluate and checkpoint, read from the config's ``sac``,
+``exploration`` and ``train`` sections; each field's default (the paper's value) has its one home here."""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+
+
+@dataclasses.dataclass(frozen=True)
+class Schedule:
+    """When to explore, update, evaluate and checkpoint (config ``sac``, ``exploration``, ``train``)."""
+
+    episodes: int
+    warmup_steps: int
+    update_every: int
+    critic_updates: int
+    actor_updates: int
+    pulse_prob: float
+    noise_std: float
+    noise_placement: str  # "after_tanh" (added to the squashed action) or "before_tanh" (to the Gaussian sample)
+    action_bias: tuple[float, ...]
+    eval_every: int
+    eval_episodes: int
+    checkpoint_every: int
+    demonstrations: int = 0  # scripted episodes in the replay before training (a departure; the paper's: none)
+
+    @classmethod
+    def from_config(cls, cfg: Mapping) -> Schedule:
+        sac, exploration, train = cfg["sac"], cfg["exploration"], cfg["train"]
+        return cls(
+            episodes=sac["episodes"],
+            warmup_steps=sac["warmup_steps"],
+            update_every=sac["update_every"],
+            critic_updates=sac["critic_updates"],
+            actor_updates=sac["actor_updates"],
+            pulse_prob=exploration["pulse_prob"],
+            noise_std=exploration["noise_std"],
+            noise_placement=exploration["noise_placement"],
+            action_bias=tuple(exploration["action_bias"]),
+            eval_every=train["eval_every"],
+            eval_episodes=train["eval_episodes"],
+            checkpoint_every=train["checkpoint_every"],
+            demonstrations=train.get("demonstrations", cls.demonstrations),
+        )
