@@ -28,7 +28,6 @@ from replication.outputs import write_text
 
 SPEC = "paper/spec.yaml"
 SPEC_ENTRIES = rs.load_spec(SPEC)
-SCENARIO_DIR = "paper/scenarios"
 # file stem -> --kind; replication.analysis.curves.FIGURE_STEMS (not imported: matplotlib would slow every parse)
 CURVES = {"fig3_reward": "reward", "fig4_steps": "steps", "success_rate": "success"}
 EPISODE_FIGURES = {"fig1_episode": "episode-figure", "attention_weights": "attention-figure"}  # stem -> command
@@ -71,7 +70,7 @@ def _scenario(name: str, cfg: dict) -> Scenario:
 def _overlay_scenario(name: str, main: dict) -> Scenario:
     """paper/scenarios/NAME.yaml over the main config (rc.scenario_config); its folders <results>/NAME, <figures>/NAME."""
     try:
-        cfg = rc.scenario_config(main, name, SCENARIO_DIR)
+        cfg = rc.scenario_config(main, name)
     except rc.ConfigError as exc:
         raise WorkflowError(str(exc))
     return _scenario(name, cfg)

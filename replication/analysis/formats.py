@@ -16,10 +16,8 @@ GROUPED = 1000  # from here on a quantity prints as a grouped integer
 RATE_DECIMALS = 1  # of a percentage (a rate) or of percentage points (a difference of rates)
 SHARE_DECIMALS = 2  # of a probability
 
-# The metric columns whose values are rates (shares of episodes, or of the world grid).
-RATE_METRICS = frozenset(
-    {"success", "success_rate", "collision", "collision_rate", "timeout_rate", "coverage", "heldout_success_rate"}
-)
+# The metric columns whose values are rates (shares of episodes, or of the world grid) besides every ``*_rate``.
+RATE_METRICS = frozenset({"success", "collision", "coverage"})
 
 
 def _missing(x) -> bool:
@@ -51,9 +49,14 @@ def format_count(x: float) -> str:
     return DASH if _missing(x) else _fixed(round(float(x)), 0)
 
 
+def _percent(x: float, signed: bool = False) -> str:
+    """A rate (0–1) in percent, RATE_DECIMALS decimals, no unit: the number of a rate, a point difference, a bound."""
+    return DASH if _missing(x) else _fixed(100 * float(x), RATE_DECIMALS, signed)
+
+
 def format_rate(x: float) -> str:
     """A rate (0–1) as a percentage: 0.159 → 15.9%."""
-    return DASH if _missing(x) else _fixed(100 * float(x), RATE_DECIMALS) + "%"
+    return DASH if _missing(x) else _percent(x) + "%"
 
 
 def format_share(x: float) -> str:
@@ -80,23 +83,19 @@ def format_number_ci(
 
 def format_rate_ci(estimate: float, low: float, high: float) -> str:
     """A rate with its CI, bounds in the same percentage units: 15.9% [14.6, 17.1]."""
-    if _missing(estimate):
-        return DASH
-    bound = lambda v: DASH if _missing(v) else _fixed(100 * float(v), RATE_DECIMALS)  # noqa: E731
-    return f"{format_rate(estimate)} {_interval(low, high, bound)}"
+    return DASH if _missing(estimate) else f"{format_rate(estimate)} {_interval(low, high, _percent)}"
 
 
 def format_points(x: float) -> str:
     """A difference of two rates in percentage points, signed: +1.2 pp."""
-    return DASH if _missing(x) else _fixed(100 * float(x), RATE_DECIMALS, signed=True) + " pp"
+    return DASH if _missing(x) else _percent(x, signed=True) + " pp"
 
 
 def format_points_ci(estimate: float, low: float, high: float) -> str:
     """A difference of rates with its CI in percentage points: +1.2 pp [-2.0, +5.4]."""
     if _missing(estimate):
         return DASH
-    bound = lambda v: DASH if _missing(v) else _fixed(100 * float(v), RATE_DECIMALS, signed=True)  # noqa: E731
-    return f"{format_points(estimate)} {_interval(low, high, bound)}"
+    return f"{format_points(estimate)} {_interval(low, high, lambda v: _percent(v, signed=True))}"
 
 
 def format_share_ci(estimate: float, low: float, high: float) -> str:
@@ -106,7 +105,8 @@ def format_share_ci(estimate: float, low: float, high: float) -> str:
 
 def is_rate(metric: str) -> bool:
     """Whether a metric column holds a rate (printed as a percentage, its differences in points)."""
-    return metric.split(".")[-1] in RATE_METRICS or metric.split(".")[-1].endswith("_rate")
+    column = metric.split(".")[-1]
+    return column in RATE_METRICS or column.endswith("_rate")
 
 
 def csv_number(x: float) -> str:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from replication.analysis.formats import format_rate
+from replication.analysis.formats import DASH, format_rate
 from replication.config import EXTENDS, read_yaml
 
 INDEX = "paper/scenarios/README.md"
@@ -40,21 +40,25 @@ def changes(overlay: Mapping) -> str:
     return text + (f"; departs in {', '.join(f'`{k}`' for k in departs)}" if departs else "")
 
 
-def results(root: Path, name: str, overlay: Mapping) -> str:
-    """Its held-out success per critic in every committed summary that ran it, e.g. ``screening: baseline 29.5%``."""
-    found = []
-    for folder, study in SUMMARIES.items():
-        path = root / folder / "summary.csv"
-        if path.is_file():
-            rows = pd.read_csv(path)
-            rows = rows[rows["scenario"] == name]
-            found += [f"{study}: {r.variant} {format_rate(r.eval_success_rate)}" for r in rows.itertuples()]
+def committed_summaries(root: Path) -> dict[str, pd.DataFrame]:
+    """Every committed study summary that names its scenarios, read once: {study: summary.csv}."""
+    paths = {study: root / folder / "summary.csv" for folder, study in SUMMARIES.items()}
+    return {study: pd.read_csv(path) for study, path in paths.items() if path.is_file()}
+
+
+def results(summaries: Mapping[str, pd.DataFrame], teams: pd.DataFrame | None, name: str, overlay: Mapping) -> str:
+    """Its held-out success per critic in every committed summary that ran it, e.g. ``screening: baseline 29.5%``;
+    a team-size scenario's from ``teams`` (the team-size summary) at its N."""
+    found = [
+        f"{study}: {r.variant} {format_rate(r.eval_success_rate)}"
+        for study, rows in summaries.items()
+        for r in rows[rows["scenario"] == name].itertuples()
+    ]
     n_uavs = (overlay.get("env") or {}).get("n_uavs")
-    if n_uavs and (root / TEAM_SIZE_SUMMARY).is_file():
-        rows = pd.read_csv(root / TEAM_SIZE_SUMMARY)
-        rows = rows[rows["n_uavs"] == n_uavs]
+    if n_uavs and teams is not None:
+        rows = teams[teams["n_uavs"] == n_uavs]
         found += [f"team size: {r.variant} {format_rate(r.heldout_success)}" for r in rows.itertuples()]
-    return "; ".join(found) or "\u2014"
+    return "; ".join(found) or DASH
 
 
 def to_markdown(root: str | Path = ".") -> str:
@@ -71,11 +75,13 @@ def to_markdown(root: str | Path = ".") -> str:
         "| scenario | base | changes | held-out success |",
         "|---|---|---|---|",
     ]
+    summaries = committed_summaries(root)
+    teams = pd.read_csv(root / TEAM_SIZE_SUMMARY) if (root / TEAM_SIZE_SUMMARY).is_file() else None
     for path in sorted((root / "paper" / "scenarios").glob("*.yaml")):
         overlay = read_yaml(path, "scenario file") or {}
         base = overlay.get(EXTENDS)
         lines.append(
             f"| {path.stem} | {f'`{base}`' if base else 'the main config'} | {changes(overlay)} | "
-            f"{results(root, path.stem, overlay)} |"
+            f"{results(summaries, teams, path.stem, overlay)} |"
         )
     return "\n".join(lines) + "\n"

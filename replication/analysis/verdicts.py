@@ -15,7 +15,7 @@ from collections.abc import Mapping
 import pandas as pd
 
 from replication.analysis.claims_report import claim_formatters
-from replication.analysis.formats import csv_number, csv_text, format_rate, format_rate_ci
+from replication.analysis.formats import DASH, csv_number, csv_text, format_rate, format_rate_ci
 from replication.analysis.heldout import HELDOUT_METRIC
 from replication.departures import regime_name
 from replication.errors import RunFileError
@@ -226,8 +226,8 @@ def to_glance_markdown(long: pd.DataFrame, success: Mapping[str, Mapping[str, tu
             str(int((rows["verdict"] == v).sum())) for v in ("supported", "not supported", "inconclusive")
         )
         held, moved_ = held_counts(rows)
-        replicated = f"{held} of {held + moved_}" if held + moved_ else "\u2014"
-        rates = [format_rate_ci(*cell[v]) if v in cell else "\u2014" for v in ("attention", "baseline")]
+        replicated = f"{held} of {held + moved_}" if held + moved_ else DASH
+        rates = [format_rate_ci(*cell[v]) if v in cell else DASH for v in ("attention", "baseline")]
         lines.append(f"| {regime} | {rates[0]} | {rates[1]} | {counts} | {replicated} |")
     return "\n".join(lines) + "\n"
 
