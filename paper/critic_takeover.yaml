@@ -21,6 +21,10 @@ regimes: []
 # Then, from the soft-return measurement (the critic's Q barely tells a crash from a success), the annealed row with
 # what sharpens a critic: 5-step returns, a ten times smaller alpha, four LayerNorm-ed critic steps per env step.
 # The two best rows of the first ten (ct_q_filter, ct_q_filter_until150) also train the attention critic.
+# Then the critic's target floored at the realised return (MCAC), for the crash it cannot tell from a success. The
+# rows that only sharpen the critic share ct_bc_until150_critic_free as their control: without the Q term nothing
+# of the critic reaches the actor, so the control's policy is the same whatever the critic's target.
 scenarios: [competent, learned, ct_critic_free, ct_bc_until150, ct_bc_until150_critic_free, ct_q_filter,
   ct_q_filter_critic_free, ct_q_filter_until150, ct_sym50_ln_bc_until150,
-  ct_sym50_ln_bc_until150_critic_free, ct_bc_until150_n5, ct_bc_until150_alpha002, ct_bc_until150_utd4_ln]
+  ct_sym50_ln_bc_until150_critic_free, ct_bc_until150_n5, ct_bc_until150_alpha002, ct_bc_until150_utd4_ln,
+  ct_bc_until150_mc]

@@ -65,3 +65,4 @@ sac.demonstration_bc: {value: 0, section: "§3.4", scope: training, note: "the a
 sac.demonstration_bc_until: {value: 0, section: "§3.4", scope: training, note: "no behaviour-cloning weight to anneal", optional: true}
 sac.demonstration_bc_q_filter: {value: false, section: "§3.4", scope: training, note: "no behaviour-cloning term to filter", optional: true}
 sac.demonstration_share: {value: 0, section: "§3.4", scope: training, note: "one replay buffer, sampled uniformly", optional: true}
+sac.mc_return_bound: {value: false, section: "§3.4", scope: training, note: "the critic's target is the TD target alone", optional: true}

@@ -14,7 +14,7 @@ from conftest import ROOT, copy_repo, snakemake
 from replication import cli, config, departures
 from replication.checks import validate_env as validate
 from replication.learn import train
-from replication.learn.replay import NStepWindow
+from replication.learn.replay import NStepWindow, realised_returns
 from replication.learn.sac import INITIAL_ALPHA, SAC, SACParams
 from replication.spec import judged, load_spec
 from replication.world.env import MultiUAVEnv
@@ -622,8 +622,9 @@ def test_symmetric_sampling_keeps_the_demonstrations_apart_and_draws_its_share_o
     [
         {"demonstration_share": 0.5, "critic_layer_norm": True},
         {"demonstration_bc": 1.0, "demonstration_bc_until": 6, "demonstration_bc_q_filter": True},
+        {"mc_return_bound": True, "n_step": 2, "reward_assignment": "per_agent"},
     ],
-    ids=["symmetric_sampling", "annealed_q_filtered_bc"],
+    ids=["symmetric_sampling", "annealed_q_filtered_bc", "monte_carlo_bound"],
 )
 def test_the_critic_takeover_knobs_train_at_smoke_size_and_resume_from_a_checkpoint_byte_for_byte(tmp_path, sac):
     cfg = _smoke({"train": {"demonstrations": 2}, "sac": {"episodes": 6, **sac}})
@@ -635,9 +636,60 @@ def test_the_critic_takeover_knobs_train_at_smoke_size_and_resume_from_a_checkpo
     resumed.train(progress=False)
     pd.testing.assert_frame_equal(pd.DataFrame(resumed.episode_rows), pd.DataFrame(whole.episode_rows))
     pd.testing.assert_frame_equal(pd.DataFrame(resumed.diagnostic_rows), pd.DataFrame(whole.diagnostic_rows))
-    if sac.get("demonstration_bc_q_filter"):
-        shares = pd.DataFrame(whole.diagnostic_rows)["cloned_share"].dropna()
+    column = {"demonstration_bc_q_filter": "cloned_share", "mc_return_bound": "bound_share"}
+    for knob in set(column) & set(sac):
+        shares = pd.DataFrame(whole.diagnostic_rows)[column[knob]].dropna()
         assert len(shares) and shares.between(0, 1).all()
+
+
+def test_realised_returns_sum_the_scaled_discounted_rewards_to_a_termination_and_bound_nothing_when_cut_off():
+    rewards = np.array([[1.0, 2.0], [0.0, -4.0], [10.0, 1.0]])  # 3 steps, 2 agents
+    returns = realised_returns(rewards, gamma=0.5, scale=0.25, terminated=True)
+    np.testing.assert_allclose(returns[:, 0], [0.25 * (1 + 0.5 * 0 + 0.25 * 10), 0.25 * (0 + 0.5 * 10), 2.5])
+    np.testing.assert_allclose(returns[:, 1], [0.25 * (2 - 0.5 * 4 + 0.25 * 1), 0.25 * (-4 + 0.5 * 1), 0.25])
+    assert np.isneginf(realised_returns(rewards, 0.5, 0.25, terminated=False)).all()
+    assert realised_returns(np.array([3.0, 1.0]), 0.5, 1.0, terminated=True).tolist() == [3.5, 1.0]  # team reward
+
+
+def test_the_monte_carlo_bound_floors_the_critic_target_where_it_is_higher_and_nowhere_else():
+    params = SACParams(hidden_sizes=(16,), mc_return_bound=True)
+    agent = SAC("baseline", 3, 31, 2, params)
+    obs, act = torch.rand(8, 3, 31), torch.rand(8, 3, 2) * 2 - 1
+    reward, next_obs, terminated = torch.rand(8, 3), torch.rand(8, 3, 31), torch.zeros(8)
+    torch.manual_seed(1)
+    y = agent.td_target(reward, next_obs, terminated)
+    bound = torch.full((8, 3), -math.inf)
+    bound[:4] = y[:4] + 1.0  # above the TD target: it becomes the target
+    bound[4:6] = y[4:6] - 1.0  # below: no effect
+    q = agent.critic(obs, act)[0].detach()
+    floored = torch.maximum(y, bound)
+    expected = 0.5 * sum(torch.nn.functional.mse_loss(q[k], floored).item() for k in range(2))
+    torch.manual_seed(1)
+    loss, _, _ = agent.update_critic(obs, act, reward, next_obs, terminated, return_bound=bound)
+    assert loss == pytest.approx(expected, rel=1e-6)
+    assert agent.bound_share == pytest.approx(0.5)
+
+
+@pytest.mark.parametrize("n_step", [1, 3])
+def test_the_monte_carlo_bound_is_each_transition_s_realised_return_once_its_episode_ends(n_step):
+    cfg = _smoke({"train": {"demonstrations": 2}, "sac": {"mc_return_bound": True, "n_step": n_step, "episodes": 2}})
+    trainer = train.Trainer(cfg, "baseline", 0)
+    trainer.seed_replay()
+    buffer, p = trainer.buffer, trainer.agent.params
+    assert buffer.size == trainer.demonstration_steps and "return_bound" in buffer.fields
+    bound = buffer.return_bound[: buffer.size].astype(np.float64)
+    if n_step == 1:  # within a terminated episode G_t = scale r_t + gamma G_{t+1}, and G_T = scale r_T
+        end = np.flatnonzero(buffer.terminated[: buffer.size])[0]
+        scaled = p.reward_scale * buffer.reward[: end + 1]
+        np.testing.assert_allclose(bound[end], scaled[end], rtol=1e-6)
+        np.testing.assert_allclose(bound[:end], scaled[:end] + p.gamma * bound[1 : end + 1], rtol=1e-5)
+    assert not np.isnan(bound).any()
+    trainer.train(progress=False)  # online episodes get theirs too, and none is left pending
+    assert trainer.episode_slots == [] and trainer.episode_rewards == []
+    online = buffer.return_bound[trainer.demonstration_steps : buffer.size]
+    done = buffer.terminated[trainer.demonstration_steps : buffer.size].astype(bool)
+    assert len(online) == trainer.env_steps and np.isfinite(online[done]).all()
+    assert train.Trainer(_smoke({}), "baseline", 0).buffer.return_bound is None  # off by default: no field
 
 
 @pytest.mark.parametrize(

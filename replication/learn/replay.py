@@ -1,4 +1,5 @@
-"""A preallocated ring buffer of multi-agent transitions (o, a, r, o', terminated), and the n-step window."""
+"""A preallocated ring buffer of multi-agent transitions (o, a, r, o', terminated), the n-step window, and the
+Monte Carlo returns that bound a critic's target from below (``sac.mc_return_bound``)."""
 
 from __future__ import annotations
 
@@ -23,6 +24,7 @@ class ReplayBuffer:
         act_dim: int,
         per_agent_reward: bool = False,
         with_discount: bool = False,
+        with_return_bound: bool = False,
     ):
         self.capacity = capacity
         self.obs = np.zeros((capacity, n_agents, obs_dim), dtype=np.float32)
@@ -33,11 +35,15 @@ class ReplayBuffer:
         # n-step transitions also keep gamma^k, k the steps each spans (fewer than n at an episode's end).
         self.fields = self.FIELDS + (("discount",) if with_discount else ())
         self.discount = np.zeros(capacity, dtype=np.float32) if with_discount else None
+        # With sac.mc_return_bound: each transition's realised return, -inf until its episode has ended.
+        self.fields += ("return_bound",) if with_return_bound else ()
+        self.return_bound = np.zeros_like(self.reward) if with_return_bound else None
         self.size = 0
         self.cursor = 0
 
-    def add(self, obs, action, reward, next_obs, terminated: bool, discount: float | None = None) -> None:
-        """Store one transition; ``reward`` is the team's scalar, or (N,) per agent with ``per_agent_reward``."""
+    def add(self, obs, action, reward, next_obs, terminated: bool, discount: float | None = None) -> int:
+        """Store one transition and return its slot; ``reward`` is the team's scalar, or (N,) per agent with
+        ``per_agent_reward``."""
         i = self.cursor
         self.obs[i] = obs
         self.action[i] = action
@@ -46,8 +52,15 @@ class ReplayBuffer:
         self.terminated[i] = terminated
         if self.discount is not None:
             self.discount[i] = discount
+        if self.return_bound is not None:
+            self.return_bound[i] = -np.inf  # no bound until the episode's return is known
         self.cursor = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
+        return i
+
+    def set_return_bound(self, slots: list[int], returns: np.ndarray) -> None:
+        """Write an ended episode's realised returns (T,) or (T, N) into the slots of its T transitions."""
+        self.return_bound[slots] = returns
 
     def sample(self, rng: np.random.Generator, batch_size: int) -> tuple[torch.Tensor, ...]:
         """A uniform batch (with replacement) as torch tensors, in ``fields`` order."""
@@ -96,3 +109,20 @@ class NStepWindow:
         k = len(self.pending)
         self.pending.popleft()
         return obs, action, total, next_obs, terminated, self.gamma**k
+
+
+def realised_returns(rewards: np.ndarray, gamma: float, scale: float, terminated: bool) -> np.ndarray:
+    """G_t = sum_j gamma^j * scale * r_{t+j} to the episode's end, for every step t of one episode (T,) or (T, N).
+
+    Only a terminated episode's returns are whole; a truncated one (the step limit) gets -inf, no bound, since what
+    would have followed is unknown. Summed in float64 from the last step back.
+    """
+    returns = np.empty(np.shape(rewards), dtype=np.float64)
+    if not terminated:
+        returns.fill(-np.inf)
+        return returns
+    following = np.zeros(np.shape(rewards)[1:], dtype=np.float64)
+    for t in range(len(rewards) - 1, -1, -1):
+        following = scale * np.asarray(rewards[t], dtype=np.float64) + gamma * following
+        returns[t] = following
+    return returns

@@ -14,7 +14,10 @@ of the scripted controller's demonstrations, as SAC/DDPG from demonstrations do:
 departures of its own: ``demonstration_bc_until`` (the weight falls linearly to 0 at that episode, so the final
 policy is SAC's own; the trainer passes the weight of each step) and ``demonstration_bc_q_filter`` (Nair et al.'s Q
 filter: agent i's demonstrated action is cloned only where min_k Q_k(o_d, a_d)_i > min_k Q_k(o_d, pi(o_d))_i, so
-the critic decides when to imitate). ``demonstration_share`` (RLPD's symmetric sampling) is the trainer's. And one
+the critic decides when to imitate). ``demonstration_share`` (RLPD's symmetric sampling) is the trainer's.
+``mc_return_bound`` (MCAC, Wilcox et al. 2022): y_i = max(y_i, G_i), G_i the realised scaled, discounted return that
+followed the transition in its (terminated) episode, so a path the replay shows to succeed is never rated below
+what it earned. And one
 assumption the paper leaves open, ``actor_gradient``: ``all`` differentiates Q_i through
 every agent's resampled action, ``own`` through a_i only (MADDPG/MAAC style). One control, not part of any method:
 ``critic_free_actor`` drops the actor loss's Q term (the critic still trains), so that held-out success with the
@@ -55,6 +58,7 @@ class SACParams:
     demonstration_bc_until: int = 0  # episode at which that weight has fallen linearly to 0; 0: it stays constant
     demonstration_bc_q_filter: bool = False  # clone only where the critic rates the demonstrated action higher
     demonstration_share: float = 0.0  # share of every update batch drawn from the demonstrations' own buffer
+    mc_return_bound: bool = False  # the critic's target is at least the realised return (MCAC)
     critic_free_actor: bool = False  # a control: the actor loss without its Q term (what does the critic add?)
 
     @classmethod
@@ -88,6 +92,7 @@ class SAC:
         self.actor_optimizer = _adam(self.actor.parameters(), params.actor_lr)
         self.critic_optimizer = _adam(self.critic.parameters(), params.critic_lr)
         self.cloned_share = math.nan  # share of demonstrated rows the Q filter kept in the last actor step
+        self.bound_share = math.nan  # share of target entries the realised return raised in the last critic step
         self._critic_params = list(self.critic.parameters())
         self._target_params = list(self.target_critic.parameters())
         self.learns_alpha = params.alpha == AUTO_ALPHA
@@ -128,10 +133,18 @@ class SAC:
         return p.reward_scale * reward + bootstrap * (1.0 - terminated)[:, None] * soft_value
 
     def update_critic(
-        self, obs, action, reward, next_obs, terminated, discount=None
+        self, obs, action, reward, next_obs, terminated, discount=None, return_bound=None
     ) -> tuple[float, float | None, float]:
-        """One gradient step on the twin critic; returns (loss, attention entropy or None, mean Q of the batch)."""
+        """One gradient step on the twin critic; returns (loss, attention entropy or None, mean Q of the batch).
+
+        ``return_bound`` (B,) or (B, N), with ``mc_return_bound``: each transition's realised return (-inf where
+        unknown), a floor under the target.
+        """
         y = self.td_target(reward, next_obs, terminated, discount)
+        if return_bound is not None:
+            floor = return_bound if return_bound.dim() == 2 else return_bound[:, None]
+            self.bound_share = float((floor > y).float().mean())
+            y = torch.maximum(y, floor)
         q, weights = self.critic(obs, action, need_weights=True)
         loss = 0.5 * (F.mse_loss(q[0], y) + F.mse_loss(q[1], y))
         self.critic_optimizer.zero_grad(set_to_none=True)

@@ -40,7 +40,7 @@ from replication.learn import checkpoint as checkpoint_file
 from replication.learn.exploration import scripted_episode, uniform_action, with_training_noise
 from replication.learn.imitation import Demonstrations
 from replication.learn.model import save_model
-from replication.learn.replay import NStepWindow, ReplayBuffer
+from replication.learn.replay import NStepWindow, ReplayBuffer, realised_returns
 from replication.learn.sac import SAC, SACParams
 from replication.learn.schedule import Schedule
 from replication.learn.seeding import derive_seed
@@ -94,9 +94,15 @@ class Trainer:
         torch.manual_seed(derive_seed(seed, "torch"))
         self.agent = SAC(variant, n, obs_dim, self.act_dim, SACParams.from_config(cfg["sac"]))
         self.per_agent_reward = cfg["sac"]["reward_assignment"] == "per_agent"
-        n_step = self.agent.params.n_step
+        n_step, bound = self.agent.params.n_step, self.agent.params.mc_return_bound
         self.buffer = ReplayBuffer(
-            cfg["sac"]["buffer_size"], n, obs_dim, self.act_dim, self.per_agent_reward, with_discount=n_step > 1
+            cfg["sac"]["buffer_size"],
+            n,
+            obs_dim,
+            self.act_dim,
+            self.per_agent_reward,
+            with_discount=n_step > 1,
+            with_return_bound=bound,
         )
         self.n_step = NStepWindow(n_step, self.agent.params.gamma) if n_step > 1 else None
         # With sac.demonstration_share: the demonstrations' transitions, kept apart from the online replay.
@@ -108,6 +114,7 @@ class Trainer:
                 self.act_dim,
                 self.per_agent_reward,
                 with_discount=n_step > 1,
+                with_return_bound=bound,
             )
             if self.agent.params.demonstration_share
             else None
@@ -125,6 +132,9 @@ class Trainer:
         self.demonstration_steps = 0
         # With sac.demonstration_bc: the seeded episodes' observations and scripted clean actions, for the BC term.
         self.demonstrations: Demonstrations | None = None
+        # With sac.mc_return_bound: the current episode's step rewards and its transitions' slots, until it ends.
+        self.episode_rewards: list = []
+        self.episode_slots: list[int] = []
 
     # ------------------------------------------------------------------ acting
     def _train_action(self, obs: np.ndarray) -> np.ndarray:
@@ -152,13 +162,15 @@ class Trainer:
     def _update_round(self, losses: dict[str, list[float]]) -> None:
         s = self.schedule
         for _ in range(s.critic_updates):
-            batch = self._batch()
-            critic_loss, entropy, q_mean = self.agent.update_critic(*batch)
+            batch = dict(zip(self.buffer.fields, self._batch(), strict=True))
+            critic_loss, entropy, q_mean = self.agent.update_critic(**batch)
             self._guard("critic", critic_loss)
             losses["critic"].append(critic_loss)
             losses["q"].append(q_mean)
             if entropy is not None:
                 losses["entropy"].append(entropy)
+            if self.agent.params.mc_return_bound:
+                losses["bound"].append(self.agent.bound_share)
         for _ in range(s.actor_updates):
             obs = self._batch()[0]
             bc_weight = self.agent.bc_weight(self.episode)
@@ -198,7 +210,8 @@ class Trainer:
     def run_episode(self) -> dict:
         """One training episode; returns its row of episodes.csv (its diagnostics row goes to diagnostic_rows)."""
         obs, info = self.env.reset(seed=derive_seed(self.seed, "env", self.episode))
-        losses: dict[str, list[float]] = {k: [] for k in ("critic", "actor", "entropy", "q", "log_prob", "cloned")}
+        kinds = ("critic", "actor", "entropy", "q", "log_prob", "cloned", "bound")
+        losses: dict[str, list[float]] = {k: [] for k in kinds}
         total, steps, actions, at_wall = 0.0, 0, [], []
         while True:
             action = self._train_action(obs)
@@ -264,13 +277,24 @@ class Trainer:
             self.demonstrations = Demonstrations(np.stack(seen), np.stack(labels), self.schedule.demonstrations)
 
     def _store(self, obs, action, reward, next_obs, terminated: bool, episode_over: bool, into=None) -> None:
-        """Into the replay (or ``into``): this step's transition, or the n-step ones it completes (``sac.n_step``)."""
+        """Into the replay (or ``into``): this step's transition, or the n-step ones it completes (``sac.n_step``);
+        with ``sac.mc_return_bound``, at the episode's end, each of its transitions' realised return."""
         buffer = self.buffer if into is None else into
         if self.n_step is None:
-            buffer.add(obs, action, reward, next_obs, terminated)
+            slots = [buffer.add(obs, action, reward, next_obs, terminated)]
+        else:
+            transitions = self.n_step.push(obs, action, reward, next_obs, terminated, episode_over)
+            slots = [buffer.add(*transition) for transition in transitions]
+        if not self.agent.params.mc_return_bound:
             return
-        for transition in self.n_step.push(obs, action, reward, next_obs, terminated, episode_over):
-            buffer.add(*transition)
+        # n-step transitions come out in step order, one per step, so slot k holds the one that starts at step k.
+        self.episode_rewards.append(reward)
+        self.episode_slots.extend(slots)
+        if episode_over:
+            p = self.agent.params
+            returns = realised_returns(np.asarray(self.episode_rewards), p.gamma, p.reward_scale, terminated)
+            buffer.set_return_bound(self.episode_slots, returns)
+            self.episode_rewards, self.episode_slots = [], []
 
     def _stored_reward(self, reward: float, info: Mapping):
         """What the replay buffer keeps: the team reward, or each agent's own (``sac.reward_assignment``)."""
@@ -293,6 +317,8 @@ class Trainer:
             **{f"action_abs_{k}": float(magnitude[k]) for k in range(len(magnitude))},
             # With the Q filter: the share of demonstrated rows the critic let the actor clone in this episode.
             **({"cloned_share": _mean_or_nan(losses["cloned"])} if self.agent.params.demonstration_bc_q_filter else {}),
+            # With the Monte Carlo bound: the share of target entries the realised return raised in this episode.
+            **({"bound_share": _mean_or_nan(losses["bound"])} if self.agent.params.mc_return_bound else {}),
         }
 
     def evaluate(self) -> dict:

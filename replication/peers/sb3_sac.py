@@ -80,6 +80,7 @@ UNEXPRESSED = {
             "demonstration_bc_until",
             "demonstration_bc_q_filter",
             "demonstration_share",
+            "mc_return_bound",
             "critic_free_actor",
         )
     },
