@@ -23,8 +23,10 @@ regimes: []
 # The two best rows of the first ten (ct_q_filter, ct_q_filter_until150) also train the attention critic.
 # Then the critic's target floored at the realised return (MCAC), for the crash it cannot tell from a success. The
 # rows that only sharpen the critic share ct_bc_until150_critic_free as their control: without the Q term nothing
-# of the critic reaches the actor, so the control's policy is the same whatever the critic's target.
+# of the critic reaches the actor, so the control's policy is the same whatever the critic's target. Then the
+# cloning weight held at 10 to episode 150 and annealed to 0 by 200 (annealed from the start, the clone never forms),
+# with its control.
 scenarios: [competent, learned, ct_critic_free, ct_bc_until150, ct_bc_until150_critic_free, ct_q_filter,
   ct_q_filter_critic_free, ct_q_filter_until150, ct_sym50_ln_bc_until150,
   ct_sym50_ln_bc_until150_critic_free, ct_bc_until150_n5, ct_bc_until150_alpha002, ct_bc_until150_utd4_ln,
-  ct_bc_until150_mc]
+  ct_bc_until150_mc, ct_bc_hold150_until200, ct_bc_hold150_until200_critic_free]

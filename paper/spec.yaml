@@ -63,6 +63,7 @@ sac.critic_layer_norm: {value: false, section: "§4.1", scope: training, note: "
 train.demonstrations: {value: 0, section: "§3.4", scope: training, note: "Algorithm 1 starts from an empty replay buffer (no demonstrations)", optional: true}
 sac.demonstration_bc: {value: 0, section: "§3.4", scope: training, note: "the actor loss is SAC's alone (no behaviour-cloning term)", optional: true}
 sac.demonstration_bc_until: {value: 0, section: "§3.4", scope: training, note: "no behaviour-cloning weight to anneal", optional: true}
+sac.demonstration_bc_from: {value: 0, section: "§3.4", scope: training, note: "no behaviour-cloning weight to hold", optional: true}
 sac.demonstration_bc_q_filter: {value: false, section: "§3.4", scope: training, note: "no behaviour-cloning term to filter", optional: true}
 sac.demonstration_share: {value: 0, section: "§3.4", scope: training, note: "one replay buffer, sampled uniformly", optional: true}
 sac.mc_return_bound: {value: false, section: "§3.4", scope: training, note: "the critic's target is the TD target alone", optional: true}

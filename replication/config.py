@@ -180,7 +180,7 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
             f"sac.demonstration_bc: got {bc!r}, expected 0 unless train.demonstrations > 0 (the behaviour-cloning term "
             f"needs demonstrations; train.demonstrations is {train.get('demonstrations', 0)!r})"
         )
-    for key in ("demonstration_bc_until", "demonstration_bc_q_filter"):
+    for key in ("demonstration_bc_until", "demonstration_bc_from", "demonstration_bc_q_filter"):
         if sac.get(key) and not bc:
             problems.append(
                 f"sac.{key}: got {sac[key]!r}, expected it left out unless sac.demonstration_bc > 0 (it shapes the "
@@ -192,7 +192,13 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
             f"sac.demonstration_share: got {share!r}, expected 0 unless train.demonstrations > 0 (the share is drawn "
             f"from the demonstrations; train.demonstrations is {train.get('demonstrations', 0)!r})"
         )
-    until, episodes = sac.get("demonstration_bc_until", 0), sac.get("episodes")
+    start, until = sac.get("demonstration_bc_from", 0), sac.get("demonstration_bc_until", 0)
+    if start and not 0 < start < until:
+        problems.append(
+            f"sac.demonstration_bc_from: got {start!r}, expected an episode before sac.demonstration_bc_until "
+            f"({until!r}): the weight is held until the one and falls to 0 at the other"
+        )
+    episodes = sac.get("episodes")
     if until and episodes is not None and until > episodes:
         problems.append(
             f"sac.demonstration_bc_until: got {until!r}, expected an episode <= sac.episodes ({episodes!r}), or the "

@@ -564,6 +564,11 @@ def test_the_bc_weight_falls_linearly_to_zero_at_its_named_episode_and_is_consta
     assert [annealed.bc_weight(e) for e in (0, 50, 100, 150)] == [10.0, 5.0, 0.0, 0.0]
     constant = SAC("baseline", 3, 31, 2, SACParams(hidden_sizes=(16,), demonstration_bc=10.0))
     assert constant.bc_weight(299) == 10.0 and SACParams().demonstration_bc_until == 0
+    held = SAC(
+        "baseline", 3, 31, 2, SACParams(demonstration_bc=10.0, demonstration_bc_from=150, demonstration_bc_until=200)
+    )
+    assert [held.bc_weight(e) for e in (0, 150, 175, 200, 299)] == [10.0, 10.0, 5.0, 0.0, 0.0]
+    assert SACParams().demonstration_bc_from == 0  # the fall starts at once: the schedule above
 
 
 class _PrefersHalfSpeed(torch.nn.Module):
@@ -623,8 +628,9 @@ def test_symmetric_sampling_keeps_the_demonstrations_apart_and_draws_its_share_o
         {"demonstration_share": 0.5, "critic_layer_norm": True},
         {"demonstration_bc": 1.0, "demonstration_bc_until": 6, "demonstration_bc_q_filter": True},
         {"mc_return_bound": True, "n_step": 2, "reward_assignment": "per_agent"},
+        {"demonstration_bc": 1.0, "demonstration_bc_from": 3, "demonstration_bc_until": 5},
     ],
-    ids=["symmetric_sampling", "annealed_q_filtered_bc", "monte_carlo_bound"],
+    ids=["symmetric_sampling", "annealed_q_filtered_bc", "monte_carlo_bound", "held_then_annealed_bc"],
 )
 def test_the_critic_takeover_knobs_train_at_smoke_size_and_resume_from_a_checkpoint_byte_for_byte(tmp_path, sac):
     cfg = _smoke({"train": {"demonstrations": 2}, "sac": {"episodes": 6, **sac}})
@@ -703,6 +709,17 @@ def test_the_monte_carlo_bound_is_each_transition_s_realised_return_once_its_epi
             r"sac.demonstration_bc_until: got 9999, expected an episode <= sac.episodes",
         ),
         ({"train": {"demonstrations": 2}, "sac": {"demonstration_share": 1.0}}, r"sac.demonstration_share: got 1.0"),
+        (
+            {"train": {"demonstrations": 2}, "sac": {"demonstration_bc": 1.0, "demonstration_bc_from": 8}},
+            r"sac.demonstration_bc_from: got 8, expected an episode before sac.demonstration_bc_until \(0\)",
+        ),
+        (
+            {
+                "train": {"demonstrations": 2},
+                "sac": {"demonstration_bc": 1.0, "demonstration_bc_from": 8, "demonstration_bc_until": 6},
+            },
+            r"sac.demonstration_bc_from: got 8, expected an episode before sac.demonstration_bc_until \(6\)",
+        ),
     ],
 )
 def test_a_critic_takeover_knob_without_what_it_acts_on_is_refused_in_one_line(overlay, message):

@@ -12,7 +12,8 @@ learned towards the target entropy -act_dim, starting at the paper's 0.2); ``cri
 critics.py); ``demonstration_bc`` > 0 (the actor loss adds that weight times MSE(tanh(mean(o_d)), a_d) on a batch
 of the scripted controller's demonstrations, as SAC/DDPG from demonstrations do: Nair et al. 2018), with two
 departures of its own: ``demonstration_bc_until`` (the weight falls linearly to 0 at that episode, so the final
-policy is SAC's own; the trainer passes the weight of each step) and ``demonstration_bc_q_filter`` (Nair et al.'s Q
+policy is SAC's own; from ``demonstration_bc_from`` on, the weight held until then; the trainer passes the weight of
+each step) and ``demonstration_bc_q_filter`` (Nair et al.'s Q
 filter: agent i's demonstrated action is cloned only where min_k Q_k(o_d, a_d)_i > min_k Q_k(o_d, pi(o_d))_i, so
 the critic decides when to imitate). ``demonstration_share`` (RLPD's symmetric sampling) is the trainer's.
 ``mc_return_bound`` (MCAC, Wilcox et al. 2022): y_i = max(y_i, G_i), G_i the realised scaled, discounted return that
@@ -56,6 +57,7 @@ class SACParams:
     actor_gradient: str = "all"  # "all" or "own"
     demonstration_bc: float = 0.0  # weight of the behaviour-cloning term on demonstrations (a departure; paper: 0)
     demonstration_bc_until: int = 0  # episode at which that weight has fallen linearly to 0; 0: it stays constant
+    demonstration_bc_from: int = 0  # episode at which that fall begins (the weight is held until then)
     demonstration_bc_q_filter: bool = False  # clone only where the critic rates the demonstrated action higher
     demonstration_share: float = 0.0  # share of every update batch drawn from the demonstrations' own buffer
     mc_return_bound: bool = False  # the critic's target is at least the realised return (MCAC)
@@ -165,11 +167,13 @@ class SAC:
         return q.diagonal(dim1=2, dim2=3)  # Q_i from copy i
 
     def bc_weight(self, episode: int) -> float:
-        """The behaviour-cloning weight after ``episode`` episodes: constant, or falling linearly to 0."""
+        """The behaviour-cloning weight after ``episode`` episodes: constant, or held to ``demonstration_bc_from``
+        and then falling linearly to 0 at ``demonstration_bc_until``."""
         p = self.params
-        if not p.demonstration_bc_until:
+        start = p.demonstration_bc_from
+        if not p.demonstration_bc_until or episode <= start:
             return p.demonstration_bc
-        return p.demonstration_bc * max(0.0, 1.0 - episode / p.demonstration_bc_until)
+        return p.demonstration_bc * max(0.0, 1.0 - (episode - start) / (p.demonstration_bc_until - start))
 
     def cloning_loss(self, demo_obs: torch.Tensor, demo_action: torch.Tensor) -> torch.Tensor:
         """MSE(tanh(mean(o_d)), a_d); with the Q filter, each agent's row counts only where the critic prefers a_d.

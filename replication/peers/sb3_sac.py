@@ -78,6 +78,7 @@ UNEXPRESSED = {
             "actor_gradient",
             "demonstration_bc",
             "demonstration_bc_until",
+            "demonstration_bc_from",
             "demonstration_bc_q_filter",
             "demonstration_share",
             "mc_return_bound",
