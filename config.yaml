@@ -11,8 +11,9 @@ study: screening                  # assumed: the summary of the named scenarios 
 allow_resized: false              # assumed: resized budgets are refused (tests/smoke.yaml allows its smaller ones)
 regimes:                          # assumed: committed figure folders whose verdicts figures/verdicts.md compares
   - {name: literal_5_seeds, figures: figures, configuration: literal,      # configuration: its rows of figures/peer.csv
-     replicates: [figures/replicates/intel-avx512-322f09f,                # the same runs on other CPUs: held or moved
-                  figures/replicates/amd-avx2-native-322f09f]}
+     replicates: [figures/replicates/intel-avx512-322f09f,                # the same runs on other CPUs, and the same
+                  figures/replicates/amd-avx2-native-322f09f,             # config on seeds 5-9: held or moved
+                  figures/replicates/seeds-5-9]}
   - {name: literal_10_seeds, figures: figures/ten_seeds}
   - {name: competent_5_seeds, figures: figures/competent, configuration: competent,
      replicates: [figures/replicates/intel-avx512-322f09f/competent, figures/replicates/amd-avx2-native-322f09f/competent]}

@@ -21,6 +21,7 @@ STUDIES = {  # a study's config files over config.yaml, as its README command pa
     "critic_takeover": ["paper/scenarios/competent.yaml", "paper/critic_takeover.yaml"],
     "scaling": ["paper/scaling.yaml"],
     "ten_seeds": ["paper/ten_seeds.yaml"],
+    "seeds_5_9": ["paper/seeds_5_9.yaml"],
 }
 
 

@@ -95,7 +95,10 @@ def render(long: pd.DataFrame) -> Figure:
         ax.set_ylim(-0.6, len(claims) - 0.4)
         label = "P(claimed order holds), 95% bootstrap CI; 0.5 = no effect, claimed direction to the right"
         if verdicts.moved(data).any():
-            label += f"\n{verdicts.MOVED_MARK} the verdict moved in a replicate of the same seeds on another CPU"
+            label += (
+                f"\n{verdicts.MOVED_MARK} the verdict moved in a replicate "
+                "(the same seeds on another CPU, or five other seeds)"
+            )
         ax.set_xlabel(label)
         ax.grid(True, axis="x", linewidth=0.5, alpha=0.4)
         ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=len(regimes), frameon=False, fontsize=8)

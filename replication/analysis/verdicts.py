@@ -113,7 +113,7 @@ def with_replicates(long: pd.DataFrame, replicates: Mapping[str, list[pd.DataFra
     empty where a row has none) where some regime has replicates ({regime: [claims.csv, ...]}); else ``long`` as is.
 
     A verdict *held* when every replicate's claims.csv gives the regime's claim the same verdict: a 5-seed verdict
-    that moves when the same seeds run on another CPU was never firm.
+    that moves when the same seeds run on another CPU, or when five other seeds run, was never firm.
     """
     if not any(replicates.values()):
         return long
@@ -203,8 +203,9 @@ def _replicate_lines(long: pd.DataFrame) -> list[str]:
         return []
     with_replicates = sorted({r.regime for r in long.itertuples() if r.held}, key=list(long["regime"]).index)
     return [
-        f"Replicates: {', '.join(with_replicates)} were also run elsewhere (the same configuration and seeds on "
-        f"another CPU; config.yaml `regimes[].replicates`). Of their {held + moved} verdicts, **{held} held** in "
+        f"Replicates: {', '.join(with_replicates)} were also run again (the same configuration and seeds on "
+        f"another CPU, or the same configuration on five other seeds; config.yaml `regimes[].replicates`). Of "
+        f"their {held + moved} verdicts, **{held} held** in "
         f"every replicate and **{moved} moved** (marked *moved*: read those as not firm).",
         "",
     ]
@@ -216,7 +217,7 @@ def to_glance_markdown(long: pd.DataFrame, success: Mapping[str, Mapping[str, tu
     with how many held in every replicate where it has replicates."""
     lines = [
         "| regime | held-out success, attention | baseline | claims: supported / not / inconclusive "
-        "| held on another CPU |",
+        "| held in its replicates |",
         "|---|---:|---:|---:|---:|",
     ]
     for regime in dict.fromkeys(long["regime"]):
