@@ -97,7 +97,7 @@ def render(long: pd.DataFrame) -> Figure:
         if verdicts.moved(data).any():
             label += (
                 f"\n{verdicts.MOVED_MARK} the verdict moved in a replicate "
-                "(the same seeds on another CPU, or five other seeds)"
+                "(the same seeds on another CPU, or other seeds)"
             )
         ax.set_xlabel(label)
         ax.grid(True, axis="x", linewidth=0.5, alpha=0.4)

@@ -113,7 +113,7 @@ def with_replicates(long: pd.DataFrame, replicates: Mapping[str, list[pd.DataFra
     empty where a row has none) where some regime has replicates ({regime: [claims.csv, ...]}); else ``long`` as is.
 
     A verdict *held* when every replicate's claims.csv gives the regime's claim the same verdict: a 5-seed verdict
-    that moves when the same seeds run on another CPU, or when five other seeds run, was never firm.
+    that moves when the same seeds run on another CPU, or when other seeds run, was never firm.
     """
     if not any(replicates.values()):
         return long
@@ -204,7 +204,7 @@ def _replicate_lines(long: pd.DataFrame) -> list[str]:
     with_replicates = sorted({r.regime for r in long.itertuples() if r.held}, key=list(long["regime"]).index)
     return [
         f"Replicates: {', '.join(with_replicates)} were also run again (the same configuration and seeds on "
-        f"another CPU, or the same configuration on five other seeds; config.yaml `regimes[].replicates`). Of "
+        f"another CPU, or the same configuration on other seeds; config.yaml `regimes[].replicates`). Of "
         f"their {held + moved} verdicts, **{held} held** in "
         f"every replicate and **{moved} moved** (marked *moved*: read those as not firm).",
         "",

@@ -12,13 +12,12 @@ learned towards the target entropy -act_dim, starting at the paper's 0.2); ``cri
 critics.py); ``demonstration_bc`` > 0 (the actor loss adds that weight times MSE(tanh(mean(o_d)), a_d) on a batch
 of the scripted controller's demonstrations, as SAC/DDPG from demonstrations do: Nair et al. 2018), with two
 departures of its own: ``demonstration_bc_until`` (the weight falls linearly to 0 at that episode, so the final
-policy is SAC's own; from ``demonstration_bc_from`` on, the weight held until then; the trainer passes the weight of
-each step) and ``demonstration_bc_q_filter`` (Nair et al.'s Q
-filter: agent i's demonstrated action is cloned only where min_k Q_k(o_d, a_d)_i > min_k Q_k(o_d, pi(o_d))_i, so
-the critic decides when to imitate). ``demonstration_share`` (RLPD's symmetric sampling) is the trainer's.
-``mc_return_bound`` (MCAC, Wilcox et al. 2022): y_i = max(y_i, G_i), G_i the realised scaled, discounted return that
-followed the transition in its (terminated) episode, so a path the replay shows to succeed is never rated below
-what it earned. And one
+policy is SAC's own; with ``demonstration_bc_from`` the weight is held until that episode and falls from there; the
+trainer passes the weight of each step) and ``demonstration_bc_q_filter`` (Nair et al.'s Q filter: agent i's
+demonstrated action is cloned only where min_k Q_k(o_d, a_d)_i > min_k Q_k(o_d, pi(o_d))_i, so the critic decides
+when to imitate). ``demonstration_share`` (RLPD's symmetric sampling) is the trainer's. ``mc_return_bound`` (MCAC,
+Wilcox et al. 2022): y_i = max(y_i, G_i), G_i the realised scaled, discounted return that followed the transition
+in its (terminated) episode, so a path the replay shows to succeed is never rated below what it earned. And one
 assumption the paper leaves open, ``actor_gradient``: ``all`` differentiates Q_i through
 every agent's resampled action, ``own`` through a_i only (MADDPG/MAAC style). One control, not part of any method:
 ``critic_free_actor`` drops the actor loss's Q term (the critic still trains), so that held-out success with the
