@@ -83,9 +83,9 @@ sac:
   reward_assignment: team         # assumed: every agent's TD target gets the team reward (or its own r_i)
   # Optional, left out = the paper's: n_step: 1, critic_layer_norm: false, demonstration_bc: 0,
   # demonstration_bc_until: 0, demonstration_bc_from: 0, demonstration_bc_q_filter: false, demonstration_share: 0,
-  # mc_return_bound: false (departures, as env's knobs above; alpha may also depart as `auto`); actor_gradient: all |
-  # own (assumed: the paper does not say which actions Q_i is differentiated through); critic_free_actor: false (a
-  # control: true drops the actor's Q term).
+  # mc_return_bound: false, demonstration_conservative: 0 (departures, as env's knobs above; alpha may also
+  # depart as `auto`); actor_gradient: all | own (assumed: the paper does not say which actions Q_i is
+  # differentiated through); critic_free_actor: false (a control: true drops the actor's Q term).
 
 exploration:
   pulse_prob: 0.2                 # paper §4.1 (pulse exploration probability)

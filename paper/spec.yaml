@@ -67,3 +67,4 @@ sac.demonstration_bc_from: {value: 0, section: "§3.4", scope: training, note: "
 sac.demonstration_bc_q_filter: {value: false, section: "§3.4", scope: training, note: "no behaviour-cloning term to filter", optional: true}
 sac.demonstration_share: {value: 0, section: "§3.4", scope: training, note: "one replay buffer, sampled uniformly", optional: true}
 sac.mc_return_bound: {value: false, section: "§3.4", scope: training, note: "the critic's target is the TD target alone", optional: true}
+sac.demonstration_conservative: {value: 0, section: "§3.4", scope: training, note: "the critic's loss is the TD error alone", optional: true}

@@ -186,6 +186,12 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
                 f"sac.{key}: got {sac[key]!r}, expected it left out unless sac.demonstration_bc > 0 (it shapes the "
                 f"behaviour-cloning term; sac.demonstration_bc is {bc!r})"
             )
+    conservative = sac.get("demonstration_conservative", 0)
+    if conservative and train is not None and not train.get("demonstrations", 0):
+        problems.append(
+            f"sac.demonstration_conservative: got {conservative!r}, expected 0 unless train.demonstrations > 0 (the "
+            f"gap is taken on the demonstrated states; train.demonstrations is {train.get('demonstrations', 0)!r})"
+        )
     share = sac.get("demonstration_share", 0)
     if share and train is not None and not train.get("demonstrations", 0):
         problems.append(

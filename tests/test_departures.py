@@ -622,6 +622,39 @@ def test_symmetric_sampling_keeps_the_demonstrations_apart_and_draws_its_share_o
     assert train.Trainer(_smoke({"train": {"demonstrations": 2}}), "baseline", 0).demonstration_buffer is None
 
 
+def test_the_conservative_gap_raises_the_demonstrated_action_s_q_above_the_policy_s_on_the_demonstrated_states():
+    torch.manual_seed(0)
+    obs, act = torch.rand(16, 3, 31), torch.rand(16, 3, 2) * 2 - 1
+    reward, next_obs, terminated = torch.rand(16, 3), torch.rand(16, 3, 31), torch.zeros(16)
+    demo_obs, demo_action = torch.rand(16, 3, 31), torch.full((16, 3, 2), 0.5)
+
+    def gap_after(weight: float, steps: int = 30) -> float:
+        torch.manual_seed(1)
+        agent = SAC("baseline", 3, 31, 2, SACParams(hidden_sizes=(32,), demonstration_conservative=weight))
+        for _ in range(steps):
+            agent.update_critic(obs, act, reward, next_obs, terminated, demonstration=(demo_obs, demo_action))
+        with torch.no_grad():
+            policy = agent.actor.deterministic(demo_obs)
+            return float((agent.critic(demo_obs, demo_action)[0] - agent.critic(demo_obs, policy)[0]).mean())
+
+    assert gap_after(1.0) > gap_after(0.0) + 0.05
+    # Its value is the loss's extra term: the same step without the weight gives the TD loss alone.
+    torch.manual_seed(2)
+    agent = SAC("baseline", 3, 31, 2, SACParams(hidden_sizes=(16,), demonstration_conservative=2.0))
+    with torch.no_grad():
+        torch.manual_seed(3)
+        y = agent.td_target(reward, next_obs, terminated)
+        q = agent.critic(obs, act)[0]
+        td = 0.5 * sum(torch.nn.functional.mse_loss(q[k], y).item() for k in range(2))
+        policy_action, _ = agent.actor.sample(demo_obs)
+        gap = (agent.critic(demo_obs, policy_action)[0] - agent.critic(demo_obs, demo_action)[0]).mean().item()
+    torch.manual_seed(3)
+    loss, _, _ = agent.update_critic(obs, act, reward, next_obs, terminated, demonstration=(demo_obs, demo_action))
+    assert loss == pytest.approx(td + 2.0 * gap, rel=1e-5)
+    assert agent.demonstration_gap == pytest.approx(-gap, rel=1e-5)
+    assert SACParams().demonstration_conservative == 0.0
+
+
 @pytest.mark.parametrize(
     "sac",
     [
@@ -629,8 +662,9 @@ def test_symmetric_sampling_keeps_the_demonstrations_apart_and_draws_its_share_o
         {"demonstration_bc": 1.0, "demonstration_bc_until": 6, "demonstration_bc_q_filter": True},
         {"mc_return_bound": True, "n_step": 2, "reward_assignment": "per_agent"},
         {"demonstration_bc": 1.0, "demonstration_bc_from": 3, "demonstration_bc_until": 5},
+        {"demonstration_conservative": 1.0},
     ],
-    ids=["symmetric_sampling", "annealed_q_filtered_bc", "monte_carlo_bound", "held_then_annealed_bc"],
+    ids=["symmetric_sampling", "annealed_q_filtered_bc", "monte_carlo_bound", "held_then_annealed_bc", "conservative"],
 )
 def test_the_critic_takeover_knobs_train_at_smoke_size_and_resume_from_a_checkpoint_byte_for_byte(tmp_path, sac):
     cfg = _smoke({"train": {"demonstrations": 2}, "sac": {"episodes": 6, **sac}})
@@ -646,6 +680,9 @@ def test_the_critic_takeover_knobs_train_at_smoke_size_and_resume_from_a_checkpo
     for knob in set(column) & set(sac):
         shares = pd.DataFrame(whole.diagnostic_rows)[column[knob]].dropna()
         assert len(shares) and shares.between(0, 1).all()
+    if "demonstration_conservative" in sac:  # no cloning term: the demonstrations are kept for the critic's gap
+        gaps = pd.DataFrame(whole.diagnostic_rows)["demonstration_gap"]
+        assert whole.demonstrations is not None and gaps.notna().any()
 
 
 def test_realised_returns_sum_the_scaled_discounted_rewards_to_a_termination_and_bound_nothing_when_cut_off():
@@ -704,6 +741,10 @@ def test_the_monte_carlo_bound_is_each_transition_s_realised_return_once_its_epi
         ({"sac": {"demonstration_bc_until": 50}}, r"sac.demonstration_bc_until: got 50, expected .*bc > 0"),
         ({"sac": {"demonstration_bc_q_filter": True}}, r"sac.demonstration_bc_q_filter: got True, expected .*bc > 0"),
         ({"sac": {"demonstration_share": 0.5}}, r"sac.demonstration_share: got 0.5, expected 0 unless train.demo"),
+        (
+            {"sac": {"demonstration_conservative": 1.0}},
+            r"sac.demonstration_conservative: got 1.0, expected 0 unless train.demonstrations > 0",
+        ),
         (
             {"train": {"demonstrations": 2}, "sac": {"demonstration_bc": 1.0, "demonstration_bc_until": 9999}},
             r"sac.demonstration_bc_until: got 9999, expected an episode <= sac.episodes",

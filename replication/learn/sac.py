@@ -17,7 +17,11 @@ trainer passes the weight of each step) and ``demonstration_bc_q_filter`` (Nair 
 demonstrated action is cloned only where min_k Q_k(o_d, a_d)_i > min_k Q_k(o_d, pi(o_d))_i, so the critic decides
 when to imitate). ``demonstration_share`` (RLPD's symmetric sampling) is the trainer's. ``mc_return_bound`` (MCAC,
 Wilcox et al. 2022): y_i = max(y_i, G_i), G_i the realised scaled, discounted return that followed the transition
-in its (terminated) episode, so a path the replay shows to succeed is never rated below what it earned. And one
+in its (terminated) episode, so a path the replay shows to succeed is never rated below what it earned.
+``demonstration_conservative`` (CQL's gap, Kumar et al. 2020, on the demonstrated states only, as in CQL/Cal-QL
+fine-tuning from offline data): the critic loss adds that weight times mean_k,i(Q_k(o_d, a~pi(o_d))_i -
+Q_k(o_d, a_d)_i), so the critic rates the demonstrated action above the policy's own there and the actor, which
+follows the critic alone once the cloning weight is 0, is pulled back to the demonstrations by the critic. And one
 assumption the paper leaves open, ``actor_gradient``: ``all`` differentiates Q_i through
 every agent's resampled action, ``own`` through a_i only (MADDPG/MAAC style). One control, not part of any method:
 ``critic_free_actor`` drops the actor loss's Q term (the critic still trains), so that held-out success with the
@@ -60,6 +64,7 @@ class SACParams:
     demonstration_bc_q_filter: bool = False  # clone only where the critic rates the demonstrated action higher
     demonstration_share: float = 0.0  # share of every update batch drawn from the demonstrations' own buffer
     mc_return_bound: bool = False  # the critic's target is at least the realised return (MCAC)
+    demonstration_conservative: float = 0.0  # weight of CQL's gap Q(o_d, pi) - Q(o_d, a_d) in the critic loss
     critic_free_actor: bool = False  # a control: the actor loss without its Q term (what does the critic add?)
 
     @classmethod
@@ -94,6 +99,7 @@ class SAC:
         self.critic_optimizer = _adam(self.critic.parameters(), params.critic_lr)
         self.cloned_share = math.nan  # share of demonstrated rows the Q filter kept in the last actor step
         self.bound_share = math.nan  # share of target entries the realised return raised in the last critic step
+        self.demonstration_gap = math.nan  # mean Q(o_d, a_d) - Q(o_d, pi(o_d)) in the last critic step
         self._critic_params = list(self.critic.parameters())
         self._target_params = list(self.target_critic.parameters())
         self.learns_alpha = params.alpha == AUTO_ALPHA
@@ -134,12 +140,13 @@ class SAC:
         return p.reward_scale * reward + bootstrap * (1.0 - terminated)[:, None] * soft_value
 
     def update_critic(
-        self, obs, action, reward, next_obs, terminated, discount=None, return_bound=None
+        self, obs, action, reward, next_obs, terminated, discount=None, return_bound=None, demonstration=None
     ) -> tuple[float, float | None, float]:
         """One gradient step on the twin critic; returns (loss, attention entropy or None, mean Q of the batch).
 
         ``return_bound`` (B,) or (B, N), with ``mc_return_bound``: each transition's realised return (-inf where
-        unknown), a floor under the target.
+        unknown), a floor under the target. ``demonstration`` (observations, the expert's actions there), with
+        ``demonstration_conservative``: the states and actions of the conservative gap.
         """
         y = self.td_target(reward, next_obs, terminated, discount)
         if return_bound is not None:
@@ -148,11 +155,22 @@ class SAC:
             y = torch.maximum(y, floor)
         q, weights = self.critic(obs, action, need_weights=True)
         loss = 0.5 * (F.mse_loss(q[0], y) + F.mse_loss(q[1], y))
+        if demonstration is not None:
+            loss = loss + self.params.demonstration_conservative * self.conservative_gap(*demonstration)
         self.critic_optimizer.zero_grad(set_to_none=True)
         loss.backward()
         self.critic_optimizer.step()
         entropy = None if weights is None else float(attention_entropy(weights))
         return loss.item(), entropy, q.detach().mean().item()
+
+    def conservative_gap(self, demo_obs: torch.Tensor, demo_action: torch.Tensor) -> torch.Tensor:
+        """mean_k,i(Q_k(o_d, a)_i - Q_k(o_d, a_d)_i), a ~ pi(o_d) resampled for every agent (no actor gradient):
+        minimised, it lowers Q of the policy's actions and raises Q of the demonstrated ones on those states."""
+        with torch.no_grad():
+            policy_action, _ = self.actor.sample(demo_obs)
+        gap = (self.critic(demo_obs, policy_action)[0] - self.critic(demo_obs, demo_action)[0]).mean()
+        self.demonstration_gap = -gap.item()
+        return gap
 
     def policy_q(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         """Q (2, B, N) of the actor loss: through every agent's action (``all``) or agent i's own only (``own``)."""

@@ -130,7 +130,7 @@ class Trainer:
         self.wall_seconds = 0.0
         self.resumed_from: int | None = None
         self.demonstration_steps = 0
-        # With sac.demonstration_bc: the seeded episodes' observations and scripted clean actions, for the BC term.
+        # With sac.demonstration_bc (or _conservative): the seeded episodes' observations and scripted clean actions.
         self.demonstrations: Demonstrations | None = None
         # With sac.mc_return_bound: the current episode's step rewards and its transitions' slots, until it ends.
         self.episode_rewards: list = []
@@ -161,9 +161,11 @@ class Trainer:
 
     def _update_round(self, losses: dict[str, list[float]]) -> None:
         s = self.schedule
+        conservative = self.agent.params.demonstration_conservative
         for _ in range(s.critic_updates):
             batch = dict(zip(self.buffer.fields, self._batch(), strict=True))
-            critic_loss, entropy, q_mean = self.agent.update_critic(**batch)
+            demonstration = self._demonstration_batch() if conservative else None
+            critic_loss, entropy, q_mean = self.agent.update_critic(**batch, demonstration=demonstration)
             self._guard("critic", critic_loss)
             losses["critic"].append(critic_loss)
             losses["q"].append(q_mean)
@@ -171,6 +173,8 @@ class Trainer:
                 losses["entropy"].append(entropy)
             if self.agent.params.mc_return_bound:
                 losses["bound"].append(self.agent.bound_share)
+            if conservative:
+                losses["gap"].append(self.agent.demonstration_gap)
         for _ in range(s.actor_updates):
             obs = self._batch()[0]
             bc_weight = self.agent.bc_weight(self.episode)
@@ -185,7 +189,8 @@ class Trainer:
         self.updates += 1
 
     def _demonstration_batch(self) -> tuple[torch.Tensor, torch.Tensor] | None:
-        """A uniform batch of (observations, scripted clean actions) for the BC term; None without it."""
+        """A uniform batch of (observations, scripted clean actions) for the BC term or the conservative gap; None
+        without demonstrations."""
         if self.demonstrations is None:
             return None
         idx = self.rng.integers(0, len(self.demonstrations.obs), size=self.agent.params.batch_size)
@@ -210,7 +215,7 @@ class Trainer:
     def run_episode(self) -> dict:
         """One training episode; returns its row of episodes.csv (its diagnostics row goes to diagnostic_rows)."""
         obs, info = self.env.reset(seed=derive_seed(self.seed, "env", self.episode))
-        kinds = ("critic", "actor", "entropy", "q", "log_prob", "cloned", "bound")
+        kinds = ("critic", "actor", "entropy", "q", "log_prob", "cloned", "bound", "gap")
         losses: dict[str, list[float]] = {k: [] for k in kinds}
         total, steps, actions, at_wall = 0.0, 0, [], []
         while True:
@@ -255,8 +260,9 @@ class Trainer:
         The noise is added to the controller's action whatever ``exploration.noise_placement`` says: the
         controller has no Gaussian sample before a tanh, and its turns sit at +-1, where atanh is infinite, so
         "before the tanh" has no meaning for it (the imitation reference flies it the same way).
-        With ``sac.demonstration_bc`` each visited observation is also kept with the controller's clean action
-        there (the label, as the imitation reference's), for the actor's behaviour-cloning term."""
+        With ``sac.demonstration_bc`` (or ``sac.demonstration_conservative``) each visited observation is also kept
+        with the controller's clean action there (the label, as the imitation reference's), for the actor's
+        behaviour-cloning term (or the critic's conservative gap)."""
         env = (self.env_factory or uav_env_factory(self.cfg))()
         expert = controllers.scripted(env.params)
         bias = np.asarray(self.cfg["exploration"]["action_bias"], dtype=np.float32)
@@ -273,7 +279,7 @@ class Trainer:
                     step.obs, step.action, reward, step.next_obs, step.terminated, over, self.demonstration_buffer
                 )
                 self.demonstration_steps += 1
-        if self.agent.params.demonstration_bc:
+        if self.agent.params.demonstration_bc or self.agent.params.demonstration_conservative:
             self.demonstrations = Demonstrations(np.stack(seen), np.stack(labels), self.schedule.demonstrations)
 
     def _store(self, obs, action, reward, next_obs, terminated: bool, episode_over: bool, into=None) -> None:
@@ -319,6 +325,12 @@ class Trainer:
             **({"cloned_share": _mean_or_nan(losses["cloned"])} if self.agent.params.demonstration_bc_q_filter else {}),
             # With the Monte Carlo bound: the share of target entries the realised return raised in this episode.
             **({"bound_share": _mean_or_nan(losses["bound"])} if self.agent.params.mc_return_bound else {}),
+            # With the conservative gap: how far the critic rates the demonstrated actions above the policy's own.
+            **(
+                {"demonstration_gap": _mean_or_nan(losses["gap"])}
+                if self.agent.params.demonstration_conservative
+                else {}
+            ),
         }
 
     def evaluate(self) -> dict:

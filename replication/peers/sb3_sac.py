@@ -82,6 +82,7 @@ UNEXPRESSED = {
             "demonstration_bc_q_filter",
             "demonstration_share",
             "mc_return_bound",
+            "demonstration_conservative",
             "critic_free_actor",
         )
     },
