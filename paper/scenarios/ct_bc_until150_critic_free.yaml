@@ -1,8 +1,3 @@
 # ct_bc_until150 with the actor's Q term off: its control (after episode 150 only the entropy term is left).
-extends: ../bases/competent
-sac: {actor_gradient: own, demonstration_bc: 10, demonstration_bc_until: 150, critic_free_actor: true}
-train: {demonstrations: 400}
-departures:
-  train.demonstrations: "successful, collision-free transitions in the replay from the start, which 300 episodes of exploration rarely find"
-  sac.demonstration_bc: "the critic alone does not teach the actor to leave the straight line; the demonstrated actions do"
-  sac.demonstration_bc_until: "after the demonstrations have shown the way, the final policy is SAC's own"
+extends: ct_bc_until150
+sac: {critic_free_actor: true}

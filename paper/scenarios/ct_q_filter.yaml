@@ -1,9 +1,6 @@
 # The learned regime (over competent) with Nair et al.'s Q filter: a demonstrated action is cloned only where the critic rates it above the policy's.
-extends: ../bases/competent
-sac: {actor_gradient: own, demonstration_bc: 10, demonstration_bc_q_filter: true}
-train: {demonstrations: 400}
+extends: learned
+sac: {demonstration_bc_q_filter: true}
 departures:
-  train.demonstrations: "successful, collision-free transitions in the replay from the start, which 300 episodes of exploration rarely find"
-  sac.demonstration_bc: "the critic alone does not teach the actor to leave the straight line; the demonstrated actions do"
   sac.demonstration_bc_q_filter: "the critic decides where imitating is worth it (Nair et al. 2018)"
 variants: [attention, baseline]

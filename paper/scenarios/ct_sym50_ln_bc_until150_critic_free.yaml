@@ -1,10 +1,3 @@
 # ct_sym50_ln_bc_until150 with the actor's Q term off: its control.
-extends: ../bases/competent
-sac: {actor_gradient: own, critic_layer_norm: true, demonstration_share: 0.5, demonstration_bc: 10, demonstration_bc_until: 150, critic_free_actor: true}
-train: {demonstrations: 400}
-departures:
-  train.demonstrations: "successful, collision-free transitions in the replay from the start, which 300 episodes of exploration rarely find"
-  sac.demonstration_share: "symmetric sampling keeps the demonstrations in every batch however large the online replay grows (RLPD)"
-  sac.critic_layer_norm: "RLPD's critics are normalised: the demonstrations' returns stay in range"
-  sac.demonstration_bc: "the demonstrated actions show the way at the start"
-  sac.demonstration_bc_until: "after the demonstrations have shown the way, the final policy is SAC's own"
+extends: ct_sym50_ln_bc_until150
+sac: {critic_free_actor: true}
