@@ -29,6 +29,7 @@ COMMANDS = {
     "summary": "replication.commands.summary",
     "critic-adds": "replication.commands.critic_adds",
     "soft-return": "replication.commands.soft_return",
+    "straight-overlap": "replication.commands.straight_overlap",
     "redraw": "replication.commands.redraw",
     "verdicts": "replication.commands.verdicts",
     "record": "replication.commands.record",

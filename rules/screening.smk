@@ -1,9 +1,10 @@
 # Comparison stage: with scenarios named in `scenarios`, one summary of all of them in the main figures
 # folder: a screening (`study: screening`: summary.csv, summary.md, and summary_success.png and .svg, the
-# scenarios ranked by final held-out success beside the reference levels; soft_return.csv and .md on request) or a team-size study (`study:
-# team_size`: the main config and every scenario are teams of N UAVs: summary.csv and .md per N,
-# effect_vs_n.csv, success_vs_n.png and .svg); with `regimes`, the claims' verdicts of several committed figure
-# folders side by side (verdicts.md, verdicts.csv, and the forest plot verdicts.png and .svg).
+# scenarios ranked by final held-out success beside the reference levels; soft_return.csv and .md, and
+# straight_overlap.csv and .md, on request) or a team-size study (`study: team_size`: the main config and every
+# scenario are teams of N UAVs: summary.csv and .md per N, effect_vs_n.csv, success_vs_n.png and .svg); with
+# `regimes`, the claims' verdicts of several committed figure folders side by side (verdicts.md, verdicts.csv, and
+# the forest plot verdicts.png and .svg).
 
 
 if config["study"] == "screening":
@@ -91,6 +92,24 @@ if config["study"] == "screening":
             f"{LOGS}/soft_return.log",
         shell:
             "python -m replication soft-return {params.policies} {params.demonstrated}"
+            " --out-csv {output.csv} --out-md {output.md} > {log} 2>&1"
+
+    # Asked for by its file too: where each run's final policy flies against `straight`, layout by layout (issue 28:
+    # do the critic-taught policies get around obstacles, or fly the straight line?).
+    rule straight_overlap:
+        input:
+            run_configs=[f"{RUNS}/{s.run_hash}/config.yaml" for s in NAMED],
+            finals=[f for s in NAMED for f in run_files(s, "final_eval.csv")],
+        output:
+            csv=f"{MAIN.figures}/straight_overlap.csv",
+            md=f"{MAIN.figures}/straight_overlap.md",
+        params:
+            scenarios=[f"{s.name}:{RUNS}/{s.run_hash}/config.yaml" for s in NAMED],
+            runs=[f"{s.name}:{os.path.dirname(f)}" for s in NAMED for f in run_files(s, "final_eval.csv")],
+        log:
+            f"{LOGS}/straight_overlap.log",
+        shell:
+            "python -m replication straight-overlap --scenario {params.scenarios} --run {params.runs}"
             " --out-csv {output.csv} --out-md {output.md} > {log} 2>&1"
 
 else:
