@@ -28,10 +28,11 @@ regimes: []
 # with its control, and the same with MCAC's floor (its control is the held row's: nothing of the critic reaches a
 # critic-free actor). Then the held row with four LayerNorm-ed critic steps per env step (the best annealed row's
 # sharpening); and CQL's conservative gap on the demonstrated states, held-then-annealed and with no cloning term
-# at all (its own control beside it).
+# at all (its own control beside it). Then, since every critic-taught row over-rates crash courses, the held row with
+# 10-step returns.
 scenarios: [competent, learned, ct_critic_free, ct_bc_until150, ct_bc_until150_critic_free, ct_q_filter,
   ct_q_filter_critic_free, ct_q_filter_until150, ct_sym50_ln_bc_until150,
   ct_sym50_ln_bc_until150_critic_free, ct_bc_until150_n5, ct_bc_until150_alpha002, ct_bc_until150_utd4_ln,
   ct_bc_until150_mc, ct_bc_hold150_until200, ct_bc_hold150_until200_critic_free,
   ct_bc_hold150_until200_mc, ct_bc_hold150_until200_utd4_ln, ct_bc_hold150_until200_cql1, ct_cql1,
-  ct_cql1_critic_free]
+  ct_cql1_critic_free, ct_bc_hold150_until200_n10]
