@@ -8,6 +8,7 @@ straight is flown in; each ``--run NAME:DIR`` is one of its run directories (its
 from __future__ import annotations
 
 import argparse
+import json
 
 from replication.commands import fields, runs_by_name
 
@@ -41,13 +42,17 @@ def run(args: argparse.Namespace) -> int:
     from replication.spec import judged
     from replication.world.env import MultiUAVEnv
 
-    finals, flown = [], []
+    finals, flown, by_world = [], [], {}
     for name, dirs in runs.items():
         cfg = configs[name]
         finals.append(aggregate.load_final_evals(dirs).assign(scenario=name))
-        env = MultiUAVEnv(config=judged(cfg["env"]))
-        straight = reference_controllers(cfg)["straight"]
-        flown.append(evaluate(straight, env, held_out_seeds(cfg["train"]["eval_episodes"])).assign(scenario=name))
+        # Straight is deterministic: scenarios judged in the same world and on the same layouts share its episodes.
+        world = json.dumps([judged(cfg["env"]), cfg["train"]["eval_episodes"]], sort_keys=True, default=str)
+        if world not in by_world:
+            env = MultiUAVEnv(config=judged(cfg["env"]))
+            straight = reference_controllers(cfg)["straight"]
+            by_world[world] = evaluate(straight, env, held_out_seeds(cfg["train"]["eval_episodes"]))
+        flown.append(by_world[world].assign(scenario=name))
     table = straight_overlap.rows(pd.concat(finals, ignore_index=True), pd.concat(flown, ignore_index=True))
     write_text(args.out_csv, straight_overlap.to_csv(table))
     write_text(args.out_md, straight_overlap.to_markdown(table))
