@@ -29,7 +29,9 @@ regimes: []
 # critic-free actor). Then the held row with four LayerNorm-ed critic steps per env step (the best annealed row's
 # sharpening); and CQL's conservative gap on the demonstrated states, held-then-annealed and with no cloning term
 # at all (its own control beside it). Then, since every critic-taught row over-rates crash courses, the held row with
-# 10-step returns.
+# 10-step returns. Two scenario files outside this list put the team reward back in every TD target (config.yaml's
+# assumption) on the held row and on ct_cql1 (ct_bc_hold150_until200_team, ct_cql1_team): 0.285 and 0.415 held-out on
+# 2 baseline seeds in a first run here, against 0.505 and 0.524 with each agent's own reward.
 scenarios: [competent, learned, ct_critic_free, ct_bc_until150, ct_bc_until150_critic_free, ct_q_filter,
   ct_q_filter_critic_free, ct_q_filter_until150, ct_sym50_ln_bc_until150,
   ct_sym50_ln_bc_until150_critic_free, ct_bc_until150_n5, ct_bc_until150_alpha002, ct_bc_until150_utd4_ln,
