@@ -101,6 +101,8 @@ def render(long: pd.DataFrame) -> Figure:
             )
         ax.set_xlabel(label)
         ax.grid(True, axis="x", linewidth=0.5, alpha=0.4)
-        ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=len(regimes), frameon=False, fontsize=8)
+        # One row of regimes up to four; past that two rows, so the legend stays within the figure's width.
+        columns = len(regimes) if len(regimes) <= 4 else -(-len(regimes) // 2)
+        ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=columns, frameon=False, fontsize=8)
         fig.suptitle("The paper's claims across regimes (attention vs baseline critic)", fontsize=11, y=0.995)
     return fig
