@@ -19,6 +19,7 @@ STUDIES = {  # a study's config files over config.yaml, as its README command pa
     "long_budget": ["paper/long_budget.yaml"],
     "learned": ["paper/scenarios/learned.yaml", "paper/learned.yaml"],
     "critic_takeover": ["paper/scenarios/competent.yaml", "paper/critic_takeover.yaml"],
+    "critic_taught": ["paper/scenarios/ct_bc_hold150_until200_cql1.yaml", "paper/critic_taught.yaml"],
     "scaling": ["paper/scaling.yaml"],
     "ten_seeds": ["paper/ten_seeds.yaml"],
     "seeds_5_9": ["paper/seeds_5_9.yaml"],
