@@ -21,6 +21,7 @@ STUDIES = {  # a study's config files over config.yaml, as its README command pa
     "critic_takeover": ["paper/scenarios/competent.yaml", "paper/critic_takeover.yaml"],
     "critic_taught": ["paper/scenarios/ct_bc_hold150_until200_cql1.yaml", "paper/critic_taught.yaml"],
     "scaling": ["paper/scaling.yaml"],
+    "critic_taught_scaling": ["paper/scenarios/ct_bc_hold150_until200_cql1.yaml", "paper/critic_taught_scaling.yaml"],
     "ten_seeds": ["paper/ten_seeds.yaml"],
     "seeds_5_9": ["paper/seeds_5_9.yaml"],
 }
@@ -80,6 +81,16 @@ def test_the_scenario_index_is_the_one_the_files_and_summaries_give():
     committed = (ROOT / scenario_index.INDEX).read_text()
     assert committed == scenario_index.to_markdown(ROOT), "stale: run python -m replication scenario-index"
     assert "| learned | `../bases/competent` |" in committed and "departures: baseline" in committed
+
+
+def test_a_team_size_scenario_takes_its_result_from_the_study_that_ran_it():
+    """Team-size summaries have rows by N, not by scenario: the N = 8 row of one study is not another's N = 8 file."""
+    from replication.analysis import scenario_index
+
+    rows = {line.split(" | ")[0][2:]: line for line in scenario_index.to_markdown(ROOT).splitlines()}
+    assert "team size: attention" in rows["team8"] and "critic-taught" not in rows["team8"]
+    assert rows["ct_taught_team8"].count("team size, critic-taught: ") == 2
+    assert "team size: " not in rows["ct_taught_team8"]
 
 
 if __name__ == "__main__":

@@ -21,7 +21,12 @@ SUMMARIES = {
     "figures/learned": "learned",
     "figures/critic_takeover": "critic takeover",
 }
-TEAM_SIZE_SUMMARY = "figures/scaling/summary.csv"  # rows by n_uavs: a team-size scenario's result
+# The team-size studies (study name -> its config file): their summary.csv has rows by n_uavs, not by scenario, so a
+# scenario's result is its N's rows in the summary of the study that names it.
+TEAM_SIZE_STUDIES = {
+    "team size": "paper/scaling.yaml",
+    "team size, critic-taught": "paper/critic_taught_scaling.yaml",
+}
 
 
 def _leaves(tree: Mapping, prefix: str = "") -> list[str]:
@@ -46,18 +51,33 @@ def committed_summaries(root: Path) -> dict[str, pd.DataFrame]:
     return {study: pd.read_csv(path) for study, path in paths.items() if path.is_file()}
 
 
-def results(summaries: Mapping[str, pd.DataFrame], teams: pd.DataFrame | None, name: str, overlay: Mapping) -> str:
+TeamSummaries = Mapping[str, tuple[list[str], pd.DataFrame]]  # {study: (the scenarios it names, its summary.csv)}
+
+
+def committed_team_summaries(root: Path) -> TeamSummaries:
+    """Every committed team-size summary: {study: (the scenarios its config names, summary.csv)}."""
+    out = {}
+    for study, config_file in TEAM_SIZE_STUDIES.items():
+        cfg = read_yaml(root / config_file, "study config")
+        path = root / cfg["figures"] / "summary.csv"
+        if path.is_file():
+            out[study] = (cfg["scenarios"], pd.read_csv(path))
+    return out
+
+
+def results(summaries: Mapping[str, pd.DataFrame], teams: TeamSummaries, name: str, overlay: Mapping) -> str:
     """Its held-out success per critic in every committed summary that ran it, e.g. ``screening: baseline 29.5%``;
-    a team-size scenario's from ``teams`` (the team-size summary) at its N."""
+    a team-size scenario's from the summary of each team-size study that names it, at its N."""
     found = [
         f"{study}: {r.variant} {format_rate(r.eval_success_rate)}"
         for study, rows in summaries.items()
         for r in rows[rows["scenario"] == name].itertuples()
     ]
     n_uavs = (overlay.get("env") or {}).get("n_uavs")
-    if n_uavs and teams is not None:
-        rows = teams[teams["n_uavs"] == n_uavs]
-        found += [f"team size: {r.variant} {format_rate(r.heldout_success)}" for r in rows.itertuples()]
+    for study, (scenarios, rows) in teams.items():
+        if name in scenarios and n_uavs:
+            at_n = rows[rows["n_uavs"] == n_uavs]
+            found += [f"{study}: {r.variant} {format_rate(r.heldout_success)}" for r in at_n.itertuples()]
     return "; ".join(found) or DASH
 
 
@@ -76,7 +96,7 @@ def to_markdown(root: str | Path = ".") -> str:
         "|---|---|---|---|",
     ]
     summaries = committed_summaries(root)
-    teams = pd.read_csv(root / TEAM_SIZE_SUMMARY) if (root / TEAM_SIZE_SUMMARY).is_file() else None
+    teams = committed_team_summaries(root)
     for path in sorted((root / "paper" / "scenarios").glob("*.yaml")):
         overlay = read_yaml(path, "scenario file") or {}
         base = overlay.get(EXTENDS)
