@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
+from typing import NamedTuple
 
 import pandas as pd
 
@@ -13,17 +14,15 @@ from replication.analysis.formats import DASH, format_rate
 from replication.config import EXTENDS, read_yaml
 
 INDEX = "paper/scenarios/README.md"
-# The committed study summaries that name their scenarios (figures folder -> study), in reading order.
-SUMMARIES = {
-    "figures/screening": "screening",
-    "figures/departures": "departures",
-    "figures/long_budget": "long budget",
-    "figures/learned": "learned",
-    "figures/critic_takeover": "critic takeover",
-}
-# The team-size studies (study name -> its config file): their summary.csv has rows by n_uavs, not by scenario, so a
-# scenario's result is its N's rows in the summary of the study that names it.
-TEAM_SIZE_STUDIES = {
+# The studies with a committed summary (study -> its config file), in reading order. Each config names its figures
+# folder, its scenarios and its kind: a screening's summary.csv has a row per scenario, a team-size study's
+# (`study: team_size`) a row per N, so there a scenario's result is its N's rows.
+STUDIES = {
+    "screening": "paper/screening.yaml",
+    "departures": "paper/departures.yaml",
+    "long budget": "paper/long_budget.yaml",
+    "learned": "paper/learned.yaml",
+    "critic takeover": "paper/critic_takeover.yaml",
     "team size": "paper/scaling.yaml",
     "team size, critic-taught": "paper/critic_taught_scaling.yaml",
 }
@@ -45,39 +44,38 @@ def changes(overlay: Mapping) -> str:
     return text + (f"; departs in {', '.join(f'`{k}`' for k in departs)}" if departs else "")
 
 
-def committed_summaries(root: Path) -> dict[str, pd.DataFrame]:
-    """Every committed study summary that names its scenarios, read once: {study: summary.csv}."""
-    paths = {study: root / folder / "summary.csv" for folder, study in SUMMARIES.items()}
-    return {study: pd.read_csv(path) for study, path in paths.items() if path.is_file()}
+class Summary(NamedTuple):
+    """One committed study summary: the scenarios its config names, whether its rows are by N, and its rows."""
+
+    scenarios: list[str]
+    by_team_size: bool
+    rows: pd.DataFrame
 
 
-TeamSummaries = Mapping[str, tuple[list[str], pd.DataFrame]]  # {study: (the scenarios it names, its summary.csv)}
-
-
-def committed_team_summaries(root: Path) -> TeamSummaries:
-    """Every committed team-size summary: {study: (the scenarios its config names, summary.csv)}."""
+def committed_summaries(root: Path) -> dict[str, Summary]:
+    """Every committed study summary, read once: {study: Summary}."""
     out = {}
-    for study, config_file in TEAM_SIZE_STUDIES.items():
+    for study, config_file in STUDIES.items():
         cfg = read_yaml(root / config_file, "study config")
         path = root / cfg["figures"] / "summary.csv"
         if path.is_file():
-            out[study] = (cfg["scenarios"], pd.read_csv(path))
+            out[study] = Summary(cfg["scenarios"], cfg.get("study") == "team_size", pd.read_csv(path))
     return out
 
 
-def results(summaries: Mapping[str, pd.DataFrame], teams: TeamSummaries, name: str, overlay: Mapping) -> str:
+def results(summaries: Mapping[str, Summary], name: str, overlay: Mapping) -> str:
     """Its held-out success per critic in every committed summary that ran it, e.g. ``screening: baseline 29.5%``;
-    a team-size scenario's from the summary of each team-size study that names it, at its N."""
-    found = [
-        f"{study}: {r.variant} {format_rate(r.eval_success_rate)}"
-        for study, rows in summaries.items()
-        for r in rows[rows["scenario"] == name].itertuples()
-    ]
+    in a team-size study's, the rows of its N."""
     n_uavs = (overlay.get("env") or {}).get("n_uavs")
-    for study, (scenarios, rows) in teams.items():
-        if name in scenarios and n_uavs:
-            at_n = rows[rows["n_uavs"] == n_uavs]
-            found += [f"{study}: {r.variant} {format_rate(r.heldout_success)}" for r in at_n.itertuples()]
+    found = []
+    for study, summary in summaries.items():
+        if summary.by_team_size:
+            if name in summary.scenarios and n_uavs:
+                at_n = summary.rows[summary.rows["n_uavs"] == n_uavs]
+                found += [f"{study}: {r.variant} {format_rate(r.heldout_success)}" for r in at_n.itertuples()]
+        else:
+            mine = summary.rows[summary.rows["scenario"] == name]
+            found += [f"{study}: {r.variant} {format_rate(r.eval_success_rate)}" for r in mine.itertuples()]
     return "; ".join(found) or DASH
 
 
@@ -96,12 +94,11 @@ def to_markdown(root: str | Path = ".") -> str:
         "|---|---|---|---|",
     ]
     summaries = committed_summaries(root)
-    teams = committed_team_summaries(root)
     for path in sorted((root / "paper" / "scenarios").glob("*.yaml")):
         overlay = read_yaml(path, "scenario file") or {}
         base = overlay.get(EXTENDS)
         lines.append(
             f"| {path.stem} | {f'`{base}`' if base else 'the main config'} | {changes(overlay)} | "
-            f"{results(summaries, teams, path.stem, overlay)} |"
+            f"{results(summaries, path.stem, overlay)} |"
         )
     return "\n".join(lines) + "\n"
