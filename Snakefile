@@ -15,9 +15,14 @@
 # Lint note: `snakemake --lint` asks for a conda:/container: environment per rule; the environment is
 # the installed `replication` package (pyproject.toml and constraints.txt pin every dependency), so there is none.
 
+import snakemake
 from snakemake.utils import min_version
 
+from replication.scheduler_timers import keep_one_timer
+
 min_version("9.0")
+# snakemake 9.27.1's loop leaves one more timer per finished job; long studies keep one (docs/dag.md)
+keep_one_timer(snakemake.__version__)
 
 
 configfile: "config.yaml"
