@@ -119,7 +119,7 @@ def smoke_runs(smoke_dag, smoke_cfg):
     """Run directories of the smoke DAG's training runs, 2 variants x 2 seeds: ``{(variant, seed): run_dir}``.
 
     The DAG's ``train`` jobs made them with the merged smoke config; ``train.run`` on the same config and seed
-    gives the same bytes (test_train, test_knobs), so they stand for directly trained runs. Read-only.
+    gives the same bytes (test_train), so they stand for directly trained runs. Read-only.
     """
     folder = smoke_dag / smoke_cfg["runs"] / config.config_hash(smoke_cfg)
     return {(v, s): folder / v / f"seed{s}" for v in SMOKE_RUN_VARIANTS for s in SMOKE_RUN_SEEDS}

@@ -1,7 +1,8 @@
-"""Assumption knobs: each default reproduces the bytes of the runs made before it existed; each alternative
-changes what it says it changes."""
+"""Assumption knobs: each default is today's behaviour and each alternative changes what it says it changes.
 
-import hashlib
+That a default keeps the bytes of the runs made before its knob existed is the smoke fingerprint's check
+(test_fingerprint: every smoke run's files against tests/fingerprint/, on any x86-64 CPU with AVX2)."""
+
 import math
 
 import numpy as np
@@ -15,30 +16,6 @@ from replication.learn import train
 from replication.learn.replay import ReplayBuffer
 from replication.world.env import MultiUAVEnv
 from replication.world.params import EnvParams, RewardParams
-
-# sha256 of episodes.csv and eval.csv of the smoke config, seed 0, recorded before the knobs existed (commit
-# e0f7865). Training bits depend on the CPU's vector width, so the check runs where that matches.
-BEFORE_KNOBS = {
-    "baseline": (
-        "0c44d5b82fc705ee599a8b09e5b938bcdde81a862a3616f3631e940b374bc07c",
-        "e30e9d4464998beecce9b789475bb3b00bb6d4e99883c7a404d3b1e017e69c1d",
-    ),
-    "attention": (
-        "2a889690f41f3ef92af88d23a13bd06264dcd91b66ef8691de83da5a831b2056",
-        "e636507e1fd42b742b061cfaa0d41a366a3418d95c6c2230e1a996c81e3059c7",
-    ),
-}
-RECORDED_ON = "AVX512"
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("variant", ["baseline", "attention"])
-def test_default_knobs_reproduce_the_runs_made_before_them(smoke_runs, variant):
-    if torch.backends.cpu.get_cpu_capability() != RECORDED_ON:
-        pytest.skip(f"hashes recorded on an {RECORDED_ON} CPU; this one is {torch.backends.cpu.get_cpu_capability()}")
-    run = smoke_runs[variant, 0]
-    got = tuple(hashlib.sha256((run / name).read_bytes()).hexdigest() for name in ("episodes.csv", "eval.csv"))
-    assert got == BEFORE_KNOBS[variant]
 
 
 def test_the_config_defaults_are_today_s_behaviour():
