@@ -9,7 +9,7 @@ from replication.scheduler_timers import PATCHED_VERSION, keep_one_timer, schedu
 
 
 class LoopStub:
-    """The two attributes of snakemake's JobScheduler the timer touches."""
+    """What of snakemake's JobScheduler the timer touches: the semaphore its loop waits on."""
 
     def __init__(self):
         self._open_jobs = threading.Semaphore(0)
