@@ -1,6 +1,7 @@
 # The competent configuration's values, its one home (paper/scenarios/competent.yaml, the studies built on it and
 # the screening's variations of it name it as `extends: ../bases/competent` or `extends: bases/competent`). The
-# best combination the screening found (scout_best; figures/screening/summary.md). Only assumed values move
+# screening's best combination on the Intel host (scout_best), on its plateau under the numeric profile
+# (figures/screening/summary.md). Only assumed values move
 # (paper/ASSUMPTIONS.md): the observation in the UAV's heading frame, obstacles nearest first with gaps over
 # 100 px; speed and movement rewards on the distance moved; a distance penalty of 15 and a progress reward of 60;
 # no formation term; each agent's own reward r_i in its TD target; the exploration noise before the tanh.
