@@ -1,5 +1,5 @@
-"""Redraw without training: every committed figure with source data beside it is what that data draws, a changed
-plotted value is caught naming its figure, and `snakemake redraw` runs with no runs present."""
+"""Redraw without training: every committed figure has its source data beside it and is what that data draws, a
+changed plotted value is caught naming its figure, and `snakemake redraw` runs with no runs present."""
 
 import shutil
 import subprocess
@@ -20,11 +20,11 @@ def _redraw(*args, cwd=ROOT) -> subprocess.CompletedProcess:
     )
 
 
-def test_every_committed_figure_with_source_data_is_what_its_source_draws(tmp_path):
+def test_every_committed_figure_is_what_its_source_draws(tmp_path):
     repo = copy_repo(tmp_path)
     snakemake(repo, "-j2", "redraw")  # no results/ in the copy: nothing trained
-    drawable = redraw.survey(ROOT / "figures").drawable
-    assert drawable, "at least the verdicts' forest plots have their source data (verdicts.csv)"
+    drawable = redraw.survey(ROOT / "figures")  # refuses, naming it, a figure without its source data
+    assert len(drawable) > 250, "every study's figures"
     changed = [
         str(png.relative_to(ROOT))
         for png in drawable
@@ -38,7 +38,7 @@ def test_every_committed_figure_with_source_data_is_what_its_source_draws(tmp_pa
 def test_every_figure_kind_of_the_smoke_dag_redraws_from_its_source_byte_for_byte(smoke_dag):
     result = _redraw("--check", SMOKE_FIGURES, cwd=smoke_dag)
     assert result.returncode == 0, result.stdout + result.stderr
-    kinds = {png.stem for png in redraw.survey(smoke_dag / SMOKE_FIGURES).drawable}
+    kinds = {png.stem for png in redraw.survey(smoke_dag / SMOKE_FIGURES)}
     assert kinds == {"fig3_reward", "fig4_steps", "success_rate", "diagnostics", "fig1_episode", "attention_weights"}
 
 
@@ -61,7 +61,8 @@ def test_a_folder_without_source_data_and_a_bad_source_file_are_refused_in_one_l
     (tmp_path / "old").mkdir()
     shutil.copy(ROOT / "figures" / "competent" / "fig3_reward.png", tmp_path / "old" / "fig3_reward.png")
     result = _redraw(str(tmp_path / "old"))
-    assert result.returncode != 0 and "a figures folder without source data" in result.stderr
+    assert result.returncode != 0
+    assert f"{tmp_path / 'old' / 'fig3_reward.png'}: no source data beside it" in result.stderr
     (tmp_path / "old" / "fig3_reward.source.csv").write_text("element,name\ncurve,baseline\n")
     result = _redraw(str(tmp_path / "old"))
     assert result.returncode != 0

@@ -2,14 +2,12 @@
 no runs present; ``--check`` renders them aside and names each figure whose bytes differ (issue 30).
 
 Each figure kind (its file stem) names the file beside it that holds what it plots and the function that draws
-it from that file. Figures whose folder has no source data yet (committed before it existed) are listed and left
-as they are.
+it from that file. A figure without that file is refused, named: a figure nothing can redraw is not reviewable.
 """
 
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import tempfile
 from pathlib import Path
 
@@ -46,24 +44,19 @@ def _kinds() -> dict:
     }
 
 
-@dataclasses.dataclass(frozen=True)
-class Survey:
-    """The figures under a folder: those with their source data beside them, and those without."""
-
-    drawable: list[Path]  # PNG paths
-    without_source: list[Path]
-
-
-def survey(root: str | Path) -> Survey:
-    """Every figure (a PNG of a known kind) under ``root``; RunFileError naming a PNG of no known kind."""
+def survey(root: str | Path) -> list[Path]:
+    """Every figure (a PNG of a known kind) under ``root``; RunFileError naming a PNG of no known kind or one
+    without its source data beside it."""
     from replication.errors import RunFileError
 
-    kinds, drawable, without = _kinds(), [], []
+    kinds, drawable = _kinds(), []
     for png in sorted(Path(root).rglob("*.png")):
         if png.stem not in kinds:
             raise RunFileError(f"{png}: a figure of no known kind (expected one of {', '.join(kinds)})")
-        (drawable if (png.parent / kinds[png.stem][0]).is_file() else without).append(png)
-    return Survey(drawable, without)
+        if not (png.parent / kinds[png.stem][0]).is_file():
+            raise RunFileError(f"{png}: no source data beside it (expected {png.parent / kinds[png.stem][0]})")
+        drawable.append(png)
+    return drawable
 
 
 def draw(png: Path, out_png: Path, out_svg: Path) -> None:
@@ -74,17 +67,17 @@ def draw(png: Path, out_png: Path, out_svg: Path) -> None:
     save_figure(draw_from(png.parent / source), out_png, out_svg)
 
 
-def redraw(survey_: Survey) -> None:
-    """Re-render every drawable figure in place."""
-    for png in survey_.drawable:
+def redraw(figures: list[Path]) -> None:
+    """Re-render every figure in place."""
+    for png in figures:
         draw(png, png, png.with_suffix(".svg"))
 
 
-def check(survey_: Survey) -> list[Path]:
-    """The drawable figures (PNG or SVG) whose committed bytes differ from what their source data draws."""
+def check(figures: list[Path]) -> list[Path]:
+    """The figures (PNG or SVG) whose committed bytes differ from what their source data draws."""
     differ = []
     with tempfile.TemporaryDirectory() as scratch:
-        for k, png in enumerate(survey_.drawable):
+        for k, png in enumerate(figures):
             out_png, out_svg = Path(scratch) / f"{k}.png", Path(scratch) / f"{k}.svg"
             draw(png, out_png, out_svg)
             for drawn, committed in ((out_png, png), (out_svg, png.with_suffix(".svg"))):
@@ -105,25 +98,20 @@ def add_parser(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from replication.errors import RunFileError
 
-    surveys = []
+    figures = []
     for folder in args.folders:
         if not Path(folder).is_dir():
             raise RunFileError(f"{folder}: no such figures folder")
         found = survey(folder)
-        if folder != DEFAULT_ROOT and not found.drawable:
-            raise RunFileError(f"{folder}: a figures folder without source data (no figure of it can be redrawn)")
-        surveys.append(found)
-    drawable = [png for s in surveys for png in s.drawable]
-    without = [png for s in surveys for png in s.without_source]
-    found_all = Survey(drawable, without)
-    if without:
-        print(f"{len(without)} figure(s) have no source data yet (their folders predate it), left as they are")
+        if not found:
+            raise RunFileError(f"{folder}: a figures folder without figures (nothing to redraw)")
+        figures += found
     if not args.check:
-        redraw(found_all)
-        print(f"redrew {len(drawable)} figure(s) from their source data")
+        redraw(figures)
+        print(f"redrew {len(figures)} figure(s) from their source data")
         return 0
-    differ = check(found_all)
+    differ = check(figures)
     for path in differ:
         print(f"differs from what its source data draws: {path}")
-    print(f"checked {len(drawable)} figure(s): {len(differ)} differ")
+    print(f"checked {len(figures)} figure(s): {len(differ)} differ")
     return 1 if differ else 0
