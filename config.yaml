@@ -6,7 +6,7 @@
 results: results                  # assumed: output folder of the DAG (runs, parquet, recordings)
 figures: figures                  # assumed: folder of the committed figures and tables
 runs: results/runs                # assumed: training runs, shared by every overlay: runs/<hash>/<variant>/seed<seed>
-scenarios: [competent]            # assumed: paper/scenarios/NAME.yaml run beside this config (the best screened one)
+scenarios: [competent]            # assumed: paper/scenarios/NAME.yaml run beside this config (the screening's pick)
 study: screening                  # assumed: the summary of the named scenarios is a screening (or team_size)
 allow_resized: false              # assumed: resized budgets are refused (tests/smoke.yaml allows its smaller ones)
 regimes:                          # assumed: committed figure folders whose verdicts figures/verdicts.md compares
