@@ -48,7 +48,10 @@ def test_diff_lists_the_moved_verdict_first_then_every_changed_number_and_figure
     assert result.stdout.startswith("1 verdict(s) moved, 1 number(s) changed, 1 figure(s) changed")
     report = (repo / "results/diff/report.md").read_text()
     claim = pd.read_csv(ROOT / "figures" / "claims.csv").loc[0]
-    assert report.index("## Verdicts that moved") < report.index("## Numbers that changed")
+    assert (
+        report.index("## Verdicts that moved") < report.index("## By folder") < report.index("## Numbers that changed")
+    )
+    assert "| figures | 1 | 1 | 1 |" in report, "the folder's verdict, number and figure counted"
     assert f"| figures/claims.csv | {claim['id']} | {claim['verdict']} | **" in report
     assert f"| figures/claims.csv | {claim['id']} | difference | {claim['difference']:.6g} |" in report
     assert (repo / "results/diff/images/figures/verdicts.png").stat().st_size > 10_000

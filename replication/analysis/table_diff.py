@@ -8,6 +8,7 @@ verdict moved where a row's ``verdict`` is a verdict word on both sides and the 
 from __future__ import annotations
 
 import math
+from pathlib import PurePosixPath
 
 import pandas as pd
 
@@ -76,6 +77,19 @@ def _number(x) -> str:
     return "—" if pd.isna(x) else f"{float(x):.6g}"
 
 
+def _by_folder(verdicts: pd.DataFrame, numbers: pd.DataFrame, figures: list[tuple]) -> list[str]:
+    """A table of how many verdicts, numbers and figures changed in each figures folder, so a reviewer of a
+    re-derivation sees which studies moved before reading their rows."""
+    counts: dict[str, list[int]] = {}
+    for column, files in enumerate((verdicts["file"], numbers["file"], [path for path, _, _ in figures])):
+        for file in files:
+            counts.setdefault(str(PurePosixPath(file).parent), [0, 0, 0])[column] += 1
+    if not counts:
+        return ["None."]
+    lines = ["| folder | verdicts moved | numbers changed | figures changed |", "|---|---:|---:|---:|"]
+    return lines + [f"| {folder} | {v} | {n} | {f} |" for folder, (v, n, f) in sorted(counts.items())]
+
+
 def to_markdown(old_name: str, new_name: str, found: dict[str, pd.DataFrame], figures: list[tuple], files: list) -> str:
     """The review report: verdicts that moved first, then rows, numbers and figures that changed (each figure:
     its path, its image in the report's folder or None, and how the image shows the change)."""
@@ -95,6 +109,7 @@ def to_markdown(old_name: str, new_name: str, found: dict[str, pd.DataFrame], fi
     else:
         lines += ["| table | claim (× regime) | old | new |", "|---|---|---|---|"]
         lines += [f"| {r.file} | {r.row} | {r.old} | **{r.new}** |" for r in verdicts.itertuples()]
+    lines += ["", "## By folder", ""] + _by_folder(verdicts, numbers, figures)
     lines += ["", "## Numbers that changed", ""]
     if numbers.empty:
         lines.append("None.")

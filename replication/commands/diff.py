@@ -1,8 +1,8 @@
 """``diff A [B]``: what changed in the committed figures folders between two git revisions (B: the work tree by
-default): every verdict that moved, every number of every table old -> new (figures' source data aside), and each
-changed figure as its curves redrawn over the old ones in grey (where both revisions hold its source data) or else
-as old | new | pixel difference, in one Markdown report under results/diff/. ``--fail-on-verdict`` exits 1 where a
-verdict moved."""
+default): every verdict that moved, a count of the changes per figures folder, every number of every table
+old -> new (figures' source data aside), and each changed figure as its curves redrawn over the old ones in grey
+(where both revisions hold its source data) or else as old | new | pixel difference, in one Markdown report under
+results/diff/. ``--fail-on-verdict`` exits 1 where a verdict moved."""
 
 from __future__ import annotations
 
