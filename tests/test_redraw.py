@@ -62,7 +62,7 @@ def test_a_folder_without_source_data_and_a_bad_source_file_are_refused_in_one_l
     shutil.copy(ROOT / "figures" / "competent" / "fig3_reward.png", tmp_path / "old" / "fig3_reward.png")
     result = _redraw(str(tmp_path / "old"))
     assert result.returncode != 0
-    assert f"{tmp_path / 'old' / 'fig3_reward.png'}: no source data beside it" in result.stderr
+    assert f"1 figure(s) without source data beside them: {tmp_path / 'old' / 'fig3_reward.png'}" in result.stderr
     (tmp_path / "old" / "fig3_reward.source.csv").write_text("element,name\ncurve,baseline\n")
     result = _redraw(str(tmp_path / "old"))
     assert result.returncode != 0

@@ -45,18 +45,19 @@ def _kinds() -> dict:
 
 
 def survey(root: str | Path) -> list[Path]:
-    """Every figure (a PNG of a known kind) under ``root``; RunFileError naming a PNG of no known kind or one
-    without its source data beside it."""
+    """Every figure (a PNG of a known kind) under ``root``; RunFileError naming a PNG of no known kind, or every
+    figure without its source data beside it."""
     from replication.errors import RunFileError
 
-    kinds, drawable = _kinds(), []
-    for png in sorted(Path(root).rglob("*.png")):
+    kinds, figures = _kinds(), sorted(Path(root).rglob("*.png"))
+    for png in figures:
         if png.stem not in kinds:
             raise RunFileError(f"{png}: a figure of no known kind (expected one of {', '.join(kinds)})")
-        if not (png.parent / kinds[png.stem][0]).is_file():
-            raise RunFileError(f"{png}: no source data beside it (expected {png.parent / kinds[png.stem][0]})")
-        drawable.append(png)
-    return drawable
+    missing = [png for png in figures if not (png.parent / kinds[png.stem][0]).is_file()]
+    if missing:
+        named = ", ".join(f"{png} (expected {png.parent / kinds[png.stem][0]})" for png in missing)
+        raise RunFileError(f"{len(missing)} figure(s) without source data beside them: {named}")
+    return figures
 
 
 def draw(png: Path, out_png: Path, out_svg: Path) -> None:
