@@ -86,7 +86,9 @@ sac:
   # demonstration_bc_until: 0, demonstration_bc_from: 0, demonstration_bc_q_filter: false, demonstration_share: 0,
   # mc_return_bound: false, demonstration_conservative: 0 (departures, as env's knobs above; alpha may also
   # depart as `auto`); actor_gradient: all | own (assumed: the paper does not say which actions Q_i is
-  # differentiated through); critic_free_actor: false (a control: true drops the actor's Q term).
+  # differentiated through); critic_free_actor: false (a control: true drops the actor's Q term); the critic
+  # designs of the critic bench (departures): critic_input: joint, critic_terminal_share: 0,
+  # collision_critic: false, critic_mirror: false, critic_weight_decay: 0.
 
 exploration:
   pulse_prob: 0.2                 # paper §4.1 (pulse exploration probability)

@@ -68,3 +68,8 @@ sac.demonstration_bc_q_filter: {value: false, section: "§3.4", scope: training,
 sac.demonstration_share: {value: 0, section: "§3.4", scope: training, note: "one replay buffer, sampled uniformly", optional: true}
 sac.mc_return_bound: {value: false, section: "§3.4", scope: training, note: "the critic's target is the TD target alone", optional: true}
 sac.demonstration_conservative: {value: 0, section: "§3.4", scope: training, note: "the critic's loss is the TD error alone", optional: true}
+sac.critic_input: {value: joint, section: "§4", scope: training, note: "the baseline is a classical double Q-network: one MLP on all inputs", optional: true}
+sac.critic_terminal_share: {value: 0, section: "§3.4", scope: training, note: "critic batches are drawn uniformly from the replay", optional: true}
+sac.collision_critic: {value: false, section: "§3.4", scope: training, note: "one critic pair fits the whole reward", optional: true}
+sac.critic_mirror: {value: false, section: "§3.4", scope: training, note: "the critic learns from the transitions as flown", optional: true}
+sac.critic_weight_decay: {value: 0, section: "§4.1", scope: training, note: "the critic's optimiser has no weight decay", optional: true}

@@ -210,10 +210,32 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
             f"sac.demonstration_bc_until: got {until!r}, expected an episode <= sac.episodes ({episodes!r}), or the "
             "cloning never stops"
         )
-    unknown_record = sorted(set(cfg.get("record", {}).get("seeds", [])) - set(cfg.get("seeds", [])))
-    if unknown_record and "seeds" in cfg:
-        problems.append(f"record.seeds: got {unknown_record!r}, expected seeds listed in seeds {cfg['seeds']!r}")
-    return problems
+    return problems + _collision_critic_problems(env, sac) + _record_problems(cfg)
+
+
+def _record_problems(cfg: Mapping) -> list[str]:
+    """The recorded seeds must be trained seeds."""
+    unknown = sorted(set(cfg.get("record", {}).get("seeds", [])) - set(cfg.get("seeds", [])))
+    if unknown and "seeds" in cfg:
+        return [f"record.seeds: got {unknown!r}, expected seeds listed in seeds {cfg['seeds']!r}"]
+    return []
+
+
+def _collision_critic_problems(env: Mapping, sac: Mapping) -> list[str]:
+    """What ``sac.collision_critic`` needs: per-agent rewards, one-step targets, episodes a collision ends."""
+    if not sac.get("collision_critic"):
+        return []
+    needs = {
+        "sac.reward_assignment": (sac.get("reward_assignment"), "per_agent"),
+        "sac.n_step": (sac.get("n_step", 1), 1),
+        "env.on_collision": (env.get("on_collision", "terminate"), "terminate"),
+    }
+    return [
+        f"{key}: got {got!r}, expected {expected!r} wherever sac.collision_critic is true (the risk critic splits "
+        "each agent's own collision term off a one-step target in episodes a collision ends)"
+        for key, (got, expected) in needs.items()
+        if got is not None and got != expected
+    ]
 
 
 def schema_problems(data: Any, against: Mapping, key: Callable[[list], str] = _key_path) -> list[str]:

@@ -21,6 +21,9 @@ class Variant:
     critic: str  # "module:Class" of the twin critic (see learn/critics.py for what it must take and return)
     description: str
     takes_heads: bool = False  # whether the critic's constructor takes ``heads`` (sac.attention_heads)
+    # whether its own (o_i, a_i) enters apart from the others' by construction; if not, ``sac.critic_input:
+    # factored`` builds it with ``factored=True``
+    factored: bool = False
 
     def critic_class(self) -> type:
         module, _, name = self.critic.partition(":")
@@ -35,6 +38,7 @@ VARIANTS: dict[str, Variant] = {
             "replication.learn.critics:AttentionCritic",
             "MAAC-style twin critic with multi-head attention over the other UAVs (the paper's method)",
             takes_heads=True,
+            factored=True,
         ),
         Variant(
             "baseline",

@@ -14,6 +14,7 @@ from conftest import ROOT, copy_repo, snakemake
 from replication import cli, config, departures
 from replication.checks import validate_env as validate
 from replication.learn import train
+from replication.learn.critic_step import sample_batch
 from replication.learn.replay import NStepWindow, realised_returns
 from replication.learn.sac import INITIAL_ALPHA, SAC, SACParams
 from replication.spec import judged, load_spec
@@ -612,7 +613,7 @@ def test_symmetric_sampling_keeps_the_demonstrations_apart_and_draws_its_share_o
     for _ in range(cfg["sac"]["batch_size"]):  # some online transitions
         obs = trainer.env.reset(seed=1)[0]
         trainer.buffer.add(obs, np.zeros((3, 2), np.float32), 0.0, obs, False)
-    obs = trainer._batch()[0].numpy()
+    obs = sample_batch(trainer.agent.params, trainer.buffer, trainer.rng, demos)["obs"].numpy()
     size = cfg["sac"]["batch_size"]
     share = round(0.25 * size)
     assert len(obs) == size

@@ -62,23 +62,60 @@ def cyclic_order(n_agents: int) -> torch.Tensor:
 
 
 class BaselineCritic(nn.Module):
-    """Classical double Q-network: twin MLPs on [o_i, a_i, o_j, a_j for j = i+1, ... (cyclic)]."""
+    """Classical double Q-network: twin MLPs on [o_i, a_i, o_j, a_j for j = i+1, ... (cyclic)].
 
-    def __init__(self, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int], layer_norm: bool = False):
+    With ``factored`` (``sac.critic_input: factored``, a departure) the input is split as MAAC's critic splits it:
+    agent i's own (o_i, a_i) through a local layer, the other agents' through an interaction layer of the same
+    width (the MLP that stands where the attention critic has its weighted sum), the two merged by the second layer.
+    """
+
+    def __init__(
+        self,
+        n_agents: int,
+        obs_dim: int,
+        act_dim: int,
+        hidden_sizes: list[int],
+        layer_norm: bool = False,
+        factored: bool = False,
+    ):
         super().__init__()
         self.register_buffer("order", cyclic_order(n_agents), persistent=False)
-        sizes = [n_agents * (obs_dim + act_dim), *hidden_sizes]
-        self.hidden = nn.ModuleList(TwinLinear(a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True))
-        self.out = TwinLinear(sizes[-1], 1)
+        self.factored = factored
+        own = obs_dim + act_dim
+        if factored:
+            if len(hidden_sizes) != 2:
+                raise ConfigError(f"sac.hidden_sizes: got {hidden_sizes}, the factored baseline expects two sizes")
+            embed, merged = hidden_sizes
+            self.local = TwinLinear(own, embed)
+            self.interaction = TwinLinear((n_agents - 1) * own, embed) if n_agents > 1 else None
+            self.hidden = nn.ModuleList([TwinLinear(2 * embed, merged)])
+        else:
+            sizes = [n_agents * own, *hidden_sizes]
+            self.hidden = nn.ModuleList(TwinLinear(a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True))
+        self.out = TwinLinear(hidden_sizes[-1], 1)
         self.norms = _norms(list(hidden_sizes), layer_norm)
 
     def forward(self, obs: torch.Tensor, act: torch.Tensor, need_weights: bool = False) -> tuple[torch.Tensor, None]:
         batch, n = obs.shape[:2]
         x = torch.cat((obs, act), dim=-1)[:, self.order].reshape(1, batch * n, -1).expand(N_TWINS, -1, -1)
-        for k, layer in enumerate(self.hidden):
+        if self.factored:
+            x = self._factored_input(x)
+        for k, layer in enumerate(self.hidden, start=int(self.factored)):
             x = layer(x) if self.norms is None else self.norms[k](layer(x))
             x = F.relu(x, inplace=True)
         return self.out(x).view(N_TWINS, batch, n), None
+
+    def _factored_input(self, x: torch.Tensor) -> torch.Tensor:
+        """[relu(local(o_i, a_i)), relu(interaction(the others' rows))]: (2, B*N, 2 * embed)."""
+        own = self.local.weight.shape[1]
+        parts = [self.local(x[..., :own])]
+        if self.interaction is not None:
+            parts.append(self.interaction(x[..., own:]))
+        else:  # a lone agent: nothing to interact with
+            parts.append(torch.zeros_like(parts[0]))
+        if self.norms is not None:
+            parts = [self.norms[0](p) for p in parts]
+        return F.relu(torch.cat(parts, dim=-1), inplace=True)
 
 
 class AttentionCritic(nn.Module):
@@ -149,13 +186,16 @@ def make_critic(
     hidden_sizes: list[int],
     heads: int,
     layer_norm: bool = False,
+    factored: bool = False,
 ):
-    """The critic of a variant name, as ``replication.variants.VARIANTS`` registers it."""
+    """The critic of a variant name, as ``replication.variants.VARIANTS`` registers it; ``factored`` asks for its
+    own (o_i, a_i) apart from the others' (a critic factored by construction, the attention critic, is built as is)."""
     if variant not in VARIANTS:
         raise ConfigError(f"variant: got {variant!r}, expected one of {', '.join(VARIANTS)}")
     spec = VARIANTS[variant]
     extra = (heads,) if spec.takes_heads else ()
-    return spec.critic_class()(n_agents, obs_dim, act_dim, hidden_sizes, *extra, layer_norm=layer_norm)
+    options = {"factored": True} if factored and not spec.factored else {}
+    return spec.critic_class()(n_agents, obs_dim, act_dim, hidden_sizes, *extra, layer_norm=layer_norm, **options)
 
 
 def attention_entropy(weights: torch.Tensor) -> torch.Tensor:

@@ -20,10 +20,14 @@ def save_model(path: str | Path, agent: SAC, config_hash: str) -> None:
         "hidden_sizes": list(agent.params.hidden_sizes),
         "attention_heads": agent.params.attention_heads,
         **({"critic_layer_norm": True} if agent.params.critic_layer_norm else {}),  # only where it departs
+        **({"critic_input": agent.params.critic_input} if agent.params.critic_input != "joint" else {}),
         "config_hash": config_hash,
         "actor": agent.actor.state_dict(),
         "critic": agent.critic.state_dict(),
     }
+    if agent.risk_critic is not None:  # with sac.collision_critic: Q is read through both critics
+        risk = {"risk_critic": agent.risk_critic.state_dict(), "collision_reward": agent.collision_reward}
+        payload |= {**risk, "reward_scale": agent.params.reward_scale}
     buffer = io.BytesIO()  # saved to a file, torch names the archive's folder after it: a temporary, random name
     torch.save(payload, buffer)
     with atomic_path(path) as tmp:
@@ -54,8 +58,14 @@ def load_model(
         hidden_sizes=tuple(payload["hidden_sizes"]),
         attention_heads=payload["attention_heads"],
         critic_layer_norm=payload.get("critic_layer_norm", False),
+        critic_input=payload.get("critic_input", "joint"),
+        collision_critic="risk_critic" in payload,
+        reward_scale=payload.get("reward_scale", SACParams.reward_scale),
     )
-    agent = SAC(payload["variant"], shape["n_agents"], shape["obs_dim"], shape["act_dim"], params)
+    collision = {"collision_reward": payload["collision_reward"]} if "risk_critic" in payload else {}
+    agent = SAC(payload["variant"], shape["n_agents"], shape["obs_dim"], shape["act_dim"], params, **collision)
     agent.actor.load_state_dict(payload["actor"])
     agent.critic.load_state_dict(payload["critic"])
+    if agent.risk_critic is not None:
+        agent.risk_critic.load_state_dict(payload["risk_critic"])
     return agent

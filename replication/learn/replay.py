@@ -25,6 +25,8 @@ class ReplayBuffer:
         per_agent_reward: bool = False,
         with_discount: bool = False,
         with_return_bound: bool = False,
+        with_collided: bool = False,
+        with_next_action: bool = False,
     ):
         self.capacity = capacity
         self.obs = np.zeros((capacity, n_agents, obs_dim), dtype=np.float32)
@@ -38,12 +40,28 @@ class ReplayBuffer:
         # With sac.mc_return_bound: each transition's realised return, -inf until its episode has ended.
         self.fields += ("return_bound",) if with_return_bound else ()
         self.return_bound = np.zeros_like(self.reward) if with_return_bound else None
+        # With sac.collision_critic: which agents collided in the transition (the risk critic's event).
+        self.fields += ("collided",) if with_collided else ()
+        self.collided = np.zeros((capacity, n_agents), dtype=np.float32) if with_collided else None
+        # For the critic bench's policy evaluation: the fixed behaviour's action at o' (a' in the target).
+        self.fields += ("next_action",) if with_next_action else ()
+        self.next_action = np.zeros_like(self.action) if with_next_action else None
         self.size = 0
         self.cursor = 0
 
-    def add(self, obs, action, reward, next_obs, terminated: bool, discount: float | None = None) -> int:
+    def add(
+        self,
+        obs,
+        action,
+        reward,
+        next_obs,
+        terminated: bool,
+        discount: float | None = None,
+        collided=None,
+        next_action=None,
+    ) -> int:
         """Store one transition and return its slot; ``reward`` is the team's scalar, or (N,) per agent with
-        ``per_agent_reward``."""
+        ``per_agent_reward``; ``collided`` (N,) and ``next_action`` where the buffer keeps them."""
         i = self.cursor
         self.obs[i] = obs
         self.action[i] = action
@@ -54,6 +72,10 @@ class ReplayBuffer:
             self.discount[i] = discount
         if self.return_bound is not None:
             self.return_bound[i] = -np.inf  # no bound until the episode's return is known
+        if self.collided is not None:
+            self.collided[i] = collided
+        if self.next_action is not None:
+            self.next_action[i] = next_action
         self.cursor = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
         return i
@@ -62,9 +84,16 @@ class ReplayBuffer:
         """Write an ended episode's realised returns (T,) or (T, N) into the slots of its T transitions."""
         self.return_bound[slots] = returns
 
-    def sample(self, rng: np.random.Generator, batch_size: int) -> tuple[torch.Tensor, ...]:
-        """A uniform batch (with replacement) as torch tensors, in ``fields`` order."""
-        idx = rng.integers(0, self.size, size=batch_size)
+    def sample(
+        self, rng: np.random.Generator, batch_size: int, terminal_share: float = 0.0
+    ) -> tuple[torch.Tensor, ...]:
+        """A batch (with replacement) as torch tensors, in ``fields`` order: uniform, or with ``terminal_share`` > 0
+        (``sac.critic_terminal_share``) that share of its rows drawn uniformly from the terminal transitions."""
+        terminal = np.flatnonzero(self.terminated[: self.size]) if terminal_share else ()
+        from_terminal = round(terminal_share * batch_size) if len(terminal) else 0
+        idx = rng.integers(0, self.size, size=batch_size - from_terminal)
+        if from_terminal:
+            idx = np.concatenate((idx, terminal[rng.integers(0, len(terminal), size=from_terminal)]))
         return tuple(torch.from_numpy(getattr(self, f)[idx]) for f in self.fields)
 
     def state_dict(self) -> dict:

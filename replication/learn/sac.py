@@ -26,6 +26,17 @@ assumption the paper leaves open, ``actor_gradient``: ``all`` differentiates Q_i
 every agent's resampled action, ``own`` through a_i only (MADDPG/MAAC style). One control, not part of any method:
 ``critic_free_actor`` drops the actor loss's Q term (the critic still trains), so that held-out success with the
 term minus without measures what the critic teaches.
+
+Critic designs, departures screened on the critic bench (``replication.checks.critic_bench``), each off by default
+and alike for both critics: ``critic_input: factored`` (the baseline's own (o_i, a_i) apart from the others', as the
+attention critic has it by construction; critics.py); ``critic_terminal_share`` (that share of each critic batch
+drawn from terminal transitions; replay.py); ``collision_critic`` (the return split by term, as safety critics split
+it: Srinivasan et al. 2020, Thananjeyan et al. 2021: a collision-risk critic P_i(o, a), the discounted probability
+that agent i collides, fitted by binary cross-entropy to c_i + gamma (1 - d) max_k P'_k, beside the task critic
+fitted to the reward without the collision term; Q_k = Q_task,k + v P_k, v the scaled collision reward, so Q is still
+the return of the paper's reward); ``critic_mirror`` (each critic batch row reflected by one of the world's exact
+symmetries or left as it is, uniformly; world/symmetry.py); ``critic_weight_decay`` (AdamW's decoupled decay on the
+critic, Loshchilov and Hutter 2019).
 """
 
 from __future__ import annotations
@@ -35,9 +46,11 @@ import dataclasses
 import math
 from collections.abc import Mapping
 
+import numpy as np
 import torch
 from torch.nn import functional as F
 
+from replication.errors import ConfigError
 from replication.learn.actor import Actor
 from replication.learn.critics import attention_entropy, make_critic
 
@@ -66,6 +79,11 @@ class SACParams:
     mc_return_bound: bool = False  # the critic's target is at least the realised return (MCAC)
     demonstration_conservative: float = 0.0  # weight of CQL's gap Q(o_d, pi) - Q(o_d, a_d) in the critic loss
     critic_free_actor: bool = False  # a control: the actor loss without its Q term (what does the critic add?)
+    critic_input: str = "joint"  # "joint" (the paper's baseline: one MLP on every row) or "factored" (own apart)
+    critic_terminal_share: float = 0.0  # share of each critic batch drawn from terminal transitions (0: uniform)
+    collision_critic: bool = False  # a collision-risk critic beside the task critic, Q their weighted sum
+    critic_mirror: bool = False  # critic batches augmented by the world's exact mirror symmetries
+    critic_weight_decay: float = 0.0  # AdamW's decoupled weight decay on the critic (0: the paper's Adam)
 
     @classmethod
     def from_config(cls, sac_cfg: Mapping) -> SACParams:
@@ -75,8 +93,21 @@ class SACParams:
         return cls(**values)
 
 
-def _adam(params, lr: float) -> torch.optim.Adam:
+def _adam(params, lr: float, weight_decay: float = 0.0) -> torch.optim.Optimizer:
+    """Adam (the paper's), or with ``weight_decay`` > 0 AdamW's decoupled decay."""
+    if weight_decay:
+        return torch.optim.AdamW(params, lr=lr, weight_decay=weight_decay, fused=True)
     return torch.optim.Adam(params, lr=lr, fused=True)
+
+
+def _stacked_mirrors(mirrors) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    """The identity and each symmetry stacked: obs offsets and signs (K+1, obs_dim), action signs (K+1, act_dim)."""
+    offsets, signs, turns = (torch.as_tensor(np.stack(parts)) for parts in zip(*mirrors, strict=True))
+    return (
+        torch.cat((torch.zeros_like(offsets[:1]), offsets)),
+        torch.cat((torch.ones_like(signs[:1]), signs)),
+        torch.cat((torch.ones_like(turns[:1]), turns)),
+    )
 
 
 AUTO_ALPHA = "auto"
@@ -84,24 +115,53 @@ INITIAL_ALPHA = 0.2  # where a learned alpha starts: the paper's fixed value
 
 
 class SAC:
-    """Actor, twin critic, target critic and their optimisers, with one-step update methods."""
+    """Actor, twin critic, target critic and their optimisers, with one-step update methods.
 
-    def __init__(self, variant: str, n_agents: int, obs_dim: int, act_dim: int, params: SACParams):
+    ``collision_reward`` (with ``collision_critic``): what one agent's collision adds to its r_i (unscaled);
+    ``mirrors`` (with ``critic_mirror``): the env's symmetries (``replication.world.symmetry.Mirror``).
+    """
+
+    def __init__(
+        self,
+        variant: str,
+        n_agents: int,
+        obs_dim: int,
+        act_dim: int,
+        params: SACParams,
+        collision_reward: float | None = None,
+        mirrors: list | None = None,
+    ):
         self.variant, self.params = variant, params
         self.shape = {"n_agents": n_agents, "obs_dim": obs_dim, "act_dim": act_dim}
         hidden = list(params.hidden_sizes)
         self.actor = Actor(obs_dim, act_dim, hidden)
-        self.critic = make_critic(
-            variant, n_agents, obs_dim, act_dim, hidden, params.attention_heads, params.critic_layer_norm
-        )
+        factored = params.critic_input == "factored"
+        layout = (params.attention_heads, params.critic_layer_norm, factored)
+        build = (variant, n_agents, obs_dim, act_dim, hidden, *layout)
+        self.critic = make_critic(*build)
         self.target_critic = copy.deepcopy(self.critic).requires_grad_(False)
+        trained = list(self.critic.parameters())
+        self.risk_critic = self.target_risk_critic = None
+        if params.collision_critic:
+            if collision_reward is None:
+                raise ConfigError("sac.collision_critic: got true, but this env gives no collision reward to split off")
+            self.collision_reward = collision_reward
+            self.collision_value = params.reward_scale * collision_reward  # Q_k = Q_task,k + collision_value * P_k
+            self.risk_critic = make_critic(*build)
+            self.target_risk_critic = copy.deepcopy(self.risk_critic).requires_grad_(False)
+            trained += list(self.risk_critic.parameters())
+        if params.critic_mirror and not mirrors:
+            raise ConfigError("sac.critic_mirror: got true, but this env declares no mirror symmetries")
+        self.mirror_maps = _stacked_mirrors(mirrors) if params.critic_mirror else None
         self.actor_optimizer = _adam(self.actor.parameters(), params.actor_lr)
-        self.critic_optimizer = _adam(self.critic.parameters(), params.critic_lr)
+        self.critic_optimizer = _adam(trained, params.critic_lr, params.critic_weight_decay)
         self.cloned_share = math.nan  # share of demonstrated rows the Q filter kept in the last actor step
         self.bound_share = math.nan  # share of target entries the realised return raised in the last critic step
         self.demonstration_gap = math.nan  # mean Q(o_d, a_d) - Q(o_d, pi(o_d)) in the last critic step
-        self._critic_params = list(self.critic.parameters())
+        self._critic_params = trained
         self._target_params = list(self.target_critic.parameters())
+        if self.target_risk_critic is not None:
+            self._target_params += list(self.target_risk_critic.parameters())
         self.learns_alpha = params.alpha == AUTO_ALPHA
         if self.learns_alpha:
             self.target_entropy = -float(act_dim)
@@ -125,36 +185,91 @@ class SAC:
         """A sample of the policy's Gaussian before the tanh (N, act_dim): noise added to it stays in (-1, 1)."""
         return self.actor.sample_before_squash(obs)
 
+    def q(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        """The twin Q (2, B, N) that acts and is read: the critic's, or with ``collision_critic`` the task critic's
+        plus the collision value times the risk critic's probability."""
+        q = self.critic(obs, action)[0]
+        if self.risk_critic is None:
+            return q
+        return q + self.collision_value * torch.sigmoid(self.risk_critic(obs, action)[0])
+
     @torch.no_grad()
-    def td_target(self, reward, next_obs, terminated, discount=None) -> torch.Tensor:
+    def td_target(
+        self, reward, next_obs, terminated, discount=None, next_action=None, next_log_prob=None
+    ) -> torch.Tensor:
         """y (B, N) for every agent: its reward (the team's, or its own), scaled, plus the discounted soft value.
 
         ``discount`` (B,): gamma^k of n-step transitions (k the steps each spans); None: one step, gamma.
+        ``next_action`` (B, N, act_dim): a' given (the policy's, sampled by the caller with ``next_log_prob``; or a
+        fixed behaviour's, the critic bench's policy evaluation, with no entropy term); None: a' ~ pi(o').
         """
         p = self.params
-        next_action, next_log_prob = self.actor.sample(next_obs)
+        if next_action is None:
+            next_action, next_log_prob = self.actor.sample(next_obs)
         target_q, _ = self.target_critic(next_obs, next_action)
-        soft_value = target_q.min(dim=0).values - self.alpha * next_log_prob  # (B, N)
+        soft_value = target_q.min(dim=0).values  # (B, N)
+        if next_log_prob is not None:
+            soft_value = soft_value - self.alpha * next_log_prob
         reward = reward if reward.dim() == 2 else reward[:, None]  # (B, N) per agent, or the team's (B,)
         bootstrap = p.gamma if discount is None else discount[:, None]
         return p.reward_scale * reward + bootstrap * (1.0 - terminated)[:, None] * soft_value
 
+    @torch.no_grad()
+    def risk_target(self, collided, next_obs, next_action, terminated, discount=None) -> torch.Tensor:
+        """z (B, N): 1 where agent i collided in this transition, else the discounted risk of the pessimistic twin."""
+        next_risk = torch.sigmoid(self.target_risk_critic(next_obs, next_action)[0]).max(dim=0).values
+        bootstrap = self.params.gamma if discount is None else discount[:, None]
+        return collided + (1.0 - collided) * bootstrap * (1.0 - terminated)[:, None] * next_risk
+
+    def _mirrored(self, obs, action, next_obs, next_action):
+        """Each batch row reflected by one of the world's symmetries or left as it is, drawn uniformly."""
+        obs_offset, obs_sign, act_sign = self.mirror_maps
+        pick = torch.randint(len(obs_sign), (len(obs),))
+        offset, sign, turn = obs_offset[pick, None], obs_sign[pick, None], act_sign[pick, None]
+        reflect = (offset + sign * obs, turn * action, offset + sign * next_obs)
+        return (*reflect, None if next_action is None else turn * next_action)
+
     def update_critic(
-        self, obs, action, reward, next_obs, terminated, discount=None, return_bound=None, demonstration=None
+        self,
+        obs,
+        action,
+        reward,
+        next_obs,
+        terminated,
+        discount=None,
+        return_bound=None,
+        demonstration=None,
+        collided=None,
+        next_action=None,
     ) -> tuple[float, float | None, float]:
         """One gradient step on the twin critic; returns (loss, attention entropy or None, mean Q of the batch).
 
         ``return_bound`` (B,) or (B, N), with ``mc_return_bound``: each transition's realised return (-inf where
         unknown), a floor under the target. ``demonstration`` (observations, the expert's actions there), with
-        ``demonstration_conservative``: the states and actions of the conservative gap.
+        ``demonstration_conservative``: the states and actions of the conservative gap. ``collided`` (B, N), with
+        ``collision_critic``: which agents collided in each transition. ``next_action``: a fixed behaviour's a' (the
+        critic bench's policy evaluation: no entropy term), in place of a' ~ pi(o').
         """
-        y = self.td_target(reward, next_obs, terminated, discount)
+        if self.mirror_maps is not None:
+            obs, action, next_obs, next_action = self._mirrored(obs, action, next_obs, next_action)
+        next_log_prob = None
+        if self.risk_critic is not None:
+            if next_action is None:  # one a' for the task and the risk targets
+                with torch.no_grad():
+                    next_action, next_log_prob = self.actor.sample(next_obs)
+            reward = (reward if reward.dim() == 2 else reward[:, None]) - self.collision_reward * collided
+        y = self.td_target(reward, next_obs, terminated, discount, next_action, next_log_prob)
         if return_bound is not None:
             floor = return_bound if return_bound.dim() == 2 else return_bound[:, None]
             self.bound_share = float((floor > y).float().mean())
             y = torch.maximum(y, floor)
         q, weights = self.critic(obs, action, need_weights=True)
         loss = 0.5 * (F.mse_loss(q[0], y) + F.mse_loss(q[1], y))
+        if self.risk_critic is not None:
+            z = self.risk_target(collided, next_obs, next_action, terminated, discount)
+            logits = self.risk_critic(obs, action)[0]
+            loss = loss + F.binary_cross_entropy_with_logits(logits, z.expand_as(logits))
+            q = q + self.collision_value * torch.sigmoid(logits.detach())
         if demonstration is not None:
             loss = loss + self.params.demonstration_conservative * self.conservative_gap(*demonstration)
         self.critic_optimizer.zero_grad(set_to_none=True)
@@ -168,19 +283,19 @@ class SAC:
         minimised, it lowers Q of the policy's actions and raises Q of the demonstrated ones on those states."""
         with torch.no_grad():
             policy_action, _ = self.actor.sample(demo_obs)
-        gap = (self.critic(demo_obs, policy_action)[0] - self.critic(demo_obs, demo_action)[0]).mean()
+        gap = (self.q(demo_obs, policy_action) - self.q(demo_obs, demo_action)).mean()
         self.demonstration_gap = -gap.item()
         return gap
 
     def policy_q(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         """Q (2, B, N) of the actor loss: through every agent's action (``all``) or agent i's own only (``own``)."""
         if self.params.actor_gradient != "own":
-            return self.critic(obs, action)[0]
+            return self.q(obs, action)
         batch, n = obs.shape[:2]
         # Copy i of the joint action carries agent i's action with its gradient and the others' detached.
         joint = torch.where(self._own_slot, action[:, None], action.detach()[:, None])  # (B, copy, agent, act)
         copies = obs[:, None].expand(batch, n, *obs.shape[1:]).reshape(batch * n, *obs.shape[1:])
-        q = self.critic(copies, joint.reshape(batch * n, n, -1))[0].view(-1, batch, n, n)
+        q = self.q(copies, joint.reshape(batch * n, n, -1)).view(-1, batch, n, n)
         return q.diagonal(dim1=2, dim2=3)  # Q_i from copy i
 
     def bc_weight(self, episode: int) -> float:
@@ -202,8 +317,8 @@ class SAC:
             return F.mse_loss(policy_action, demo_action)
         squared = (policy_action - demo_action).square()
         with torch.no_grad():
-            q_demo = self.critic(demo_obs, demo_action)[0].min(dim=0).values  # (B, N)
-            q_policy = self.critic(demo_obs, policy_action.detach())[0].min(dim=0).values
+            q_demo = self.q(demo_obs, demo_action).min(dim=0).values  # (B, N)
+            q_policy = self.q(demo_obs, policy_action.detach()).min(dim=0).values
             keep = (q_demo > q_policy).to(squared.dtype)
         self.cloned_share = float(keep.mean())
         return (squared * keep[..., None]).mean()
@@ -217,7 +332,9 @@ class SAC:
         behaviour-cloning term on them, weighted by ``bc_weight`` (default: ``demonstration_bc``). With a learned
         alpha, one step on log alpha follows, towards the target entropy.
         """
-        self.critic.requires_grad_(False)  # no weight gradients for the critic in this pass
+        critics = [c for c in (self.critic, self.risk_critic) if c is not None]
+        for critic in critics:  # no weight gradients for the critics in this pass
+            critic.requires_grad_(False)
         try:
             action, log_prob = self.actor.sample(obs)
             if self.params.critic_free_actor:  # the control: nothing of the critic reaches the actor
@@ -231,7 +348,8 @@ class SAC:
             loss.backward()
             self.actor_optimizer.step()
         finally:
-            self.critic.requires_grad_(True)
+            for critic in critics:
+                critic.requires_grad_(True)
         if self.learns_alpha:
             alpha_loss = -(self.log_alpha.exp() * (log_prob.detach() + self.target_entropy)).mean()
             self.alpha_optimizer.zero_grad(set_to_none=True)
@@ -250,6 +368,14 @@ class SAC:
             "actor": self.actor.state_dict(),
             "critic": self.critic.state_dict(),
             "target_critic": self.target_critic.state_dict(),
+            **(
+                {
+                    "risk_critic": self.risk_critic.state_dict(),
+                    "target_risk_critic": self.target_risk_critic.state_dict(),
+                }
+                if self.risk_critic is not None
+                else {}
+            ),
             "actor_optimizer": self.actor_optimizer.state_dict(),
             "critic_optimizer": self.critic_optimizer.state_dict(),
             **(
@@ -263,6 +389,9 @@ class SAC:
         self.actor.load_state_dict(state["actor"])
         self.critic.load_state_dict(state["critic"])
         self.target_critic.load_state_dict(state["target_critic"])
+        if self.risk_critic is not None:
+            self.risk_critic.load_state_dict(state["risk_critic"])
+            self.target_risk_critic.load_state_dict(state["target_risk_critic"])
         self.actor_optimizer.load_state_dict(state["actor_optimizer"])
         self.critic_optimizer.load_state_dict(state["critic_optimizer"])
         if self.learns_alpha:

@@ -37,6 +37,7 @@ from replication.contracts import (
 )
 from replication.errors import ConfigError, NonFiniteLoss
 from replication.learn import checkpoint as checkpoint_file
+from replication.learn.critic_step import critic_step, sample_batch
 from replication.learn.exploration import scripted_episode, uniform_action, with_training_noise
 from replication.learn.imitation import Demonstrations
 from replication.learn.model import save_model
@@ -47,11 +48,21 @@ from replication.learn.seeding import derive_seed
 from replication.outputs import write_text
 from replication.provenance import machine_provenance, write_provenance
 from replication.spec import judged
-from replication.world import controllers
+from replication.world import controllers, symmetry
 from replication.world.env import MultiUAVEnv
 
 EVAL_PURPOSE = "eval"  # evaluation env seeds depend on this purpose only: the same for every run
 DEMONSTRATION_PURPOSE = "demonstrations"  # layouts and noise of the scripted episodes seeded into the replay
+
+
+def critic_design_inputs(env: gym.Env) -> dict:
+    """What the critic designs take from the world (``SAC``'s keywords): the reward one UAV's collision adds to its
+    r_i, and the world's mirror symmetries; nothing for an env that is not the UAV world."""
+    world = env.unwrapped
+    if not isinstance(world, MultiUAVEnv):
+        return {}
+    p = world.params
+    return {"collision_reward": -p.reward.collision_penalty / p.reward.divisor, "mirrors": symmetry.mirrors(p)}
 
 
 def eval_env_seeds(count: int) -> list[int]:
@@ -92,30 +103,15 @@ class Trainer:
                 f"(length {len(self.schedule.action_bias)}), expected length {self.act_dim} (the action size)"
             )
         torch.manual_seed(derive_seed(seed, "torch"))
-        self.agent = SAC(variant, n, obs_dim, self.act_dim, SACParams.from_config(cfg["sac"]))
+        params = SACParams.from_config(cfg["sac"])
+        self.agent = SAC(variant, n, obs_dim, self.act_dim, params, **critic_design_inputs(self.env))
         self.per_agent_reward = cfg["sac"]["reward_assignment"] == "per_agent"
-        n_step, bound = self.agent.params.n_step, self.agent.params.mc_return_bound
-        self.buffer = ReplayBuffer(
-            cfg["sac"]["buffer_size"],
-            n,
-            obs_dim,
-            self.act_dim,
-            self.per_agent_reward,
-            with_discount=n_step > 1,
-            with_return_bound=bound,
-        )
+        self.buffer = self._replay(cfg["sac"]["buffer_size"])
+        n_step = self.agent.params.n_step
         self.n_step = NStepWindow(n_step, self.agent.params.gamma) if n_step > 1 else None
         # With sac.demonstration_share: the demonstrations' transitions, kept apart from the online replay.
         self.demonstration_buffer = (
-            ReplayBuffer(
-                self.schedule.demonstrations * cfg["env"]["max_steps"],
-                n,
-                obs_dim,
-                self.act_dim,
-                self.per_agent_reward,
-                with_discount=n_step > 1,
-                with_return_bound=bound,
-            )
+            self._replay(self.schedule.demonstrations * cfg["env"]["max_steps"])
             if self.agent.params.demonstration_share
             else None
         )
@@ -136,6 +132,21 @@ class Trainer:
         self.episode_rewards: list = []
         self.episode_slots: list[int] = []
 
+    def _replay(self, capacity: int) -> ReplayBuffer:
+        """A replay buffer holding what this run's learner knobs read (n-step discounts, returns, collisions)."""
+        p = self.agent.params
+        n, obs_dim = self.env.observation_space.shape
+        return ReplayBuffer(
+            capacity,
+            n,
+            obs_dim,
+            self.act_dim,
+            self.per_agent_reward,
+            with_discount=p.n_step > 1,
+            with_return_bound=p.mc_return_bound,
+            with_collided=p.collision_critic,
+        )
+
     # ------------------------------------------------------------------ acting
     def _train_action(self, obs: np.ndarray) -> np.ndarray:
         bias = np.asarray(self.schedule.action_bias)
@@ -148,24 +159,17 @@ class Trainer:
         return with_training_noise(sample, self.rng, self.cfg["exploration"], bias, squash=before_tanh)
 
     # ------------------------------------------------------------------ learning
-    def _batch(self) -> tuple[torch.Tensor, ...]:
-        """An update batch: uniform over the replay, or with ``sac.demonstration_share`` that share of its rows
-        drawn from the demonstrations' own buffer and the rest from the online replay (RLPD's symmetric sampling)."""
-        size = self.agent.params.batch_size
-        if self.demonstration_buffer is None:
-            return self.buffer.sample(self.rng, size)
-        from_demonstrations = round(self.agent.params.demonstration_share * size)
-        online = self.buffer.sample(self.rng, size - from_demonstrations)
-        demonstrated = self.demonstration_buffer.sample(self.rng, from_demonstrations)
-        return tuple(torch.cat(pair) for pair in zip(online, demonstrated, strict=True))
-
     def _update_round(self, losses: dict[str, list[float]]) -> None:
         s = self.schedule
         conservative = self.agent.params.demonstration_conservative
         for _ in range(s.critic_updates):
-            batch = dict(zip(self.buffer.fields, self._batch(), strict=True))
-            demonstration = self._demonstration_batch() if conservative else None
-            critic_loss, entropy, q_mean = self.agent.update_critic(**batch, demonstration=demonstration)
+            critic_loss, entropy, q_mean = critic_step(
+                self.agent,
+                self.buffer,
+                self.rng,
+                self.demonstration_buffer,
+                self._demonstration_batch if conservative else None,
+            )
             self._guard("critic", critic_loss)
             losses["critic"].append(critic_loss)
             losses["q"].append(q_mean)
@@ -176,7 +180,7 @@ class Trainer:
             if conservative:
                 losses["gap"].append(self.agent.demonstration_gap)
         for _ in range(s.actor_updates):
-            obs = self._batch()[0]
+            obs = sample_batch(self.agent.params, self.buffer, self.rng, self.demonstration_buffer)["obs"]
             bc_weight = self.agent.bc_weight(self.episode)
             demonstration = self._demonstration_batch() if bc_weight else None
             actor_loss, log_prob = self.agent.update_actor(obs, demonstration, bc_weight)
@@ -221,7 +225,8 @@ class Trainer:
         while True:
             action = self._train_action(obs)
             next_obs, reward, terminated, truncated, info = self.env.step(action)
-            self._store(obs, action, self._stored_reward(reward, info), next_obs, terminated, terminated or truncated)
+            stored, over = self._stored_reward(reward, info), terminated or truncated
+            self._store(obs, action, stored, next_obs, terminated, over, collided=info.get("collided"))
             obs = next_obs
             total += float(reward)
             steps += 1
@@ -276,18 +281,28 @@ class Trainer:
                 over = step.terminated or step.truncated
                 reward = self._stored_reward(step.reward, step.info)
                 self._store(
-                    step.obs, step.action, reward, step.next_obs, step.terminated, over, self.demonstration_buffer
+                    step.obs,
+                    step.action,
+                    reward,
+                    step.next_obs,
+                    step.terminated,
+                    over,
+                    self.demonstration_buffer,
+                    step.info.get("collided"),
                 )
                 self.demonstration_steps += 1
         if self.agent.params.demonstration_bc or self.agent.params.demonstration_conservative:
             self.demonstrations = Demonstrations(np.stack(seen), np.stack(labels), self.schedule.demonstrations)
 
-    def _store(self, obs, action, reward, next_obs, terminated: bool, episode_over: bool, into=None) -> None:
+    def _store(
+        self, obs, action, reward, next_obs, terminated: bool, episode_over: bool, into=None, collided=None
+    ) -> None:
         """Into the replay (or ``into``): this step's transition, or the n-step ones it completes (``sac.n_step``);
-        with ``sac.mc_return_bound``, at the episode's end, each of its transitions' realised return."""
+        with ``sac.mc_return_bound``, at the episode's end, each of its transitions' realised return; with
+        ``sac.collision_critic``, which agents collided (``collided``, (N,))."""
         buffer = self.buffer if into is None else into
         if self.n_step is None:
-            slots = [buffer.add(obs, action, reward, next_obs, terminated)]
+            slots = [buffer.add(obs, action, reward, next_obs, terminated, collided=collided)]
         else:
             transitions = self.n_step.push(obs, action, reward, next_obs, terminated, episode_over)
             slots = [buffer.add(*transition) for transition in transitions]

@@ -84,6 +84,11 @@ UNEXPRESSED = {
             "mc_return_bound",
             "demonstration_conservative",
             "critic_free_actor",
+            "critic_input",
+            "critic_terminal_share",
+            "collision_critic",
+            "critic_mirror",
+            "critic_weight_decay",
         )
     },
     "train.demonstrations": (Schedule, "demonstrations"),

@@ -1,0 +1,163 @@
+"""The critic designs the critic bench screens (issue 44), each a departure knob off by default: what each changes,
+at smoke size, on the real env and real SAC steps."""
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+
+from replication import config
+from replication.errors import ConfigError
+from replication.learn import train
+from replication.learn.critics import BaselineCritic, make_critic
+from replication.learn.replay import ReplayBuffer
+from replication.learn.sac import SAC, SACParams
+from replication.world import controllers
+from replication.world.env import MultiUAVEnv
+from replication.world.symmetry import mirrors, reflect_layout
+
+N, OBS, ACT = 3, 31, 2
+
+
+def _smoke(overlay: dict) -> dict:
+    return config.validate(config.deep_merge(config.load(["config.yaml", "tests/smoke.yaml"]), overlay))
+
+
+def _batch(batch: int = 16, seed: int = 0):
+    g = torch.Generator().manual_seed(seed)
+    obs, act = torch.rand(batch, N, OBS, generator=g), torch.rand(batch, N, ACT, generator=g) * 2 - 1
+    return obs, act, torch.rand(batch, N, generator=g), torch.rand(batch, N, OBS, generator=g), torch.zeros(batch)
+
+
+def test_the_factored_baseline_keeps_its_own_row_apart_and_the_attention_critic_is_built_as_it_is():
+    joint = BaselineCritic(N, OBS, ACT, [32, 32])
+    factored = BaselineCritic(N, OBS, ACT, [32, 32], factored=True)
+    obs, act, *_ = _batch()
+    assert factored(obs, act)[0].shape == joint(obs, act)[0].shape == (2, 16, N)
+    # The first layer is a local part on (o_i, a_i) and an interaction part on the others' rows.
+    assert factored.local.weight.shape == (2, OBS + ACT, 32)
+    assert factored.interaction.weight.shape == (2, (N - 1) * (OBS + ACT), 32)
+    # Agent i's own row moves only Q_i's local input: zeroing the interaction part leaves Q_i a function of row i.
+    with torch.no_grad():
+        factored.interaction.weight.zero_()
+        factored.interaction.bias.zero_()
+        moved = obs.clone()
+        moved[:, 1] += 0.5
+        q, q_moved = factored(obs, act)[0], factored(moved, act)[0]
+    assert torch.equal(q[:, :, 0], q_moved[:, :, 0]) and not torch.equal(q[:, :, 1], q_moved[:, :, 1])
+    attention = make_critic("attention", N, OBS, ACT, [32, 32], 2, factored=True)
+    assert sum(p.numel() for p in attention.parameters()) == sum(
+        p.numel() for p in make_critic("attention", N, OBS, ACT, [32, 32], 2).parameters()
+    )
+    assert SACParams().critic_input == "joint"
+
+
+def test_a_terminal_share_draws_that_share_from_terminal_rows_and_zero_draws_as_before():
+    buffer = ReplayBuffer(200, N, OBS, ACT)
+    for t in range(200):
+        buffer.add(np.full((N, OBS), t), np.zeros((N, ACT)), 0.0, np.zeros((N, OBS)), terminated=t % 50 == 49)
+    obs = buffer.sample(np.random.default_rng(0), 128, terminal_share=0.25)[0]
+    drawn = obs[:, 0, 0].numpy()
+    assert np.count_nonzero(drawn % 50 == 49) >= 32
+    uniform = buffer.sample(np.random.default_rng(1), 128)[0][:, 0, 0].numpy()
+    assert np.array_equal(uniform, np.random.default_rng(1).integers(0, 200, size=128).astype(np.float32))
+    assert SACParams().critic_terminal_share == 0.0
+
+
+def test_the_collision_critic_splits_off_the_collision_term_and_q_is_their_weighted_sum():
+    torch.manual_seed(0)
+    params = SACParams(hidden_sizes=(16, 16), collision_critic=True)
+    agent = SAC("baseline", N, OBS, ACT, params, collision_reward=-10.0)
+    obs, act, reward, next_obs, terminated = _batch()
+    collided = torch.zeros(16, N)
+    collided[:4, 0], terminated[:4] = 1.0, 1.0
+    with torch.no_grad():
+        task, risk = agent.critic(obs, act)[0], torch.sigmoid(agent.risk_critic(obs, act)[0])
+        assert torch.allclose(agent.q(obs, act), task + 0.25 * -10.0 * risk)
+        z = agent.risk_target(collided, next_obs, act, terminated)
+    assert torch.equal(z[:4, 0], torch.ones(4)) and torch.equal(z[:4, 1:], torch.zeros(4, N - 1))
+    assert (z[4:] > 0).all() and (z[4:] < 0.98).all()  # discounted: the next step's risk, times gamma
+    before = [p.clone() for p in agent.risk_critic.parameters()]
+    agent.update_critic(obs, act, reward, next_obs, terminated, collided=collided)
+    assert any(not torch.equal(b, p) for b, p in zip(before, agent.risk_critic.parameters(), strict=True))
+    with pytest.raises(ConfigError, match="sac.collision_critic"):
+        SAC("baseline", N, OBS, ACT, params)
+    assert SACParams().collision_critic is False
+
+
+def test_the_collision_critic_needs_per_agent_one_step_targets_in_episodes_a_collision_ends():
+    with pytest.raises(ConfigError, match=r"sac.reward_assignment: got 'team', expected 'per_agent'"):
+        _smoke({"sac": {"collision_critic": True}})
+    with pytest.raises(ConfigError, match=r"sac.n_step: got 2, expected 1"):
+        _smoke({"sac": {"collision_critic": True, "reward_assignment": "per_agent", "n_step": 2}})
+    _smoke({"sac": {"collision_critic": True, "reward_assignment": "per_agent"}})
+
+
+@pytest.mark.parametrize("frame", ["heading", "world"])
+def test_each_mirror_maps_a_trajectory_of_the_world_to_the_reflected_world_s(frame):
+    cfg = _smoke({"env": {"observation_frame": frame, "obstacle_order": "nearest"}})["env"]
+    env, reflected = MultiUAVEnv(config=cfg), MultiUAVEnv(config=cfg)
+    across = mirrors(env.params)
+    for seed in range(3):
+        obs, _ = env.reset(seed=seed)
+        layout = env.layout
+        for k, horizontal in enumerate((True, False)):
+            m = across[k]
+            env.reset(options={"layout": layout})
+            mirrored, _ = reflected.reset(options={"layout": reflect_layout(layout, env.params, horizontal)})
+            o, expert = obs, controllers.scripted(env.params)
+            for _ in range(25):
+                np.testing.assert_allclose(m.obs_offset + m.obs_sign * o, mirrored, atol=1e-6)
+                action = expert(o)
+                o, reward, terminated, truncated, info = env.step(action)
+                mirrored, reward_m, terminated_m, _, info_m = reflected.step(m.act_sign * action)
+                assert reward == pytest.approx(reward_m, abs=1e-9) and terminated == terminated_m
+                if terminated or truncated:
+                    break
+
+
+def test_the_mirror_augmentation_reflects_whole_rows_and_is_off_by_default():
+    env = MultiUAVEnv()
+    agent = SAC("baseline", N, OBS, ACT, SACParams(hidden_sizes=(16,), critic_mirror=True), mirrors=mirrors(env.params))
+    obs, act, _, next_obs, _ = _batch(64)
+    torch.manual_seed(0)
+    o, a, o2, a2 = agent._mirrored(obs, act, next_obs, act)
+    offsets, signs, turns = agent.mirror_maps
+    for row in range(64):  # one map per row, the same for its observation, action and next observation
+        k = next(k for k in range(len(signs)) if torch.allclose(o[row], offsets[k] + signs[k] * obs[row]))
+        assert torch.allclose(o2[row], offsets[k] + signs[k] * next_obs[row])
+        assert torch.equal(a[row], turns[k] * act[row]) and torch.equal(a2[row], turns[k] * act[row])
+    assert not torch.equal(o, obs)
+    assert SAC("baseline", N, OBS, ACT, SACParams(hidden_sizes=(16,))).mirror_maps is None
+    with pytest.raises(ConfigError, match="sac.critic_mirror"):
+        SAC("baseline", N, OBS, ACT, SACParams(hidden_sizes=(16,), critic_mirror=True))
+
+
+def test_weight_decay_makes_the_critic_s_optimiser_adamw_and_leaves_the_actor_s_adam():
+    agent = SAC("baseline", N, OBS, ACT, SACParams(hidden_sizes=(16,), critic_weight_decay=0.1))
+    assert isinstance(agent.critic_optimizer, torch.optim.AdamW)
+    assert agent.critic_optimizer.param_groups[0]["weight_decay"] == 0.1
+    assert type(agent.actor_optimizer) is torch.optim.Adam
+    assert type(SAC("baseline", N, OBS, ACT, SACParams(hidden_sizes=(16,))).critic_optimizer) is torch.optim.Adam
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", ["attention", "baseline"])
+def test_every_critic_design_at_once_trains_at_smoke_size_and_resumes_byte_for_byte(tmp_path, variant):
+    designs = {
+        "critic_input": "factored",
+        "critic_terminal_share": 0.25,
+        "collision_critic": True,
+        "critic_mirror": True,
+        "critic_weight_decay": 0.1,
+        "reward_assignment": "per_agent",
+        "episodes": 6,
+    }
+    cfg = _smoke({"sac": designs})
+    whole = train.Trainer(cfg, variant, 0)
+    whole.train(checkpoint=tmp_path / "ckpt.pt", progress=False)
+    assert whole.buffer.collided[: whole.buffer.size].any()
+    resumed = train.Trainer(cfg, variant, 0)
+    resumed.load_checkpoint(tmp_path / "ckpt.pt")
+    resumed.train(progress=False)
+    pd.testing.assert_frame_equal(pd.DataFrame(resumed.episode_rows), pd.DataFrame(whole.episode_rows))
