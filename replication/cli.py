@@ -21,6 +21,7 @@ COMMANDS = {
     "validate-env": "replication.commands.validate_env",
     "train": "replication.commands.train",
     "bench": "replication.commands.bench",
+    "critic-bench": "replication.commands.critic_bench",
     "aggregate": "replication.commands.aggregate",
     "figure": "replication.commands.figures",
     "diagnostics-figure": "replication.commands.diagnostics",

@@ -61,7 +61,7 @@ ALLOWED = {
     "learn": {"world"},
     "analysis": set(),  # reads run files only: no learn, so no torch
     "episodes": {"world", "learn"},
-    "checks": {"world", "learn"},
+    "checks": {"world", "learn", "analysis"},  # the critic bench measures its fits with analysis's pure functions
     "peers": {"world", "learn", "episodes"},
 }
 LAYERS = {"world", "learn", "analysis", "episodes", "checks", "peers", "commands"}

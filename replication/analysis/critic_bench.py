@@ -1,0 +1,186 @@
+"""What the critic bench measures and draws: does a critic's Q see the crash, on layouts it was fitted on and on others?
+
+Per UAV, the last transition before it reaches the target (a success) and the last before it hits an obstacle (a
+crash). AUC: how often Q ranks a success's last step above a crash's (0.5 = blind, 1 = always). Spread ratio: the
+success-minus-crash difference of mean Q over the last 3 steps, over that of the realised return G (1 = exact; 0 =
+flat). corr(Q, G) over every step of the terminated episodes; Q - G per ending over the last 3 steps.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from scipy import stats as scipy_stats
+
+from replication.outputs import DPI, FIGURE_RC
+
+SUCCESS, CRASH, OTHER = "success", "obstacle_crash", "other"
+LAST_STEPS = 3  # the spread ratio's window before an ending
+SUMMARY_COLUMNS = [
+    "critic",
+    "design",
+    "dataset",
+    "split",
+    "episodes",
+    "updates",
+    "auc",
+    "spread_ratio",
+    "corr",
+    "q_minus_g_success",
+    "q_minus_g_crash",
+    "n_success",
+    "n_crash",
+    "seconds",
+]
+UPDATES_COLUMNS = ["critic", "design", "dataset", "split", "updates", "auc", "spread_ratio"]
+DATA_COLUMNS = ["critic", "design", "dataset", "episodes", "auc", "spread_ratio"]
+
+
+def endings(outcome: str, reached: np.ndarray, collided: np.ndarray) -> np.ndarray:
+    """How an episode ended for each UAV: SUCCESS for a UAV that reached the target, CRASH for one that hit an
+    obstacle, OTHER for the rest (its team-mates, timeouts, UAV-UAV collisions)."""
+    ending = np.full(len(reached), OTHER, dtype=object)
+    if outcome == "success":
+        ending[np.asarray(reached, dtype=bool)] = SUCCESS
+    elif outcome == "collision_obstacle":
+        ending[np.asarray(collided, dtype=bool)] = CRASH
+    return ending
+
+
+def crash_step(data) -> np.ndarray:
+    """(T, N) bool: this transition is the one in which UAV i hits an obstacle."""
+    return (data.steps_to_end == 0)[:, None] & (data.ending == CRASH)
+
+
+def auc(positive: np.ndarray, negative: np.ndarray) -> float:
+    """P(a positive scores above a negative), ties counting half (the Mann-Whitney U over both counts)."""
+    if not len(positive) or not len(negative):
+        return math.nan
+    ranks = scipy_stats.rankdata(np.concatenate((positive, negative)))
+    u = ranks[: len(positive)].sum() - len(positive) * (len(positive) + 1) / 2
+    return float(u / (len(positive) * len(negative)))
+
+
+def measure(score: np.ndarray, data, ranks_only: bool = False) -> dict[str, float]:
+    """The bench's numbers for a score (T, N) per transition and UAV (Q, or a classifier's safety score); with
+    ``ranks_only`` only the AUC (a score that is not a return has no spread ratio, correlation or bias)."""
+    last = (data.steps_to_end == 0)[:, None]
+    window = (data.steps_to_end < LAST_STEPS)[:, None]
+    success, crash = data.ending == SUCCESS, data.ending == CRASH
+    out = {
+        "auc": auc(score[last & success], score[last & crash]),
+        "n_success": int((last & success).sum()),
+        "n_crash": int((last & crash).sum()),
+    }
+    if ranks_only:
+        return {**out, **dict.fromkeys(("spread_ratio", "corr", "q_minus_g_success", "q_minus_g_crash"), math.nan)}
+    g = data.returns.astype(np.float64)
+    both = out["n_success"] and out["n_crash"]
+    q_spread = score[window & success].mean() - score[window & crash].mean() if both else math.nan
+    g_spread = g[window & success].mean() - g[window & crash].mean() if both else math.nan
+    known = np.isfinite(g)
+    return {
+        **out,
+        "spread_ratio": float(q_spread / g_spread) if both and g_spread else math.nan,
+        "corr": float(np.corrcoef(score[known], g[known])[0, 1]) if _varies(score[known], g[known]) else math.nan,
+        "q_minus_g_success": float((score - g)[window & success].mean()) if out["n_success"] else math.nan,
+        "q_minus_g_crash": float((score - g)[window & crash].mean()) if out["n_crash"] else math.nan,
+    }
+
+
+MEASURED = SUMMARY_COLUMNS[SUMMARY_COLUMNS.index("auc") : SUMMARY_COLUMNS.index("seconds")]
+
+
+def _varies(*arrays: np.ndarray) -> bool:
+    """Whether each array has more than two values and is not constant: a correlation is defined."""
+    return all(len(a) > 2 and np.ptp(a) > 0 for a in arrays)
+
+
+def row(key: Mapping, episodes: int, updates: int, scores: Mapping, seconds: float) -> dict:
+    """One summary row (``SUMMARY_COLUMNS``): ``key`` gives critic, design, dataset and split."""
+    head = {"critic": key["critic"], "design": key["design"], "dataset": key["dataset"], "split": key["split"]}
+    return {**head, "episodes": episodes, "updates": updates, **{k: scores[k] for k in MEASURED}, "seconds": seconds}
+
+
+def describe(scores: Mapping) -> str:
+    """One line of a measurement, for progress output."""
+    return f"AUC {scores['auc']:.3f}, spread ratio {scores['spread_ratio']:.2f}"
+
+
+def summary_markdown(summary: pd.DataFrame) -> str:
+    """The summary as a table: one row per (dataset, critic, design), training and held-out side by side."""
+    wide = summary.pivot_table(
+        index=["dataset", "critic", "design"], columns="split", values=["auc", "spread_ratio", "corr"], sort=False
+    )
+    shown = [("auc", "train"), ("auc", "heldout"), ("spread_ratio", "train"), ("spread_ratio", "heldout")]
+    shown.append(("corr", "heldout"))
+    lines = [
+        "| dataset | critic | design | AUC train | AUC held-out | spread ratio train | spread ratio held-out "
+        "| corr held-out |",
+        "|---|---|---|---:|---:|---:|---:|---:|",
+    ]
+    for (dataset, critic, design), values in wide.iterrows():
+        cells = [values.get(column, math.nan) for column in shown]
+        numbers = " | ".join("–" if math.isnan(c) else f"{c:.3f}" for c in cells)
+        lines.append(f"| {dataset} | {critic} | {design} | {numbers} |")
+    return "\n".join(lines) + "\n"
+
+
+def _panels(keys: list[str], title: str) -> tuple[Figure, list]:
+    with matplotlib.rc_context(FIGURE_RC):
+        fig = Figure(figsize=(4.2 * len(keys), 3.6), dpi=DPI)
+        FigureCanvasAgg(fig)
+        axes = fig.subplots(1, len(keys), squeeze=False)[0]
+        fig.suptitle(title, fontsize=10)
+    return fig, list(axes)
+
+
+def draw_updates(source: pd.DataFrame) -> Figure:
+    """Held-out (solid) and training (dashed) AUC against updates, one panel per (dataset, critic), a line per design:
+    a gap that opens as the updates go on is a critic memorising the training layouts."""
+    keys = sorted({(d, c) for d, c in zip(source["dataset"], source["critic"], strict=True)})
+    designs = sorted(source["design"].unique())
+    colours = dict(zip(designs, matplotlib.colormaps["tab10"].colors, strict=False))
+    with matplotlib.rc_context(FIGURE_RC):
+        fig, axes = _panels([f"{d}/{c}" for d, c in keys], "Critic bench: does Q rank a success above a crash?")
+        for ax, (dataset, critic) in zip(axes, keys, strict=True):
+            part = source[(source["dataset"] == dataset) & (source["critic"] == critic)]
+            for design in designs:
+                for split, style in (("heldout", "-"), ("train", "--")):
+                    line = part[(part["design"] == design) & (part["split"] == split)]
+                    if len(line):
+                        label = design if split == "heldout" else None
+                        ax.plot(line["updates"], line["auc"], style, color=colours[design], label=label, lw=1.3)
+            ax.axhline(0.5, color="grey", lw=0.8, ls=":")
+            ax.set(title=f"{critic} critic, {dataset} data", xlabel="critic updates", ylim=(0.0, 1.02))
+            ax.set_ylabel("AUC (dashed: training layouts)")
+        axes[0].legend(fontsize=7, loc="lower right")
+        fig.tight_layout()
+    return fig
+
+
+def draw_data(source: pd.DataFrame) -> Figure:
+    """Held-out AUC against the training episodes fitted, one panel per (dataset, critic), a line per design."""
+    keys = sorted({(d, c) for d, c in zip(source["dataset"], source["critic"], strict=True)})
+    designs = sorted(source["design"].unique())
+    colours = dict(zip(designs, matplotlib.colormaps["tab10"].colors, strict=False))
+    with matplotlib.rc_context(FIGURE_RC):
+        fig, axes = _panels([f"{d}/{c}" for d, c in keys], "Critic bench: held-out AUC against data")
+        for ax, (dataset, critic) in zip(axes, keys, strict=True):
+            part = source[(source["dataset"] == dataset) & (source["critic"] == critic)]
+            for design in designs:
+                line = part[part["design"] == design].sort_values("episodes")
+                ax.plot(line["episodes"], line["auc"], "o-", color=colours[design], label=design, lw=1.3, ms=3)
+            ax.axhline(0.5, color="grey", lw=0.8, ls=":")
+            ax.set_xscale("log")
+            ax.set(title=f"{critic} critic, {dataset} data", xlabel="training episodes", ylim=(0.0, 1.02))
+            ax.set_ylabel("held-out AUC")
+        axes[0].legend(fontsize=7, loc="lower right")
+        fig.tight_layout()
+    return fig

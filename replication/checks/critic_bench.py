@@ -1,0 +1,364 @@
+"""The critic bench: policy evaluation of a fixed behaviour, to judge a critic design in minutes without SAC.
+
+A behaviour (the scripted or the straight controller, half the episodes each, or a trained policy) flies with the
+training's noise and pulses on seeded training layouts; every UAV's realised discounted return G is recorded. The
+critic is fitted exactly as SAC's training fits it (``replication.learn.critic_step``: the same sampling, target and
+loss), with the behaviour's next action in place of the policy's and no entropy term, and then compared with G on
+those layouts and on disjoint held-out ones. References: the same critic regressed on G (Monte Carlo) and a per-UAV
+classifier of "this step ends in an obstacle crash" on (o_i, a_i). Metrics: ``replication.analysis.critic_bench``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable, Mapping
+
+import numpy as np
+import pandas as pd
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+from replication.analysis import critic_bench as metrics
+from replication.config import deep_merge
+from replication.errors import ConfigError
+from replication.learn.critic_step import critic_step
+from replication.learn.exploration import with_training_noise
+from replication.learn.replay import ReplayBuffer, realised_returns
+from replication.learn.sac import SAC, SACParams
+from replication.learn.seeding import derive_seed
+from replication.learn.train import critic_design_inputs, eval_env_seeds, uav_env_factory
+from replication.world import controllers
+
+# Each design is one named knob overlay of the sac section (its one home: SACParams); "a+b" combines designs.
+DESIGNS: dict[str, dict] = {
+    "sac": {},  # SAC's critic as the paper's Algorithm 1 fits it
+    "factored": {"critic_input": "factored"},
+    "terminal25": {"critic_terminal_share": 0.25},
+    "collision": {"collision_critic": True},
+    "mirror": {"critic_mirror": True},
+    "decay": {"critic_weight_decay": 0.1},
+    "layer_norm": {"critic_layer_norm": True},
+}
+REFERENCES = ("monte_carlo", "classifier")  # fits that are not SAC's: what the critic's inputs allow
+HELDOUT_SEED_COUNT = 205  # the DAG's held-out evaluation seeds, which the bench's layouts must avoid
+
+
+def design_overlay(name: str) -> dict:
+    """The sac overlay of a design name ("a+b+..." merges its parts); ConfigError naming an unknown part."""
+    overlay: dict = {}
+    for part in name.split("+"):
+        if part not in DESIGNS:
+            raise ConfigError(f"--designs: got {part!r} in {name!r}, expected one of {', '.join(DESIGNS)} (or a+b)")
+        overlay.update(DESIGNS[part])
+    return overlay
+
+
+@dataclasses.dataclass(frozen=True)
+class Sizes:
+    """How big a bench run is: episodes fitted and held out, updates, how often the curve is measured."""
+
+    train_episodes: int = 400
+    heldout_episodes: int = 100
+    updates: int = 8000
+    curve_every: int = 1000
+    hidden_sizes: tuple[int, ...] | None = None  # None: the config's (the paper's 2 x 256)
+
+
+QUICK = Sizes(train_episodes=12, heldout_episodes=16, updates=60, curve_every=30, hidden_sizes=(16, 16))
+
+
+@dataclasses.dataclass
+class Episodes:
+    """Transitions of many episodes, flat: row arrays with the episode each belongs to and its per-UAV labels."""
+
+    obs: np.ndarray  # (T, N, obs_dim)
+    action: np.ndarray  # (T, N, act_dim)
+    reward: np.ndarray  # (T, N) per agent, or (T,) the team's: what the replay stores
+    next_obs: np.ndarray
+    next_action: np.ndarray  # the behaviour's action at next_obs
+    terminated: np.ndarray  # (T,)
+    collided: np.ndarray  # (T, N)
+    returns: np.ndarray  # (T, N) G_i, scaled and discounted as the TD target; -inf in truncated episodes
+    episode: np.ndarray  # (T,)
+    steps_to_end: np.ndarray  # (T,) 0 at an episode's last transition
+    ending: np.ndarray  # (T, N) str: how the episode ended for UAV i (metrics.SUCCESS, metrics.CRASH or "other")
+
+    @property
+    def count(self) -> int:
+        return int(self.episode.max()) + 1 if len(self.episode) else 0
+
+    def first(self, episodes: int) -> Episodes:
+        """The transitions of the first ``episodes`` episodes."""
+        keep = self.episode < episodes
+        return Episodes(**{f.name: getattr(self, f.name)[keep] for f in dataclasses.fields(self)})
+
+
+def layouts(split: str, count: int) -> list[int]:
+    """Env seeds of the bench's training or held-out layouts, disjoint from each other and from the DAG's held-out
+    evaluation seeds (checked)."""
+    seeds = [derive_seed(0, f"critic_bench_{split}", k) for k in range(count)]
+    other = "heldout" if split == "train" else "train"
+    elsewhere = {derive_seed(0, f"critic_bench_{other}", k) for k in range(count)}
+    elsewhere |= set(eval_env_seeds(HELDOUT_SEED_COUNT))
+    clash = set(seeds) & elsewhere
+    if clash:
+        raise ConfigError(f"critic bench {split} layouts: seeds {sorted(clash)} are also used elsewhere")
+    return seeds
+
+
+# (obs, episode index, that episode's noise generator) -> the action flown
+Behaviour = Callable[[np.ndarray, int, np.random.Generator], np.ndarray]
+
+
+def controller_mix(cfg: Mapping) -> Behaviour:
+    """Scripted on even episodes, straight on odd ones, flown with the training's noise and pulses."""
+    env = uav_env_factory(cfg)()
+    scripted, straight = controllers.scripted(env.params), controllers.straight(env.params)
+    bias = np.asarray(cfg["exploration"]["action_bias"], dtype=np.float32)
+
+    def act(obs: np.ndarray, episode: int, rng: np.random.Generator) -> np.ndarray:
+        label = (scripted if episode % 2 == 0 else straight)(obs)
+        return with_training_noise(label, rng, cfg["exploration"], bias)
+
+    return act
+
+
+def trained_policy(cfg: Mapping, agent: SAC) -> Behaviour:
+    """A trained actor flown as training flies it: its sample with the training's noise (before the tanh or after,
+    as ``exploration.noise_placement`` says) and pulses."""
+    bias = np.asarray(cfg["exploration"]["action_bias"], dtype=np.float32)
+    before_tanh = cfg["exploration"]["noise_placement"] == "before_tanh"
+    sample = agent.act_before_squash if before_tanh else agent.act
+
+    def act(obs: np.ndarray, episode: int, rng: np.random.Generator) -> np.ndarray:
+        return with_training_noise(sample(torch.from_numpy(obs)).numpy(), rng, cfg["exploration"], bias, before_tanh)
+
+    return act
+
+
+def collect(cfg: Mapping, behaviour: Behaviour, split: str, count: int) -> Episodes:
+    """Fly ``behaviour`` once on each of ``count`` layouts of a split in the training env, each episode with its own
+    noise stream (so an episode's data does not depend on how many were flown); every transition with its returns."""
+    env = uav_env_factory(cfg)()
+    per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
+    gamma, scale = cfg["sac"]["gamma"], cfg["sac"]["reward_scale"]
+    rows: dict[str, list] = {f.name: [] for f in dataclasses.fields(Episodes)}
+    for k, env_seed in enumerate(layouts(split, count)):
+        rng = np.random.default_rng(derive_seed(1, f"critic_bench_{split}_noise", k))
+        obs, _ = env.reset(seed=env_seed)
+        action = behaviour(obs, k, rng)
+        start = len(rows["obs"])
+        while True:
+            next_obs, reward, terminated, truncated, info = env.step(action)
+            next_action = behaviour(next_obs, k, rng)
+            stored = info["agent_rewards"] if per_agent else reward
+            for name, value in (
+                ("obs", obs),
+                ("action", action),
+                ("reward", stored),
+                ("next_obs", next_obs),
+                ("next_action", next_action),
+                ("terminated", float(terminated)),
+                ("collided", info["collided"].astype(np.float32)),
+                ("episode", k),
+            ):
+                rows[name].append(value)
+            if terminated or truncated:
+                break
+            obs, action = next_obs, next_action
+        steps = len(rows["obs"]) - start
+        rewards = np.asarray(rows["reward"][start:], dtype=np.float64)
+        team = realised_returns(rewards, gamma, scale, terminated)
+        returns = team if per_agent else np.repeat(team[:, None], env.params.n_uavs, axis=1)
+        rows["returns"].extend(returns.astype(np.float32))
+        rows["steps_to_end"].extend(range(steps - 1, -1, -1))
+        ending = metrics.endings(info["outcome"], info["reward_terms"]["completion"] > 0, info["collided"])
+        rows["ending"].extend([ending] * steps)
+    arrays = {name: np.asarray(values) for name, values in rows.items()}
+    for name in ("obs", "action", "reward", "next_obs", "next_action", "collided", "terminated"):
+        arrays[name] = arrays[name].astype(np.float32)
+    return Episodes(**arrays)
+
+
+def _buffer(data: Episodes, params: SACParams) -> ReplayBuffer:
+    """A replay holding ``data`` as training's replay holds it, plus the behaviour's next actions."""
+    _, n, obs_dim = data.obs.shape
+    buffer = ReplayBuffer(
+        len(data.obs),
+        n,
+        obs_dim,
+        data.action.shape[2],
+        per_agent_reward=data.reward.ndim == 2,
+        with_collided=params.collision_critic,
+        with_next_action=True,
+    )
+    for t in range(len(data.obs)):
+        buffer.add(
+            data.obs[t],
+            data.action[t],
+            data.reward[t],
+            data.next_obs[t],
+            bool(data.terminated[t]),
+            collided=data.collided[t],
+            next_action=data.next_action[t],
+        )
+    return buffer
+
+
+def _agent(cfg: Mapping, variant: str, design: str, sizes: Sizes, shape: tuple[int, int, int], seed: int) -> SAC:
+    sac_cfg = deep_merge(cfg["sac"], design_overlay(design))
+    if sizes.hidden_sizes is not None:
+        sac_cfg["hidden_sizes"] = list(sizes.hidden_sizes)
+    params = SACParams.from_config(sac_cfg)
+    if params.n_step != 1:
+        raise ConfigError(f"sac.n_step: got {params.n_step}, the critic bench fits one-step targets only")
+    torch.manual_seed(derive_seed(seed, "critic_bench_torch"))
+    return SAC(variant, *shape, params, **critic_design_inputs(uav_env_factory(cfg)()))
+
+
+@torch.no_grad()
+def predict(agent: SAC, data: Episodes, chunk: int = 4096) -> np.ndarray:
+    """min_k Q_k(o, a)_i for every transition and UAV: (T, N), what the actor would read."""
+    parts = [
+        agent.q(torch.from_numpy(data.obs[i : i + chunk]), torch.from_numpy(data.action[i : i + chunk])).min(0).values
+        for i in range(0, len(data.obs), chunk)
+    ]
+    return torch.cat(parts).numpy().astype(np.float64)
+
+
+def fit_td(
+    cfg: Mapping, variant: str, design: str, train: Episodes, heldout: Episodes, sizes: Sizes, seed: int = 0
+) -> tuple[SAC, list[dict]]:
+    """The critic fitted by SAC's own critic step, ``sizes.updates`` times; the AUC curve against updates."""
+    agent = _agent(cfg, variant, design, sizes, train.obs.shape[1:] + train.action.shape[2:], seed)
+    buffer = _buffer(train, agent.params)
+    rng = np.random.default_rng(derive_seed(seed, "critic_bench_batches"))
+    curve = []
+    for update in range(1, sizes.updates + 1):
+        critic_step(agent, buffer, rng)
+        agent.update_target()
+        if update % sizes.curve_every == 0 or update == sizes.updates:
+            for split, data in (("train", train), ("heldout", heldout)):
+                scores = metrics.measure(predict(agent, data), data)
+                curve.append({"split": split, "updates": update, **scores})
+    return agent, curve
+
+
+def fit_monte_carlo(cfg: Mapping, variant: str, train: Episodes, sizes: Sizes, seed: int = 0) -> SAC:
+    """The reference: SAC's critic (the paper's design) regressed on G directly, by MSE, on terminated episodes."""
+    agent = _agent(cfg, variant, "sac", sizes, train.obs.shape[1:] + train.action.shape[2:], seed)
+    known = np.flatnonzero(np.isfinite(train.returns).all(axis=1))
+    rng = np.random.default_rng(derive_seed(seed, "critic_bench_batches"))
+    for _ in range(sizes.updates):
+        idx = known[rng.integers(0, len(known), size=agent.params.batch_size)]
+        q = agent.critic(torch.from_numpy(train.obs[idx]), torch.from_numpy(train.action[idx]))[0]
+        g = torch.from_numpy(train.returns[idx])
+        loss = 0.5 * (F.mse_loss(q[0], g) + F.mse_loss(q[1], g))
+        agent.critic_optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        agent.critic_optimizer.step()
+    return agent
+
+
+class CrashClassifier(nn.Module):
+    """p(this step ends in an obstacle crash for UAV i | o_i, a_i): one MLP per UAV row, shared."""
+
+    def __init__(self, obs_dim: int, act_dim: int, hidden_sizes: tuple[int, ...]):
+        super().__init__()
+        sizes = [obs_dim + act_dim, *hidden_sizes]
+        layers: list[nn.Module] = []
+        for a, b in zip(sizes[:-1], sizes[1:], strict=True):
+            layers += [nn.Linear(a, b), nn.ReLU()]
+        self.net = nn.Sequential(*layers, nn.Linear(sizes[-1], 1))
+
+    def forward(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        return self.net(torch.cat((obs, action), dim=-1)).squeeze(-1)
+
+
+def fit_classifier(cfg: Mapping, train: Episodes, sizes: Sizes, seed: int = 0) -> CrashClassifier:
+    """The reference: a per-UAV crash classifier, balanced binary cross-entropy, the critic's batch and optimiser."""
+    torch.manual_seed(derive_seed(seed, "critic_bench_classifier"))
+    hidden = sizes.hidden_sizes or tuple(cfg["sac"]["hidden_sizes"])
+    model = CrashClassifier(train.obs.shape[2], train.action.shape[2], hidden)
+    optimizer = torch.optim.Adam(model.parameters(), lr=cfg["sac"]["critic_lr"])
+    label = torch.from_numpy(metrics.crash_step(train).astype(np.float32))
+    positives = float(label.sum())
+    weight = torch.tensor((label.numel() - positives) / max(positives, 1.0))
+    rng = np.random.default_rng(derive_seed(seed, "critic_bench_batches"))
+    for _ in range(sizes.updates):
+        idx = rng.integers(0, len(train.obs), size=cfg["sac"]["batch_size"])
+        logits = model(torch.from_numpy(train.obs[idx]), torch.from_numpy(train.action[idx]))
+        loss = F.binary_cross_entropy_with_logits(logits, label[idx], pos_weight=weight)
+        optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        optimizer.step()
+    return model
+
+
+@torch.no_grad()
+def safety_score(model: CrashClassifier, data: Episodes) -> np.ndarray:
+    """-p(crash) per transition and UAV: ranks safe steps above crashing ones, as a good Q would."""
+    return -torch.sigmoid(model(torch.from_numpy(data.obs), torch.from_numpy(data.action))).numpy().astype(np.float64)
+
+
+def _rows(key: dict, scores: Mapping[str, Mapping], episodes: int, updates: int, seconds: float) -> list[dict]:
+    """Summary rows of one fit: ``scores`` by split."""
+    return [metrics.row({**key, "split": s}, episodes, updates, v, round(seconds, 1)) for s, v in scores.items()]
+
+
+def _q_scores(agent: SAC, splits: Mapping[str, Episodes]) -> dict[str, dict]:
+    return {split: metrics.measure(predict(agent, data), data) for split, data in splits.items()}
+
+
+def run(
+    cfg: Mapping,
+    variants: list[str],
+    designs: list[str],
+    datasets: Mapping[str, tuple[Episodes, Episodes]],
+    sizes: Sizes,
+    data_sizes: list[int] = (),
+    references: bool = True,
+    progress: Callable[[str], None] = print,
+) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """Every (critic, design, dataset) fitted and measured, with the references unless told not to; returns
+    (summary, AUC against updates, held-out AUC against data). Each dataset is (training episodes, held-out
+    episodes); the first ``sizes.train_episodes`` training episodes are the fitted set, and ``data_sizes`` are the
+    training episode counts at which each design is refitted for the data curve (at most the episodes there)."""
+    summary, by_updates, by_data = [], [], []
+    once = dataclasses.replace(sizes, curve_every=sizes.updates)
+    for dataset, (pool, heldout) in datasets.items():
+        train = pool.first(sizes.train_episodes)
+        splits = {"train": train, "heldout": heldout}
+        for variant in variants:
+            for design in designs:
+                key = {"critic": variant, "design": design, "dataset": dataset}
+                started = time.perf_counter()
+                agent, curve = fit_td(cfg, variant, design, train, heldout, sizes)
+                seconds = time.perf_counter() - started
+                summary += _rows(key, _q_scores(agent, splits), train.count, sizes.updates, seconds)
+                by_updates += [{**key, **point} for point in curve]
+                progress(f"{dataset} {variant} {design}: held-out {metrics.describe(curve[-1])} ({seconds:.0f} s)")
+                for episodes in data_sizes:
+                    subset = pool.first(episodes)
+                    fitted, _ = fit_td(cfg, variant, design, subset, heldout, once)
+                    held_out = metrics.measure(predict(fitted, heldout), heldout)
+                    by_data.append({**key, "episodes": subset.count, **held_out})
+            if references:
+                started = time.perf_counter()
+                mc = fit_monte_carlo(cfg, variant, train, sizes)
+                seconds = time.perf_counter() - started
+                key = {"critic": variant, "design": "monte_carlo", "dataset": dataset}
+                summary += _rows(key, _q_scores(mc, splits), train.count, sizes.updates, seconds)
+        if references:
+            started = time.perf_counter()
+            classifier = fit_classifier(cfg, train, sizes)
+            seconds = time.perf_counter() - started
+            scores = {
+                split: metrics.measure(safety_score(classifier, data), data, ranks_only=True)
+                for split, data in splits.items()
+            }
+            key = {"critic": "per_uav", "design": "classifier", "dataset": dataset}
+            summary += _rows(key, scores, train.count, sizes.updates, seconds)
+    return pd.DataFrame(summary), pd.DataFrame(by_updates), pd.DataFrame(by_data)

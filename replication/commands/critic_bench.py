@@ -1,0 +1,126 @@
+"""``critic-bench``: critic designs judged by policy evaluation of a fixed behaviour, in minutes, without SAC
+(replication.checks.critic_bench). Writes ``summary.csv`` / ``summary.md`` (one row per critic, design, dataset and
+split), ``auc_vs_updates`` and, with ``--data-sizes``, ``auc_vs_data`` (PNG, SVG and source data) into ``--out``.
+
+Rows of an earlier run in ``--out`` with other keys are kept, so designs can be screened one call at a time;
+everything is written at the end, so a failed run leaves the folder as it was.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+DEFAULT_OUT = "figures/critic_bench"
+DATASETS = ("mix", "policy")
+
+
+def _names(text: str) -> list[str]:
+    return [t for t in text.split(",") if t]
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser("critic-bench", help="screen critic designs by policy evaluation", description=__doc__)
+    p.add_argument("--config", action="append", metavar="PATH", help="config files (default config.yaml)")
+    p.add_argument("--scenario", default="competent", help="whose training env is flown (default competent)")
+    p.add_argument("--variants", type=_names, default=["attention", "baseline"], metavar="A,B")
+    p.add_argument("--designs", type=_names, default=["sac"], metavar="D,E+F", help="designs; a+b combines them")
+    p.add_argument("--datasets", type=_names, default=["mix"], metavar="mix,policy")
+    p.add_argument("--policy-model", metavar="MODEL", help="model.pt whose policy flies the 'policy' dataset")
+    p.add_argument("--quick", action="store_true", help="the tests' size: a few episodes and updates, small nets")
+    p.add_argument("--train-episodes", type=int, help="training layouts (default 400)")
+    p.add_argument("--updates", type=int, help="critic updates per fit (default 8000)")
+    p.add_argument("--data-sizes", type=lambda t: [int(x) for x in _names(t)], default=[], metavar="100,400,...")
+    p.add_argument("--no-references", action="store_true", help="skip the Monte Carlo and classifier references")
+    p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR")
+    p.set_defaults(func=run)
+
+
+def _check(args: argparse.Namespace) -> None:
+    """Every argument checked before any work: ConfigError naming the flag, the value and what was expected."""
+    from replication.checks.critic_bench import design_overlay
+    from replication.errors import ConfigError
+    from replication.variants import VARIANTS
+
+    for variant in args.variants:
+        if variant not in VARIANTS:
+            raise ConfigError(f"--variants: got {variant!r}, expected one of {', '.join(VARIANTS)}")
+    for design in args.designs:
+        design_overlay(design)
+    for dataset in args.datasets:
+        if dataset not in DATASETS:
+            raise ConfigError(f"--datasets: got {dataset!r}, expected one of {', '.join(DATASETS)}")
+    if "policy" in args.datasets and not args.policy_model:
+        raise ConfigError("--datasets: got 'policy', which needs --policy-model (a trained run's model.pt)")
+    for size in args.data_sizes:
+        if not 2 <= size <= MAX_DATA_SIZE:
+            raise ConfigError(f"--data-sizes: got {size}, expected episode counts from 2 to {MAX_DATA_SIZE}")
+    for flag in ("train_episodes", "updates"):
+        value = getattr(args, flag)
+        if value is not None and value < 1:
+            raise ConfigError(f"--{flag.replace('_', '-')}: got {value}, expected at least 1")
+
+
+MAX_DATA_SIZE = 6400  # episodes: the issue's data curve runs from 100 to 6 400
+
+def _merged(path, new, keys: list[str], columns: list[str]):
+    """The rows of ``new`` plus those already at ``path`` whose ``keys`` ``new`` does not have."""
+    import pandas as pd
+
+    from replication import source_data
+
+    if not path.is_file():
+        return new[columns]
+    old = source_data.read(path, columns)
+    kept = old.merge(new[keys].drop_duplicates(), on=keys, how="left", indicator=True)
+    return pd.concat([old[(kept["_merge"] == "left_only").to_numpy()], new[columns]], ignore_index=True)
+
+
+def run(args: argparse.Namespace) -> int:
+    import dataclasses
+    from pathlib import Path
+
+    import torch
+
+    from replication import config, source_data
+    from replication.analysis import critic_bench as metrics
+    from replication.checks import critic_bench
+    from replication.learn.model import load_model
+    from replication.outputs import save_figure, write_text
+
+    _check(args)
+    main = config.load(args.config or ["config.yaml"])
+    cfg = config.scenario_config(main, args.scenario)
+    sizes = critic_bench.QUICK if args.quick else critic_bench.Sizes()
+    sizes = dataclasses.replace(
+        sizes,
+        **({"train_episodes": args.train_episodes} if args.train_episodes else {}),
+        **({"updates": args.updates, "curve_every": max(1, args.updates // 8)} if args.updates else {}),
+    )
+    torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
+    flown = max([sizes.train_episodes, *args.data_sizes])
+    datasets = {}
+    for dataset in args.datasets:
+        if dataset == "mix":
+            behaviour = critic_bench.controller_mix(cfg)
+        else:
+            behaviour = critic_bench.trained_policy(cfg, load_model(args.policy_model))
+        train = critic_bench.collect(cfg, behaviour, "train", flown)
+        datasets[dataset] = (train, critic_bench.collect(cfg, behaviour, "heldout", sizes.heldout_episodes))
+        print(f"{dataset}: {train.count} training episodes ({len(train.obs)} transitions) flown")
+    summary, by_updates, by_data = critic_bench.run(
+        cfg, args.variants, args.designs, datasets, sizes, args.data_sizes, references=not args.no_references
+    )
+    out = Path(args.out)
+    keys = ["critic", "design", "dataset"]
+    summary = _merged(out / "summary.csv", summary, [*keys, "split"], metrics.SUMMARY_COLUMNS)
+    by_updates = _merged(out / "auc_vs_updates.source.csv", by_updates, keys, metrics.UPDATES_COLUMNS)
+    write_text(out / "summary.csv", source_data.text(summary))
+    write_text(out / "summary.md", metrics.summary_markdown(summary))
+    source = source_data.through(by_updates, out / "auc_vs_updates.source.csv", metrics.UPDATES_COLUMNS)
+    save_figure(metrics.draw_updates(source), out / "auc_vs_updates.png", out / "auc_vs_updates.svg")
+    if len(by_data):
+        by_data = _merged(out / "auc_vs_data.source.csv", by_data, [*keys, "episodes"], metrics.DATA_COLUMNS)
+        source = source_data.through(by_data, out / "auc_vs_data.source.csv", metrics.DATA_COLUMNS)
+        save_figure(metrics.draw_data(source), out / "auc_vs_data.png", out / "auc_vs_data.svg")
+    print(f"critic bench: {len(summary)} rows -> {out}/summary.csv")
+    return 0

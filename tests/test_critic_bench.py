@@ -1,0 +1,135 @@
+"""The critic bench (issue 44): its quick size end to end through the CLI, its metrics on hand-made cases, its
+layouts, and that it fits the critic with training's own critic step."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from replication import cli, config, source_data
+from replication.analysis import critic_bench as metrics
+from replication.checks import critic_bench
+from replication.learn import critic_step as critic_step_module
+from replication.learn.train import eval_env_seeds
+
+
+@pytest.fixture(scope="module")
+def quick_bench(tmp_path_factory):
+    """``critic-bench --quick`` of two designs and the data curve, both critics, into a fresh folder."""
+    out = tmp_path_factory.mktemp("critic_bench")
+    argv = ["critic-bench", "--quick", "--designs", "sac,collision+terminal25", "--data-sizes", "6,24", "--out"]
+    assert cli.main([*argv, str(out)]) == 0
+    return out
+
+
+def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_source_data(quick_bench):
+    summary = pd.read_csv(quick_bench / "summary.csv")
+    contract = ["critic", "design", "dataset", "split", "episodes", "updates", "auc", "spread_ratio"]
+    assert list(summary.columns[:8]) == contract
+    assert "corr" in summary.columns
+    keys = set(zip(summary["critic"], summary["design"], summary["split"], strict=True))
+    for critic in ("attention", "baseline"):
+        for design in ("sac", "collision+terminal25", "monte_carlo"):
+            assert {(critic, design, "train"), (critic, design, "heldout")} <= keys
+    assert {("per_uav", "classifier", "train"), ("per_uav", "classifier", "heldout")} <= keys
+    assert (summary["episodes"] == critic_bench.QUICK.train_episodes).all()
+    assert summary["auc"].dropna().between(0, 1).all() and summary["auc"].notna().any()
+    for stem, columns in (("auc_vs_updates", metrics.UPDATES_COLUMNS), ("auc_vs_data", metrics.DATA_COLUMNS)):
+        assert (quick_bench / f"{stem}.png").stat().st_size > 0 and (quick_bench / f"{stem}.svg").is_file()
+        source = source_data.read(quick_bench / f"{stem}.source.csv", columns)
+        assert len(source)
+    data = pd.read_csv(quick_bench / "auc_vs_data.source.csv")
+    assert sorted(data["episodes"].unique()) == [6, 24]  # the data curve may go past the fitted set
+    assert "| mix | baseline | sac |" in (quick_bench / "summary.md").read_text()
+
+
+def test_a_second_call_replaces_its_own_rows_and_keeps_the_others(quick_bench):
+    before = pd.read_csv(quick_bench / "summary.csv")
+    assert cli.main(["critic-bench", "--quick", "--variants", "baseline", "--designs", "sac", "--no-references",
+                     "--out", str(quick_bench)]) == 0
+    after = pd.read_csv(quick_bench / "summary.csv")
+    assert len(after) == len(before)
+    key = ["critic", "design", "dataset", "split"]
+    pd.testing.assert_frame_equal(
+        after.drop(columns="seconds").sort_values(key).reset_index(drop=True),
+        before.drop(columns="seconds").sort_values(key).reset_index(drop=True),
+    )
+
+
+def test_the_redraw_of_the_bench_s_figures_gives_the_same_bytes(quick_bench, tmp_path):
+    for stem, draw, columns in (
+        ("auc_vs_updates", metrics.draw_updates, metrics.UPDATES_COLUMNS),
+        ("auc_vs_data", metrics.draw_data, metrics.DATA_COLUMNS),
+    ):
+        from replication.outputs import save_figure
+
+        save_figure(draw(source_data.read(quick_bench / f"{stem}.source.csv", columns)), tmp_path / "f.png", None)
+        assert (tmp_path / "f.png").read_bytes() == (quick_bench / f"{stem}.png").read_bytes()
+
+
+class _Data:
+    """Two episodes of two UAVs: UAV 0 succeeds in episode 0, UAV 1 crashes in episode 1; 4 steps each."""
+
+    def __init__(self, returns):
+        self.steps_to_end = np.array([3, 2, 1, 0, 3, 2, 1, 0])
+        self.ending = np.array([[metrics.SUCCESS, metrics.OTHER]] * 4 + [[metrics.OTHER, metrics.CRASH]] * 4)
+        self.returns = np.asarray(returns, dtype=np.float64)
+
+
+def test_an_exact_critic_has_auc_1_and_spread_ratio_1_and_a_flat_one_auc_one_half_and_ratio_0():
+    g = np.array([[1.0, 0.1], [1.2, 0.1], [1.5, 0.1], [2.0, 0.1], [0.0, -1.0], [0.0, -1.5], [0.0, -2.0], [0.0, -2.5]])
+    data = _Data(g)
+    exact = metrics.measure(g, data)
+    assert exact["auc"] == 1.0 and exact["spread_ratio"] == pytest.approx(1.0) and exact["corr"] == pytest.approx(1.0)
+    assert exact["q_minus_g_success"] == 0 and exact["q_minus_g_crash"] == 0
+    flat = metrics.measure(np.zeros_like(g), data)
+    assert flat["auc"] == 0.5 and flat["spread_ratio"] == 0.0
+    assert flat["q_minus_g_crash"] == pytest.approx(2.0)  # Q 0 against G -1.5, -2, -2.5 before the crash
+    assert math.isnan(metrics.measure(g, data, ranks_only=True)["spread_ratio"])
+    assert metrics.auc(np.array([1.0, 0.0]), np.array([0.5])) == 0.5
+
+
+def test_endings_name_the_uav_that_reached_the_target_and_the_one_that_hit_an_obstacle():
+    reached, collided = np.array([False, True, False]), np.array([True, False, False])
+    assert list(metrics.endings("success", reached, collided)) == [metrics.OTHER, metrics.SUCCESS, metrics.OTHER]
+    crash = metrics.endings("collision_obstacle", reached, collided)
+    assert list(crash) == [metrics.CRASH, metrics.OTHER, metrics.OTHER]
+    assert set(metrics.endings("timeout", reached, collided)) == {metrics.OTHER}
+
+
+def test_the_bench_s_layouts_are_disjoint_from_each_other_and_from_the_dag_s_held_out_seeds():
+    train, heldout = critic_bench.layouts("train", 400), critic_bench.layouts("heldout", 100)
+    assert len(set(train)) == 400 and not set(train) & set(heldout)
+    assert not (set(train) | set(heldout)) & set(eval_env_seeds(critic_bench.HELDOUT_SEED_COUNT))
+
+
+def test_the_bench_fits_with_training_s_critic_step_and_the_behaviour_s_next_action(monkeypatch):
+    cfg = config.scenario_config(config.load(["config.yaml"]), "competent")
+    sizes = critic_bench.QUICK
+    data = critic_bench.collect(cfg, critic_bench.controller_mix(cfg), "train", 4)
+    assert np.isfinite(data.returns[data.terminated.astype(bool)]).all()
+    fewer = critic_bench.collect(cfg, critic_bench.controller_mix(cfg), "train", 2)  # an episode's own noise stream
+    assert np.array_equal(fewer.action, data.first(2).action) and np.array_equal(fewer.returns, data.first(2).returns)
+    seen = []
+    real = critic_step_module.critic_step
+
+    def counting(agent, buffer, rng, *rest):
+        seen.append(buffer.fields)
+        return real(agent, buffer, rng, *rest)
+
+    monkeypatch.setattr(critic_bench, "critic_step", counting)
+    critic_bench.fit_td(cfg, "baseline", "sac", data, data, sizes)
+    assert len(seen) == sizes.updates and "next_action" in seen[0]
+
+
+def test_bad_arguments_are_refused_before_any_work_naming_the_flag(tmp_path, capsys):
+    for argv, message in (
+        (["--designs", "sac,nope"], "--designs: got 'nope'"),
+        (["--datasets", "policy"], "needs --policy-model"),
+        (["--variants", "mlp"], "--variants: got 'mlp'"),
+        (["--data-sizes", "1,12"], "--data-sizes: got 1"),
+    ):
+        assert cli.main(["critic-bench", "--quick", "--out", str(tmp_path / "out"), *argv]) == 2
+        assert message in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
