@@ -128,8 +128,24 @@ def test_bad_arguments_are_refused_before_any_work_naming_the_flag(tmp_path, cap
         (["--designs", "sac,nope"], "--designs: got 'nope'"),
         (["--datasets", "policy"], "needs --policy-model"),
         (["--variants", "mlp"], "--variants: got 'mlp'"),
+        (["--trained-critic", "nomodel"], "expected NAME:MODEL"),
         (["--data-sizes", "1,12"], "--data-sizes: got 1"),
     ):
         assert cli.main(["critic-bench", "--quick", "--out", str(tmp_path / "out"), *argv]) == 2
         assert message in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_a_trained_critic_is_measured_on_the_episodes_its_own_policy_flies(tmp_path):
+    from replication.learn.model import save_model
+    from replication.learn.sac import SAC, SACParams
+
+    model = tmp_path / "model.pt"
+    save_model(model, SAC("baseline", 3, 31, 2, SACParams(hidden_sizes=(16, 16))), "0" * 16)
+    argv = ["critic-bench", "--quick", "--variants", "baseline", "--datasets", "policy", "--policy-model", str(model)]
+    argv += ["--trained-critic", f"trained_sac:{model}", "--no-references", "--out", str(tmp_path / "out")]
+    assert cli.main(argv) == 0
+    summary = pd.read_csv(tmp_path / "out" / "summary.csv")
+    trained = summary[summary["design"] == "trained_sac"]
+    assert list(trained["split"]) == ["heldout"] and list(trained["dataset"]) == ["policy"]
+    assert trained["auc"].notna().all()

@@ -312,6 +312,15 @@ def _q_scores(agent: SAC, splits: Mapping[str, Episodes]) -> dict[str, dict]:
     return {split: metrics.measure(predict(agent, data), data) for split, data in splits.items()}
 
 
+def measure_trained(agent: SAC, name: str, datasets: Mapping[str, tuple[Episodes, Episodes]]) -> pd.DataFrame:
+    """A trained SAC critic as it left training (design ``name``), measured on each dataset's held-out episodes."""
+    rows = []
+    for dataset, (_, heldout) in datasets.items():
+        key = {"critic": agent.variant, "design": name, "dataset": dataset}
+        rows += _rows(key, _q_scores(agent, {"heldout": heldout}), 0, 0, 0.0)
+    return pd.DataFrame(rows)
+
+
 def run(
     cfg: Mapping,
     variants: list[str],

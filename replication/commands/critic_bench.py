@@ -14,6 +14,10 @@ DEFAULT_OUT = "figures/critic_bench"
 DATASETS = ("mix", "policy")
 
 
+def _split(token: str) -> tuple[str, str, str]:
+    return token.partition(":")
+
+
 def _names(text: str) -> list[str]:
     return [t for t in text.split(",") if t]
 
@@ -26,6 +30,13 @@ def add_parser(subparsers) -> None:
     p.add_argument("--designs", type=_names, default=["sac"], metavar="D,E+F", help="designs; a+b combines them")
     p.add_argument("--datasets", type=_names, default=["mix"], metavar="mix,policy")
     p.add_argument("--policy-model", metavar="MODEL", help="model.pt whose policy flies the 'policy' dataset")
+    p.add_argument(
+        "--trained-critic",
+        action="append",
+        default=[],
+        metavar="NAME:MODEL",
+        help="also measure a trained run's own critic (its model.pt) on the held-out episodes, as design NAME",
+    )
     p.add_argument("--quick", action="store_true", help="the tests' size: a few episodes and updates, small nets")
     p.add_argument("--train-episodes", type=int, help="training layouts (default 400)")
     p.add_argument("--updates", type=int, help="critic updates per fit (default 8000)")
@@ -51,6 +62,10 @@ def _check(args: argparse.Namespace) -> None:
             raise ConfigError(f"--datasets: got {dataset!r}, expected one of {', '.join(DATASETS)}")
     if "policy" in args.datasets and not args.policy_model:
         raise ConfigError("--datasets: got 'policy', which needs --policy-model (a trained run's model.pt)")
+    for token in args.trained_critic:
+        name, _, model = token.partition(":")
+        if not name or not model:
+            raise ConfigError(f"--trained-critic: got {token!r}, expected NAME:MODEL (a design name and a model.pt)")
     for size in args.data_sizes:
         if not 2 <= size <= MAX_DATA_SIZE:
             raise ConfigError(f"--data-sizes: got {size}, expected episode counts from 2 to {MAX_DATA_SIZE}")
@@ -79,6 +94,7 @@ def run(args: argparse.Namespace) -> int:
     import dataclasses
     from pathlib import Path
 
+    import pandas as pd
     import torch
 
     from replication import config, source_data
@@ -110,6 +126,8 @@ def run(args: argparse.Namespace) -> int:
     summary, by_updates, by_data = critic_bench.run(
         cfg, args.variants, args.designs, datasets, sizes, args.data_sizes, references=not args.no_references
     )
+    trained = [critic_bench.measure_trained(load_model(m), n, datasets) for n, _, m in map(_split, args.trained_critic)]
+    summary = pd.concat([summary, *trained], ignore_index=True)
     out = Path(args.out)
     keys = ["critic", "design", "dataset"]
     summary = _merged(out / "summary.csv", summary, [*keys, "split"], metrics.SUMMARY_COLUMNS)
