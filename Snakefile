@@ -67,8 +67,9 @@ rule scenarios:
 rule redraw:
     log:
         f"{LOGS}/redraw.log",
+    threads: workflow.cores  # its figures are drawn in parallel: one worker process per core it is given
     shell:
-        "python -m replication redraw figures > {log} 2>&1"
+        "python -m replication redraw --jobs {threads} figures > {log} 2>&1"
 
 
 include: "rules/peers.smk"

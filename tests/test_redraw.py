@@ -1,5 +1,6 @@
 """Redraw without training: every committed figure has its source data beside it and is what that data draws, a
-changed plotted value is caught naming its figure, and `snakemake redraw` runs with no runs present."""
+changed plotted value is caught naming its figure (drawn in parallel workers too), and `snakemake redraw` runs with no
+runs present."""
 
 import shutil
 import subprocess
@@ -55,6 +56,22 @@ def test_a_changed_plotted_value_is_caught_naming_its_figure(smoke_dag, tmp_path
     assert result.returncode == 1
     assert f"differs from what its source data draws: {figures / 'fig3_reward.png'}" in result.stdout
     assert result.stdout.count("differs from") == 2, "its PNG and SVG, and no other figure"
+
+
+def test_in_workers_a_stale_copy_of_a_figure_drawn_once_is_named_and_redrawn_to_the_byte(tmp_path):
+    """Two workers, and a figure whose source data another figure of its kind has (drawn once for both)."""
+    for folder, stems in (("a", ("fig3_reward", "fig4_steps")), ("b", ("fig3_reward",))):
+        (tmp_path / folder).mkdir()
+        for stem in stems:
+            for suffix in (".png", ".svg", ".source.csv"):
+                shutil.copy(ROOT / "figures" / "competent" / f"{stem}{suffix}", tmp_path / folder / f"{stem}{suffix}")
+    stale = tmp_path / "b" / "fig3_reward.png"
+    stale.write_bytes(stale.read_bytes() + b"stale")
+    figures = redraw.survey(tmp_path)
+    assert redraw.check(figures, jobs=2) == [stale]
+    redraw.redraw(figures, jobs=2)
+    assert stale.read_bytes() == (ROOT / "figures" / "competent" / "fig3_reward.png").read_bytes()
+    assert redraw.check(figures, jobs=2) == []
 
 
 def test_a_folder_without_source_data_and_a_bad_source_file_are_refused_in_one_line(tmp_path):

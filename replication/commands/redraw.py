@@ -3,17 +3,27 @@ no runs present; ``--check`` renders them aside and names each figure whose byte
 
 Each figure kind (its file stem) names the file beside it that holds what it plots and the function that draws
 it from that file. A figure without that file is refused, named: a figure nothing can redraw is not reviewable.
+
+Figures are drawn by ``--jobs`` worker processes (default: the CPUs this process may use), forked once matplotlib,
+the fonts and the drawing modules are loaded; figures of one kind with byte-identical source data are drawn once.
+Where the time goes, measured: docs/redraw.md.
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
+import gc
+import multiprocessing
+import os
 import tempfile
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 DEFAULT_ROOT = "figures"
 
 
+@functools.cache
 def _kinds() -> dict:
     """figure stem -> (its source data file beside it, the function that draws the figure from that file)."""
     from replication import source_data
@@ -68,23 +78,71 @@ def draw(png: Path, out_png: Path, out_svg: Path) -> None:
     save_figure(draw_from(png.parent / source), out_png, out_svg)
 
 
-def redraw(figures: list[Path]) -> None:
-    """Re-render every figure in place."""
+def available_cpus() -> int:
+    """The CPUs this process may run on (its affinity where the OS reports one): the default ``--jobs``."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+def _in_workers(task: Callable, items: list, jobs: int) -> Iterator:
+    """``task`` over ``items`` in ``jobs`` forked processes (in this one for a single job or item), results in
+    order; a worker's error is raised here."""
+    if jobs <= 1 or len(items) <= 1:
+        yield from map(task, items)
+        return
+    _kinds()  # loaded before the fork: each worker inherits matplotlib, the fonts and the drawing modules
+    context = multiprocessing.get_context("fork" if "fork" in multiprocessing.get_all_start_methods() else None)
+    gc.freeze()  # ... and their collector never rescans it (about 3% of a worker's time otherwise)
+    with context.Pool(min(jobs, len(items))) as pool:
+        gc.unfreeze()  # this process collects as before
+        yield from pool.imap(task, items, chunksize=1)
+
+
+def _rendered_bytes(png: Path, scratch: str) -> tuple[bytes, bytes]:
+    """The PNG and SVG bytes that the source data beside ``png`` draws (written aside under ``scratch``)."""
+    with tempfile.TemporaryDirectory(dir=scratch) as aside:
+        out_png, out_svg = Path(aside) / "figure.png", Path(aside) / "figure.svg"
+        draw(png, out_png, out_svg)
+        return out_png.read_bytes(), out_svg.read_bytes()
+
+
+def rendered(figures: list[Path], jobs: int = 1) -> Iterator[tuple[Path, bytes, bytes]]:
+    """(figure, its PNG bytes, its SVG bytes) as its source data draws them, for every figure, in ``jobs`` processes.
+
+    Figures of one kind whose source data files are byte-identical are drawn once: a figure is drawn from its
+    source data alone, so they draw the same bytes (studies share a regime's runs: departures/ and
+    critic_takeover/, the episode figures of a regime's showcase model)."""
+    kinds = _kinds()
+    alike: dict[tuple[str, bytes], list[Path]] = {}
     for png in figures:
-        draw(png, png, png.with_suffix(".svg"))
-
-
-def check(figures: list[Path]) -> list[Path]:
-    """The figures (PNG or SVG) whose committed bytes differ from what their source data draws."""
-    differ = []
+        alike.setdefault((png.stem, (png.parent / kinds[png.stem][0]).read_bytes()), []).append(png)
     with tempfile.TemporaryDirectory() as scratch:
-        for k, png in enumerate(figures):
-            out_png, out_svg = Path(scratch) / f"{k}.png", Path(scratch) / f"{k}.svg"
-            draw(png, out_png, out_svg)
-            for drawn, committed in ((out_png, png), (out_svg, png.with_suffix(".svg"))):
-                if not committed.is_file() or drawn.read_bytes() != committed.read_bytes():
-                    differ.append(committed)
-    return differ
+        drawn = _in_workers(
+            functools.partial(_rendered_bytes, scratch=scratch), [same[0] for same in alike.values()], jobs
+        )
+        for same, (png_bytes, svg_bytes) in zip(alike.values(), drawn, strict=True):
+            for png in same:
+                yield png, png_bytes, svg_bytes
+
+
+def redraw(figures: list[Path], jobs: int = 1) -> None:
+    """Re-render every figure and its SVG in place, in ``jobs`` processes."""
+    from replication.outputs import atomic_path
+
+    for png, png_bytes, svg_bytes in rendered(figures, jobs):
+        for path, content in ((png, png_bytes), (png.with_suffix(".svg"), svg_bytes)):
+            with atomic_path(path) as tmp:
+                tmp.write_bytes(content)
+
+
+def check(figures: list[Path], jobs: int = 1) -> list[Path]:
+    """The figures (PNG or SVG) whose committed bytes differ from what their source data draws, in ``jobs``
+    processes."""
+    return [
+        committed
+        for png, png_bytes, svg_bytes in rendered(figures, jobs)
+        for committed, drawn in ((png, png_bytes), (png.with_suffix(".svg"), svg_bytes))
+        if not committed.is_file() or committed.read_bytes() != drawn
+    ]
 
 
 def add_parser(subparsers) -> None:
@@ -92,6 +150,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("folders", nargs="*", default=[DEFAULT_ROOT], metavar="FOLDER", help="default: figures")
     p.add_argument(
         "--check", action="store_true", help="do not write: name every figure whose bytes differ (exit 1 if any)"
+    )
+    p.add_argument(
+        "--jobs", type=int, default=available_cpus(), metavar="N", help="worker processes (default: the CPUs usable)"
     )
     p.set_defaults(func=run)
 
@@ -108,10 +169,10 @@ def run(args: argparse.Namespace) -> int:
             raise RunFileError(f"{folder}: a figures folder without figures (nothing to redraw)")
         figures += found
     if not args.check:
-        redraw(figures)
+        redraw(figures, args.jobs)
         print(f"redrew {len(figures)} figure(s) from their source data")
         return 0
-    differ = check(figures)
+    differ = check(figures, args.jobs)
     for path in differ:
         print(f"differs from what its source data draws: {path}")
     print(f"checked {len(figures)} figure(s): {len(differ)} differ")
