@@ -41,3 +41,56 @@ def test_recorder_sees_every_matmul_flop_counter_mode_counts(variant):
     assert recorded == matmul_counted > 0
     if variant == "baseline":  # only matrix products: FlopCounterMode's total is theirs
         assert recorded == flops.get_total_flops()
+
+
+FAKE_MEASURED = {
+    "env_step_us": 1.0,
+    "act_us": 2.0,
+    "update_ms": {"baseline": 3.0},
+    "floor_ms": {"baseline": 1.5},
+    "matmul_replay_ms": {"baseline": 2.0},
+    "gflop_per_update": {"baseline": 0.1},
+    "matmul_gflops_per_s": {"baseline": 50.0},
+    "efficiency": {"baseline": 0.5},
+}
+
+
+def _bench_output(monkeypatch, capsys, *args: str) -> tuple[str, int]:
+    """What `bench ARGS` prints, with the measurement canned, and how often it ran the walls."""
+    from replication import cli
+    from replication.commands import bench as command
+
+    runs = []
+    monkeypatch.setattr(bench, "measure", lambda repeats: FAKE_MEASURED)
+    monkeypatch.setattr(command, "walls", lambda: runs.append(1) or {"redraw": (12.5, "checked 3 figure(s): 0 differ")})
+    assert cli.main(["bench", *args]) == 0
+    return capsys.readouterr().out, len(runs)
+
+
+def test_the_walls_are_timed_only_when_asked_and_printed_beside_the_benchmark(monkeypatch, capsys):
+    out, runs = _bench_output(monkeypatch, capsys)
+    assert runs == 0 and "wall" not in out, "the plain bench stays as fast as it was"
+    out, runs = _bench_output(monkeypatch, capsys, "--json")
+    assert runs == 0 and tuple(sorted(json.loads(out))) == tuple(sorted(bench.JSON_KEYS))
+    out, runs = _bench_output(monkeypatch, capsys, "--walls")
+    assert runs == 1 and " ".join(out.splitlines()[-1].split()) == "redraw wall 12.5 s (checked 3 figure(s): 0 differ)"
+    assert out.startswith(bench.report(FAKE_MEASURED))
+    out, runs = _bench_output(monkeypatch, capsys, "--json", "--walls")
+    assert json.loads(out) == {**json.loads(bench.as_json(FAKE_MEASURED)), "walls_s": {"redraw": 12.5}}
+
+
+def test_the_redraw_wall_times_a_check_of_committed_figures_and_refuses_a_folder_it_cannot_check(tmp_path):
+    import shutil
+
+    from conftest import ROOT
+
+    from replication.checks.redraw_wall import redraw_wall
+    from replication.errors import ReplicationError
+
+    for name in ("fig3_reward.png", "fig3_reward.svg", "fig3_reward.source.csv"):
+        shutil.copy(ROOT / "figures" / "competent" / name, tmp_path / name)
+    seconds, summary = redraw_wall(tmp_path)
+    assert seconds > 0 and summary == "checked 1 figure(s): 0 differ"
+    (tmp_path / "fig3_reward.source.csv").unlink()
+    with pytest.raises(ReplicationError, match="without source data"):
+        redraw_wall(tmp_path)
