@@ -70,6 +70,7 @@ sac.mc_return_bound: {value: false, section: "§3.4", scope: training, note: "th
 sac.demonstration_conservative: {value: 0, section: "§3.4", scope: training, note: "the critic's loss is the TD error alone", optional: true}
 sac.critic_input: {value: joint, section: "§4", scope: training, note: "the baseline is a classical double Q-network: one MLP on all inputs", optional: true}
 sac.critic_terminal_share: {value: 0, section: "§3.4", scope: training, note: "critic batches are drawn uniformly from the replay", optional: true}
-sac.collision_critic: {value: false, section: "§3.4", scope: training, note: "one critic pair fits the whole reward", optional: true}
+sac.collision_critic: {value: none, section: "§3.4", scope: training, note: "one critic pair fits the whole reward", optional: true}
+sac.completion_critic: {value: none, section: "§3.4", scope: training, note: "one critic pair fits the whole reward", optional: true}
 sac.critic_mirror: {value: false, section: "§3.4", scope: training, note: "the critic learns from the transitions as flown", optional: true}
 sac.critic_weight_decay: {value: 0, section: "§4.1", scope: training, note: "the critic's optimiser has no weight decay", optional: true}

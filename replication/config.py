@@ -210,7 +210,7 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
             f"sac.demonstration_bc_until: got {until!r}, expected an episode <= sac.episodes ({episodes!r}), or the "
             "cloning never stops"
         )
-    return problems + _collision_critic_problems(env, sac) + _record_problems(cfg)
+    return problems + _event_critic_problems(env, sac) + _record_problems(cfg)
 
 
 def _record_problems(cfg: Mapping) -> list[str]:
@@ -221,9 +221,10 @@ def _record_problems(cfg: Mapping) -> list[str]:
     return []
 
 
-def _collision_critic_problems(env: Mapping, sac: Mapping) -> list[str]:
-    """What ``sac.collision_critic`` needs: per-agent rewards, one-step targets, episodes a collision ends."""
-    if not sac.get("collision_critic"):
+def _event_critic_problems(env: Mapping, sac: Mapping) -> list[str]:
+    """What the event critics need: per-agent rewards, one-step targets, episodes a collision ends."""
+    knobs = [k for k in ("collision_critic", "completion_critic") if sac.get(k, "none") != "none"]
+    if not knobs:
         return []
     needs = {
         "sac.reward_assignment": (sac.get("reward_assignment"), "per_agent"),
@@ -231,8 +232,8 @@ def _collision_critic_problems(env: Mapping, sac: Mapping) -> list[str]:
         "env.on_collision": (env.get("on_collision", "terminate"), "terminate"),
     }
     return [
-        f"{key}: got {got!r}, expected {expected!r} wherever sac.collision_critic is true (the risk critic splits "
-        "each agent's own collision term off a one-step target in episodes a collision ends)"
+        f"{key}: got {got!r}, expected {expected!r} wherever sac.{knobs[0]} is set (an event critic splits each "
+        "agent's own event term off a one-step target in episodes a collision ends)"
         for key, (got, expected) in needs.items()
         if got is not None and got != expected
     ]

@@ -9,7 +9,7 @@ import torch
 from replication import config
 from replication.errors import ConfigError
 from replication.learn import train
-from replication.learn.critics import BaselineCritic, make_critic
+from replication.learn.critics import BaselineCritic, OwnRowCritic, make_critic
 from replication.learn.replay import ReplayBuffer
 from replication.learn.sac import SAC, SACParams
 from replication.world import controllers
@@ -64,33 +64,67 @@ def test_a_terminal_share_draws_that_share_from_terminal_rows_and_zero_draws_as_
     assert SACParams().critic_terminal_share == 0.0
 
 
-def test_the_collision_critic_splits_off_the_collision_term_and_q_is_their_weighted_sum():
+REWARDS = {"collision": -10.0, "completion": 200 / 15}
+
+
+@pytest.mark.parametrize("kind", ["critic", "own"])
+def test_the_event_critics_split_off_their_terms_and_q_is_the_weighted_sum(kind):
     torch.manual_seed(0)
-    params = SACParams(hidden_sizes=(16, 16), collision_critic=True)
-    agent = SAC("baseline", N, OBS, ACT, params, collision_reward=-10.0)
+    params = SACParams(hidden_sizes=(16, 16), collision_critic=kind, completion_critic=kind)
+    agent = SAC("attention", N, OBS, ACT, params, event_rewards=REWARDS)
+    collision, completion = agent.events
+    assert (type(collision.critic) is OwnRowCritic) == (kind == "own")
     obs, act, reward, next_obs, terminated = _batch()
-    collided = torch.zeros(16, N)
-    collided[:4, 0], terminated[:4] = 1.0, 1.0
+    collided, reached = torch.zeros(16, N), torch.zeros(16, N)
+    collided[:4, 0], reached[4:6, 2], terminated[:6] = 1.0, 1.0, 1.0
     with torch.no_grad():
-        task, risk = agent.critic(obs, act)[0], torch.sigmoid(agent.risk_critic(obs, act)[0])
-        assert torch.allclose(agent.q(obs, act), task + 0.25 * -10.0 * risk)
-        z = agent.risk_target(collided, next_obs, act, terminated)
-    assert torch.equal(z[:4, 0], torch.ones(4)) and torch.equal(z[:4, 1:], torch.zeros(4, N - 1))
-    assert (z[4:] > 0).all() and (z[4:] < 0.98).all()  # discounted: the next step's risk, times gamma
-    before = [p.clone() for p in agent.risk_critic.parameters()]
-    agent.update_critic(obs, act, reward, next_obs, terminated, collided=collided)
-    assert any(not torch.equal(b, p) for b, p in zip(before, agent.risk_critic.parameters(), strict=True))
+        task = agent.critic(obs, act)[0]
+        crash, reach = (torch.sigmoid(e.critic(obs, act)[0]) for e in agent.events)
+        assert torch.allclose(agent.q(obs, act), task + 0.25 * -10.0 * crash + 0.25 * 200 / 15 * reach)
+        bootstrap = 0.98 * (1.0 - terminated)[:, None]
+        z = collision.td_target(collided, next_obs, act, bootstrap)
+    assert torch.equal(z[:4, 0], torch.ones(4)) and torch.equal(z[:6, 1:], torch.zeros(6, N - 1))
+    assert (z[6:] > 0).all() and (z[6:] < 0.98).all()  # discounted: the next step's risk, times gamma
+    # The task critic's target is r_i without the events' terms: the same update with the terms added back to a
+    # one-event-free reward gives the same task loss.
+    before = [p.clone() for e in agent.events for p in e.critic.parameters()]
+    agent.update_critic(obs, act, reward, next_obs, terminated, collided=collided, reached=reached)
+    after = [p for e in agent.events for p in e.critic.parameters()]
+    assert all(not torch.equal(b, p) for b, p in zip(before, after, strict=True) if b.dim() == 3)
     with pytest.raises(ConfigError, match="sac.collision_critic"):
         SAC("baseline", N, OBS, ACT, params)
-    assert SACParams().collision_critic is False
+    assert SACParams().collision_critic == SACParams().completion_critic == "none"
+
+
+def test_the_task_critic_of_an_event_split_is_fitted_to_the_reward_without_the_event_s_term():
+    torch.manual_seed(0)
+    split = SAC("baseline", N, OBS, ACT, SACParams(hidden_sizes=(16,), collision_critic="own"), event_rewards=REWARDS)
+    obs, act, reward, next_obs, terminated = _batch()
+    collided = torch.zeros(16, N)
+    collided[:3, 1], terminated[:3] = 1.0, 1.0
+    torch.manual_seed(1)
+    with torch.no_grad():
+        next_action, next_log_prob = split.actor.sample(next_obs)
+        y = split.td_target(reward + 10.0 * collided, next_obs, terminated, None, next_action, next_log_prob)
+        q = split.critic(obs, act)[0]
+        task_loss = 0.5 * sum(torch.nn.functional.mse_loss(q[k], y).item() for k in range(2))
+        bootstrap = 0.98 * (1.0 - terminated)[:, None]
+        z = split.events[0].td_target(collided, next_obs, next_action, bootstrap)
+        logits = split.events[0].critic(obs, act)[0]
+        event_loss = torch.nn.functional.binary_cross_entropy_with_logits(logits, z.expand_as(logits)).item()
+    torch.manual_seed(1)
+    loss, _, _ = split.update_critic(obs, act, reward, next_obs, terminated, collided=collided)
+    assert loss == pytest.approx(task_loss + event_loss, rel=1e-5)
 
 
 def test_the_collision_critic_needs_per_agent_one_step_targets_in_episodes_a_collision_ends():
     with pytest.raises(ConfigError, match=r"sac.reward_assignment: got 'team', expected 'per_agent'"):
-        _smoke({"sac": {"collision_critic": True}})
+        _smoke({"sac": {"collision_critic": "own"}})
     with pytest.raises(ConfigError, match=r"sac.n_step: got 2, expected 1"):
-        _smoke({"sac": {"collision_critic": True, "reward_assignment": "per_agent", "n_step": 2}})
-    _smoke({"sac": {"collision_critic": True, "reward_assignment": "per_agent"}})
+        _smoke({"sac": {"completion_critic": "critic", "reward_assignment": "per_agent", "n_step": 2}})
+    with pytest.raises(ConfigError, match=r"sac.collision_critic: got 'yes'"):
+        _smoke({"sac": {"collision_critic": "yes", "reward_assignment": "per_agent"}})
+    _smoke({"sac": {"collision_critic": "own", "reward_assignment": "per_agent"}})
 
 
 @pytest.mark.parametrize("frame", ["heading", "world"])
@@ -147,7 +181,8 @@ def test_every_critic_design_at_once_trains_at_smoke_size_and_resumes_byte_for_b
     designs = {
         "critic_input": "factored",
         "critic_terminal_share": 0.25,
-        "collision_critic": True,
+        "collision_critic": "own",
+        "completion_critic": "critic",
         "critic_mirror": True,
         "critic_weight_decay": 0.1,
         "reward_assignment": "per_agent",
@@ -156,7 +191,7 @@ def test_every_critic_design_at_once_trains_at_smoke_size_and_resumes_byte_for_b
     cfg = _smoke({"sac": designs})
     whole = train.Trainer(cfg, variant, 0)
     whole.train(checkpoint=tmp_path / "ckpt.pt", progress=False)
-    assert whole.buffer.collided[: whole.buffer.size].any()
+    assert whole.buffer.collided[: whole.buffer.size].any() or whole.buffer.reached[: whole.buffer.size].any()
     resumed = train.Trainer(cfg, variant, 0)
     resumed.load_checkpoint(tmp_path / "ckpt.pt")
     resumed.train(progress=False)

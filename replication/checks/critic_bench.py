@@ -28,7 +28,7 @@ from replication.learn.exploration import with_training_noise
 from replication.learn.replay import ReplayBuffer, realised_returns
 from replication.learn.sac import SAC, SACParams
 from replication.learn.seeding import derive_seed
-from replication.learn.train import critic_design_inputs, eval_env_seeds, uav_env_factory
+from replication.learn.train import agent_events, critic_design_inputs, eval_env_seeds, uav_env_factory
 from replication.world import controllers
 
 # Each design is one named knob overlay of the sac section (its one home: SACParams); "a+b" combines designs.
@@ -36,7 +36,9 @@ DESIGNS: dict[str, dict] = {
     "sac": {},  # SAC's critic as the paper's Algorithm 1 fits it
     "factored": {"critic_input": "factored"},
     "terminal25": {"critic_terminal_share": 0.25},
-    "collision": {"collision_critic": True},
+    "collision": {"collision_critic": "critic"},  # an event critic built like the task critic
+    "collision_own": {"collision_critic": "own"},  # ... on agent i's own (o_i, a_i) only
+    "completion_own": {"completion_critic": "own"},
     "mirror": {"critic_mirror": True},
     "decay": {"critic_weight_decay": 0.1},
     "layer_norm": {"critic_layer_norm": True},
@@ -60,7 +62,7 @@ class Sizes:
     """How big a bench run is: episodes fitted and held out, updates, how often the curve is measured."""
 
     train_episodes: int = 400
-    heldout_episodes: int = 100
+    heldout_episodes: int = 400
     updates: int = 8000
     curve_every: int = 1000
     hidden_sizes: tuple[int, ...] | None = None  # None: the config's (the paper's 2 x 256)
@@ -79,7 +81,8 @@ class Episodes:
     next_obs: np.ndarray
     next_action: np.ndarray  # the behaviour's action at next_obs
     terminated: np.ndarray  # (T,)
-    collided: np.ndarray  # (T, N)
+    collided: np.ndarray  # (T, N) the event critics' flags
+    reached: np.ndarray  # (T, N)
     returns: np.ndarray  # (T, N) G_i, scaled and discounted as the TD target; -inf in truncated episodes
     episode: np.ndarray  # (T,)
     steps_to_end: np.ndarray  # (T,) 0 at an episode's last transition
@@ -161,7 +164,7 @@ def collect(cfg: Mapping, behaviour: Behaviour, split: str, count: int) -> Episo
                 ("next_obs", next_obs),
                 ("next_action", next_action),
                 ("terminated", float(terminated)),
-                ("collided", info["collided"].astype(np.float32)),
+                *((name, flags.astype(np.float32)) for name, flags in agent_events(info).items()),
                 ("episode", k),
             ):
                 rows[name].append(value)
@@ -177,7 +180,7 @@ def collect(cfg: Mapping, behaviour: Behaviour, split: str, count: int) -> Episo
         ending = metrics.endings(info["outcome"], info["reward_terms"]["completion"] > 0, info["collided"])
         rows["ending"].extend([ending] * steps)
     arrays = {name: np.asarray(values) for name, values in rows.items()}
-    for name in ("obs", "action", "reward", "next_obs", "next_action", "collided", "terminated"):
+    for name in ("obs", "action", "reward", "next_obs", "next_action", "collided", "reached", "terminated"):
         arrays[name] = arrays[name].astype(np.float32)
     return Episodes(**arrays)
 
@@ -191,7 +194,8 @@ def _buffer(data: Episodes, params: SACParams) -> ReplayBuffer:
         obs_dim,
         data.action.shape[2],
         per_agent_reward=data.reward.ndim == 2,
-        with_collided=params.collision_critic,
+        with_collided=params.collision_critic != "none",
+        with_reached=params.completion_critic != "none",
         with_next_action=True,
     )
     for t in range(len(data.obs)):
@@ -202,6 +206,7 @@ def _buffer(data: Episodes, params: SACParams) -> ReplayBuffer:
             data.next_obs[t],
             bool(data.terminated[t]),
             collided=data.collided[t],
+            reached=data.reached[t],
             next_action=data.next_action[t],
         )
     return buffer

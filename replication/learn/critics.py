@@ -118,6 +118,25 @@ class BaselineCritic(nn.Module):
         return F.relu(torch.cat(parts, dim=-1), inplace=True)
 
 
+class OwnRowCritic(nn.Module):
+    """Twin MLPs on agent i's own (o_i, a_i) only, shared across agents: (2, B, N). Not a variant: the per-agent
+    event critic (``sac.*_critic: own``), the same whichever critic the variant has."""
+
+    def __init__(self, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int], layer_norm: bool = False):
+        super().__init__()
+        sizes = [obs_dim + act_dim, *hidden_sizes]
+        self.hidden = nn.ModuleList(TwinLinear(a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True))
+        self.out = TwinLinear(sizes[-1], 1)
+        self.norms = _norms(list(hidden_sizes), layer_norm)
+
+    def forward(self, obs: torch.Tensor, act: torch.Tensor, need_weights: bool = False) -> tuple[torch.Tensor, None]:
+        batch, n = obs.shape[:2]
+        x = torch.cat((obs, act), dim=-1).reshape(1, batch * n, -1).expand(N_TWINS, -1, -1)
+        for k, layer in enumerate(self.hidden):
+            x = F.relu(layer(x) if self.norms is None else self.norms[k](layer(x)))
+        return self.out(x).view(N_TWINS, batch, n), None
+
+
 class AttentionCritic(nn.Module):
     """MAAC-style twin critic with multi-head attention over the other agents (§2.3, §3.3).
 

@@ -25,9 +25,11 @@ def save_model(path: str | Path, agent: SAC, config_hash: str) -> None:
         "actor": agent.actor.state_dict(),
         "critic": agent.critic.state_dict(),
     }
-    if agent.risk_critic is not None:  # with sac.collision_critic: Q is read through both critics
-        risk = {"risk_critic": agent.risk_critic.state_dict(), "collision_reward": agent.collision_reward}
-        payload |= {**risk, "reward_scale": agent.params.reward_scale}
+    if agent.events:  # with event critics Q is read through all of them
+        payload["reward_scale"] = agent.params.reward_scale
+        kinds = {e.name: getattr(agent.params, f"{e.name}_critic") for e in agent.events}
+        payload["events"] = {e.name: {"kind": kinds[e.name], "reward": e.reward} for e in agent.events}
+        payload |= {f"{e.name}_critic": e.critic.state_dict() for e in agent.events}
     buffer = io.BytesIO()  # saved to a file, torch names the archive's folder after it: a temporary, random name
     torch.save(payload, buffer)
     with atomic_path(path) as tmp:
@@ -54,18 +56,19 @@ def load_model(
     for key, (want, got) in checks.items():
         if want is not None and want != got:
             raise ModelError(f"model file {path}: {key} is {got!r}, expected {want!r}")
+    events = payload.get("events", {})
     params = SACParams(
         hidden_sizes=tuple(payload["hidden_sizes"]),
         attention_heads=payload["attention_heads"],
         critic_layer_norm=payload.get("critic_layer_norm", False),
         critic_input=payload.get("critic_input", "joint"),
-        collision_critic="risk_critic" in payload,
         reward_scale=payload.get("reward_scale", SACParams.reward_scale),
+        **{f"{name}_critic": event["kind"] for name, event in events.items()},
     )
-    collision = {"collision_reward": payload["collision_reward"]} if "risk_critic" in payload else {}
-    agent = SAC(payload["variant"], shape["n_agents"], shape["obs_dim"], shape["act_dim"], params, **collision)
+    rewards = {"event_rewards": {name: event["reward"] for name, event in events.items()}} if events else {}
+    agent = SAC(payload["variant"], shape["n_agents"], shape["obs_dim"], shape["act_dim"], params, **rewards)
     agent.actor.load_state_dict(payload["actor"])
     agent.critic.load_state_dict(payload["critic"])
-    if agent.risk_critic is not None:
-        agent.risk_critic.load_state_dict(payload["risk_critic"])
+    for event in agent.events:
+        event.critic.load_state_dict(payload[f"{event.name}_critic"])
     return agent

@@ -26,6 +26,7 @@ class ReplayBuffer:
         with_discount: bool = False,
         with_return_bound: bool = False,
         with_collided: bool = False,
+        with_reached: bool = False,
         with_next_action: bool = False,
     ):
         self.capacity = capacity
@@ -40,9 +41,11 @@ class ReplayBuffer:
         # With sac.mc_return_bound: each transition's realised return, -inf until its episode has ended.
         self.fields += ("return_bound",) if with_return_bound else ()
         self.return_bound = np.zeros_like(self.reward) if with_return_bound else None
-        # With sac.collision_critic: which agents collided in the transition (the risk critic's event).
+        # With sac.collision_critic / sac.completion_critic: which agents collided / reached the target (the events).
         self.fields += ("collided",) if with_collided else ()
         self.collided = np.zeros((capacity, n_agents), dtype=np.float32) if with_collided else None
+        self.fields += ("reached",) if with_reached else ()
+        self.reached = np.zeros((capacity, n_agents), dtype=np.float32) if with_reached else None
         # For the critic bench's policy evaluation: the fixed behaviour's action at o' (a' in the target).
         self.fields += ("next_action",) if with_next_action else ()
         self.next_action = np.zeros_like(self.action) if with_next_action else None
@@ -58,10 +61,11 @@ class ReplayBuffer:
         terminated: bool,
         discount: float | None = None,
         collided=None,
+        reached=None,
         next_action=None,
     ) -> int:
         """Store one transition and return its slot; ``reward`` is the team's scalar, or (N,) per agent with
-        ``per_agent_reward``; ``collided`` (N,) and ``next_action`` where the buffer keeps them."""
+        ``per_agent_reward``; ``collided``, ``reached`` (N,) and ``next_action`` where the buffer keeps them."""
         i = self.cursor
         self.obs[i] = obs
         self.action[i] = action
@@ -74,6 +78,8 @@ class ReplayBuffer:
             self.return_bound[i] = -np.inf  # no bound until the episode's return is known
         if self.collided is not None:
             self.collided[i] = collided
+        if self.reached is not None:
+            self.reached[i] = reached
         if self.next_action is not None:
             self.next_action[i] = next_action
         self.cursor = (i + 1) % self.capacity

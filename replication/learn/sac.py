@@ -30,13 +30,11 @@ term minus without measures what the critic teaches.
 Critic designs, departures screened on the critic bench (``replication.checks.critic_bench``), each off by default
 and alike for both critics: ``critic_input: factored`` (the baseline's own (o_i, a_i) apart from the others', as the
 attention critic has it by construction; critics.py); ``critic_terminal_share`` (that share of each critic batch
-drawn from terminal transitions; replay.py); ``collision_critic`` (the return split by term, as safety critics split
-it: Srinivasan et al. 2020, Thananjeyan et al. 2021: a collision-risk critic P_i(o, a), the discounted probability
-that agent i collides, fitted by binary cross-entropy to c_i + gamma (1 - d) max_k P'_k, beside the task critic
-fitted to the reward without the collision term; Q_k = Q_task,k + v P_k, v the scaled collision reward, so Q is still
-the return of the paper's reward); ``critic_mirror`` (each critic batch row reflected by one of the world's exact
-symmetries or left as it is, uniformly; world/symmetry.py); ``critic_weight_decay`` (AdamW's decoupled decay on the
-critic, Loshchilov and Hutter 2019).
+drawn from terminal transitions; replay.py); ``collision_critic`` and ``completion_critic`` (the return split by
+term: probability critics of agent i's collision and of its reaching the target beside the task critic, Q their
+weighted sum, still the return of the paper's reward; event_critics.py); ``critic_mirror`` (each critic batch row
+reflected by one of the world's exact symmetries or left as it is, uniformly; world/symmetry.py);
+``critic_weight_decay`` (AdamW's decoupled decay on the critic, Loshchilov and Hutter 2019).
 """
 
 from __future__ import annotations
@@ -51,6 +49,7 @@ import torch
 from torch.nn import functional as F
 
 from replication.errors import ConfigError
+from replication.learn import event_critics
 from replication.learn.actor import Actor
 from replication.learn.critics import attention_entropy, make_critic
 
@@ -81,7 +80,8 @@ class SACParams:
     critic_free_actor: bool = False  # a control: the actor loss without its Q term (what does the critic add?)
     critic_input: str = "joint"  # "joint" (the paper's baseline: one MLP on every row) or "factored" (own apart)
     critic_terminal_share: float = 0.0  # share of each critic batch drawn from terminal transitions (0: uniform)
-    collision_critic: bool = False  # a collision-risk critic beside the task critic, Q their weighted sum
+    collision_critic: str = "none"  # "none", or a collision-risk critic beside the task critic: "critic" or "own"
+    completion_critic: str = "none"  # "none", or a critic of reaching the target: "critic" or "own"
     critic_mirror: bool = False  # critic batches augmented by the world's exact mirror symmetries
     critic_weight_decay: float = 0.0  # AdamW's decoupled weight decay on the critic (0: the paper's Adam)
 
@@ -117,8 +117,9 @@ INITIAL_ALPHA = 0.2  # where a learned alpha starts: the paper's fixed value
 class SAC:
     """Actor, twin critic, target critic and their optimisers, with one-step update methods.
 
-    ``collision_reward`` (with ``collision_critic``): what one agent's collision adds to its r_i (unscaled);
-    ``mirrors`` (with ``critic_mirror``): the env's symmetries (``replication.world.symmetry.Mirror``).
+    ``event_rewards`` (with ``collision_critic`` or ``completion_critic``): what each event adds to an agent's r_i,
+    unscaled, by event name (``event_critics.EVENTS``); ``mirrors`` (with ``critic_mirror``): the env's symmetries
+    (``replication.world.symmetry.Mirror``).
     """
 
     def __init__(
@@ -128,7 +129,7 @@ class SAC:
         obs_dim: int,
         act_dim: int,
         params: SACParams,
-        collision_reward: float | None = None,
+        event_rewards: Mapping[str, float] | None = None,
         mirrors: list | None = None,
     ):
         self.variant, self.params = variant, params
@@ -140,16 +141,8 @@ class SAC:
         build = (variant, n_agents, obs_dim, act_dim, hidden, *layout)
         self.critic = make_critic(*build)
         self.target_critic = copy.deepcopy(self.critic).requires_grad_(False)
-        trained = list(self.critic.parameters())
-        self.risk_critic = self.target_risk_critic = None
-        if params.collision_critic:
-            if collision_reward is None:
-                raise ConfigError("sac.collision_critic: got true, but this env gives no collision reward to split off")
-            self.collision_reward = collision_reward
-            self.collision_value = params.reward_scale * collision_reward  # Q_k = Q_task,k + collision_value * P_k
-            self.risk_critic = make_critic(*build)
-            self.target_risk_critic = copy.deepcopy(self.risk_critic).requires_grad_(False)
-            trained += list(self.risk_critic.parameters())
+        self.events = event_critics.build(params, build, event_rewards)
+        trained = list(self.critic.parameters()) + [p for e in self.events for p in e.critic.parameters()]
         if params.critic_mirror and not mirrors:
             raise ConfigError("sac.critic_mirror: got true, but this env declares no mirror symmetries")
         self.mirror_maps = _stacked_mirrors(mirrors) if params.critic_mirror else None
@@ -160,8 +153,7 @@ class SAC:
         self.demonstration_gap = math.nan  # mean Q(o_d, a_d) - Q(o_d, pi(o_d)) in the last critic step
         self._critic_params = trained
         self._target_params = list(self.target_critic.parameters())
-        if self.target_risk_critic is not None:
-            self._target_params += list(self.target_risk_critic.parameters())
+        self._target_params += [p for e in self.events for p in e.target.parameters()]
         self.learns_alpha = params.alpha == AUTO_ALPHA
         if self.learns_alpha:
             self.target_entropy = -float(act_dim)
@@ -186,12 +178,12 @@ class SAC:
         return self.actor.sample_before_squash(obs)
 
     def q(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
-        """The twin Q (2, B, N) that acts and is read: the critic's, or with ``collision_critic`` the task critic's
-        plus the collision value times the risk critic's probability."""
+        """The twin Q (2, B, N) that acts and is read: the critic's, or with event critics the task critic's plus
+        each event's value times its probability."""
         q = self.critic(obs, action)[0]
-        if self.risk_critic is None:
-            return q
-        return q + self.collision_value * torch.sigmoid(self.risk_critic(obs, action)[0])
+        for event in self.events:
+            q = q + event.value * torch.sigmoid(event.logits(obs, action))
+        return q
 
     @torch.no_grad()
     def td_target(
@@ -214,12 +206,6 @@ class SAC:
         bootstrap = p.gamma if discount is None else discount[:, None]
         return p.reward_scale * reward + bootstrap * (1.0 - terminated)[:, None] * soft_value
 
-    @torch.no_grad()
-    def risk_target(self, collided, next_obs, next_action, terminated, discount=None) -> torch.Tensor:
-        """z (B, N): 1 where agent i collided in this transition, else the discounted risk of the pessimistic twin."""
-        next_risk = torch.sigmoid(self.target_risk_critic(next_obs, next_action)[0]).max(dim=0).values
-        bootstrap = self.params.gamma if discount is None else discount[:, None]
-        return collided + (1.0 - collided) * bootstrap * (1.0 - terminated)[:, None] * next_risk
 
     def _mirrored(self, obs, action, next_obs, next_action):
         """Each batch row reflected by one of the world's symmetries or left as it is, drawn uniformly."""
@@ -240,24 +226,28 @@ class SAC:
         return_bound=None,
         demonstration=None,
         collided=None,
+        reached=None,
         next_action=None,
     ) -> tuple[float, float | None, float]:
         """One gradient step on the twin critic; returns (loss, attention entropy or None, mean Q of the batch).
 
         ``return_bound`` (B,) or (B, N), with ``mc_return_bound``: each transition's realised return (-inf where
         unknown), a floor under the target. ``demonstration`` (observations, the expert's actions there), with
-        ``demonstration_conservative``: the states and actions of the conservative gap. ``collided`` (B, N), with
-        ``collision_critic``: which agents collided in each transition. ``next_action``: a fixed behaviour's a' (the
-        critic bench's policy evaluation: no entropy term), in place of a' ~ pi(o').
+        ``demonstration_conservative``: the states and actions of the conservative gap. ``collided`` and ``reached``
+        (B, N), with the event critics: which agents collided or reached the target in each transition.
+        ``next_action``: a fixed behaviour's a' (the critic bench's policy evaluation: no entropy term), in place of
+        a' ~ pi(o').
         """
         if self.mirror_maps is not None:
             obs, action, next_obs, next_action = self._mirrored(obs, action, next_obs, next_action)
-        next_log_prob = None
-        if self.risk_critic is not None:
-            if next_action is None:  # one a' for the task and the risk targets
+        next_log_prob, flags = None, {"collided": collided, "reached": reached}
+        if self.events:
+            if next_action is None:  # one a' for the task and the event targets
                 with torch.no_grad():
                     next_action, next_log_prob = self.actor.sample(next_obs)
-            reward = (reward if reward.dim() == 2 else reward[:, None]) - self.collision_reward * collided
+            reward = reward if reward.dim() == 2 else reward[:, None]
+            for event in self.events:  # the task critic's reward: r_i without the events' terms
+                reward = reward - event.reward * flags[event.field]
         y = self.td_target(reward, next_obs, terminated, discount, next_action, next_log_prob)
         if return_bound is not None:
             floor = return_bound if return_bound.dim() == 2 else return_bound[:, None]
@@ -265,11 +255,11 @@ class SAC:
             y = torch.maximum(y, floor)
         q, weights = self.critic(obs, action, need_weights=True)
         loss = 0.5 * (F.mse_loss(q[0], y) + F.mse_loss(q[1], y))
-        if self.risk_critic is not None:
-            z = self.risk_target(collided, next_obs, next_action, terminated, discount)
-            logits = self.risk_critic(obs, action)[0]
-            loss = loss + F.binary_cross_entropy_with_logits(logits, z.expand_as(logits))
-            q = q + self.collision_value * torch.sigmoid(logits.detach())
+        if self.events:
+            bootstrap = (self.params.gamma if discount is None else discount[:, None]) * (1.0 - terminated)[:, None]
+        for event in self.events:
+            event_loss, event_q = event.loss(obs, action, flags[event.field], next_obs, next_action, bootstrap)
+            loss, q = loss + event_loss, q + event_q
         if demonstration is not None:
             loss = loss + self.params.demonstration_conservative * self.conservative_gap(*demonstration)
         self.critic_optimizer.zero_grad(set_to_none=True)
@@ -332,7 +322,7 @@ class SAC:
         behaviour-cloning term on them, weighted by ``bc_weight`` (default: ``demonstration_bc``). With a learned
         alpha, one step on log alpha follows, towards the target entropy.
         """
-        critics = [c for c in (self.critic, self.risk_critic) if c is not None]
+        critics = [self.critic, *(e.critic for e in self.events)]
         for critic in critics:  # no weight gradients for the critics in this pass
             critic.requires_grad_(False)
         try:
@@ -368,14 +358,8 @@ class SAC:
             "actor": self.actor.state_dict(),
             "critic": self.critic.state_dict(),
             "target_critic": self.target_critic.state_dict(),
-            **(
-                {
-                    "risk_critic": self.risk_critic.state_dict(),
-                    "target_risk_critic": self.target_risk_critic.state_dict(),
-                }
-                if self.risk_critic is not None
-                else {}
-            ),
+            **{f"{e.name}_critic": e.critic.state_dict() for e in self.events},
+            **{f"target_{e.name}_critic": e.target.state_dict() for e in self.events},
             "actor_optimizer": self.actor_optimizer.state_dict(),
             "critic_optimizer": self.critic_optimizer.state_dict(),
             **(
@@ -389,9 +373,9 @@ class SAC:
         self.actor.load_state_dict(state["actor"])
         self.critic.load_state_dict(state["critic"])
         self.target_critic.load_state_dict(state["target_critic"])
-        if self.risk_critic is not None:
-            self.risk_critic.load_state_dict(state["risk_critic"])
-            self.target_risk_critic.load_state_dict(state["target_risk_critic"])
+        for event in self.events:
+            event.critic.load_state_dict(state[f"{event.name}_critic"])
+            event.target.load_state_dict(state[f"target_{event.name}_critic"])
         self.actor_optimizer.load_state_dict(state["actor_optimizer"])
         self.critic_optimizer.load_state_dict(state["critic_optimizer"])
         if self.learns_alpha:

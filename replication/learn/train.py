@@ -56,13 +56,22 @@ DEMONSTRATION_PURPOSE = "demonstrations"  # layouts and noise of the scripted ep
 
 
 def critic_design_inputs(env: gym.Env) -> dict:
-    """What the critic designs take from the world (``SAC``'s keywords): the reward one UAV's collision adds to its
-    r_i, and the world's mirror symmetries; nothing for an env that is not the UAV world."""
+    """What the critic designs take from the world (``SAC``'s keywords): what a UAV's collision and its reaching the
+    target add to its r_i, and the world's mirror symmetries; nothing for an env that is not the UAV world."""
     world = env.unwrapped
     if not isinstance(world, MultiUAVEnv):
         return {}
-    p = world.params
-    return {"collision_reward": -p.reward.collision_penalty / p.reward.divisor, "mirrors": symmetry.mirrors(p)}
+    r = world.params.reward
+    rewards = {"collision": -r.collision_penalty / r.divisor, "completion": r.completion_bonus / r.divisor}
+    return {"event_rewards": rewards, "mirrors": symmetry.mirrors(world.params)}
+
+
+def agent_events(info: Mapping) -> dict[str, np.ndarray]:
+    """Which UAVs collided and which reached the target in a step (the event critics' flags), from the env's info."""
+    events = {"collided": info["collided"]} if "collided" in info else {}
+    if "reward_terms" in info:
+        events["reached"] = info["reward_terms"]["completion"] > 0
+    return events
 
 
 def eval_env_seeds(count: int) -> list[int]:
@@ -144,7 +153,8 @@ class Trainer:
             self.per_agent_reward,
             with_discount=p.n_step > 1,
             with_return_bound=p.mc_return_bound,
-            with_collided=p.collision_critic,
+            with_collided=p.collision_critic != "none",
+            with_reached=p.completion_critic != "none",
         )
 
     # ------------------------------------------------------------------ acting
@@ -226,7 +236,7 @@ class Trainer:
             action = self._train_action(obs)
             next_obs, reward, terminated, truncated, info = self.env.step(action)
             stored, over = self._stored_reward(reward, info), terminated or truncated
-            self._store(obs, action, stored, next_obs, terminated, over, collided=info.get("collided"))
+            self._store(obs, action, stored, next_obs, terminated, over, events=agent_events(info))
             obs = next_obs
             total += float(reward)
             steps += 1
@@ -288,21 +298,21 @@ class Trainer:
                     step.terminated,
                     over,
                     self.demonstration_buffer,
-                    step.info.get("collided"),
+                    agent_events(step.info),
                 )
                 self.demonstration_steps += 1
         if self.agent.params.demonstration_bc or self.agent.params.demonstration_conservative:
             self.demonstrations = Demonstrations(np.stack(seen), np.stack(labels), self.schedule.demonstrations)
 
     def _store(
-        self, obs, action, reward, next_obs, terminated: bool, episode_over: bool, into=None, collided=None
+        self, obs, action, reward, next_obs, terminated: bool, episode_over: bool, into=None, events=None
     ) -> None:
         """Into the replay (or ``into``): this step's transition, or the n-step ones it completes (``sac.n_step``);
-        with ``sac.mc_return_bound``, at the episode's end, each of its transitions' realised return; with
-        ``sac.collision_critic``, which agents collided (``collided``, (N,))."""
+        with ``sac.mc_return_bound``, at the episode's end, each of its transitions' realised return; with the event
+        critics, which agents had each event (``events``: ``agent_events``)."""
         buffer = self.buffer if into is None else into
         if self.n_step is None:
-            slots = [buffer.add(obs, action, reward, next_obs, terminated, collided=collided)]
+            slots = [buffer.add(obs, action, reward, next_obs, terminated, **(events or {}))]
         else:
             transitions = self.n_step.push(obs, action, reward, next_obs, terminated, episode_over)
             slots = [buffer.add(*transition) for transition in transitions]

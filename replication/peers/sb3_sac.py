@@ -87,6 +87,7 @@ UNEXPRESSED = {
             "critic_input",
             "critic_terminal_share",
             "collision_critic",
+            "completion_critic",
             "critic_mirror",
             "critic_weight_decay",
         )
