@@ -16,7 +16,8 @@ def add_parser(subparsers) -> None:
     p.add_argument(
         "--walls",
         action="store_true",
-        help="also time what a contributor waits for: `redraw --check figures` (about a minute on 2 cores)",
+        help="also time what a contributor waits for: `redraw --check figures` (about a minute on 2 cores) and the "
+        "README's test command (minutes; a checkout only)",
     )
     p.set_defaults(func=run)
 
@@ -24,8 +25,9 @@ def add_parser(subparsers) -> None:
 def walls() -> dict[str, tuple[float, str]]:
     """What a contributor waits for, by name: (wall seconds, what was done), each run fresh (see ``--walls``)."""
     from replication.checks.redraw_wall import redraw_wall
+    from replication.checks.suite_wall import suite_wall
 
-    return {"redraw": redraw_wall()}
+    return {"redraw": redraw_wall(), "tests": suite_wall()}
 
 
 def run(args: argparse.Namespace) -> int:
