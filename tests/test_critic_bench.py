@@ -82,6 +82,7 @@ def test_an_exact_critic_has_auc_1_and_spread_ratio_1_and_a_flat_one_auc_one_hal
     data = _Data(g)
     exact = metrics.measure(g, data)
     assert exact["auc"] == 1.0 and exact["spread_ratio"] == pytest.approx(1.0) and exact["corr"] == pytest.approx(1.0)
+    assert exact["spread_ratio_last"] == pytest.approx(1.0)
     assert exact["q_minus_g_success"] == 0 and exact["q_minus_g_crash"] == 0
     flat = metrics.measure(np.zeros_like(g), data)
     assert flat["auc"] == 0.5 and flat["spread_ratio"] == 0.0

@@ -2,8 +2,10 @@
 
 Per UAV, the last transition before it reaches the target (a success) and the last before it hits an obstacle (a
 crash). AUC: how often Q ranks a success's last step above a crash's (0.5 = blind, 1 = always). Spread ratio: the
-success-minus-crash difference of mean Q over the last 3 steps, over that of the realised return G (1 = exact; 0 =
-flat). corr(Q, G) over every step of the terminated episodes; Q - G per ending over the last 3 steps.
+success-minus-crash difference of mean Q over the last 3 steps, over that of the realised return G (1 = exact where
+the outcome is decided; 0 = flat); the same at the last step alone, where (o, a) decides the outcome, so that an exact
+critic's ratio is 1 there whatever the behaviour's noise leaves open before it. corr(Q, G) over every step of the
+terminated episodes; Q - G per ending over the last 3 steps.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ SUMMARY_COLUMNS = [
     "updates",
     "auc",
     "spread_ratio",
+    "spread_ratio_last",
     "corr",
     "q_minus_g_success",
     "q_minus_g_crash",
@@ -79,15 +82,15 @@ def measure(score: np.ndarray, data, ranks_only: bool = False) -> dict[str, floa
         "n_crash": int((last & crash).sum()),
     }
     if ranks_only:
-        return {**out, **dict.fromkeys(("spread_ratio", "corr", "q_minus_g_success", "q_minus_g_crash"), math.nan)}
+        blind = ("spread_ratio", "spread_ratio_last", "corr", "q_minus_g_success", "q_minus_g_crash")
+        return {**out, **dict.fromkeys(blind, math.nan)}
     g = data.returns.astype(np.float64)
     both = out["n_success"] and out["n_crash"]
-    q_spread = score[window & success].mean() - score[window & crash].mean() if both else math.nan
-    g_spread = g[window & success].mean() - g[window & crash].mean() if both else math.nan
     known = np.isfinite(g)
     return {
         **out,
-        "spread_ratio": float(q_spread / g_spread) if both and g_spread else math.nan,
+        "spread_ratio": _spread_ratio(score, g, window & success, window & crash) if both else math.nan,
+        "spread_ratio_last": _spread_ratio(score, g, last & success, last & crash) if both else math.nan,
         "corr": float(np.corrcoef(score[known], g[known])[0, 1]) if _varies(score[known], g[known]) else math.nan,
         "q_minus_g_success": float((score - g)[window & success].mean()) if out["n_success"] else math.nan,
         "q_minus_g_crash": float((score - g)[window & crash].mean()) if out["n_crash"] else math.nan,
@@ -95,6 +98,12 @@ def measure(score: np.ndarray, data, ranks_only: bool = False) -> dict[str, floa
 
 
 MEASURED = SUMMARY_COLUMNS[SUMMARY_COLUMNS.index("auc") : SUMMARY_COLUMNS.index("seconds")]
+
+
+def _spread_ratio(score: np.ndarray, g: np.ndarray, success: np.ndarray, crash: np.ndarray) -> float:
+    """(mean score - mean G difference between the success and the crash rows), as a ratio: 1 = exact."""
+    g_spread = g[success].mean() - g[crash].mean()
+    return float((score[success].mean() - score[crash].mean()) / g_spread) if g_spread else math.nan
 
 
 def _varies(*arrays: np.ndarray) -> bool:
@@ -119,11 +128,11 @@ def summary_markdown(summary: pd.DataFrame) -> str:
         index=["dataset", "critic", "design"], columns="split", values=["auc", "spread_ratio", "corr"], sort=False
     )
     shown = [("auc", "train"), ("auc", "heldout"), ("spread_ratio", "train"), ("spread_ratio", "heldout")]
-    shown.append(("corr", "heldout"))
+    shown += [("spread_ratio_last", "heldout"), ("corr", "heldout")]
     lines = [
         "| dataset | critic | design | AUC train | AUC held-out | spread ratio train | spread ratio held-out "
-        "| corr held-out |",
-        "|---|---|---|---:|---:|---:|---:|---:|",
+        "| last-step ratio held-out | corr held-out |",
+        "|---|---|---|---:|---:|---:|---:|---:|---:|",
     ]
     for (dataset, critic, design), values in wide.iterrows():
         cells = [values.get(column, math.nan) for column in shown]
