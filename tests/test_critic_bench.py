@@ -57,15 +57,12 @@ def test_a_second_call_replaces_its_own_rows_and_keeps_the_others(quick_bench):
     )
 
 
-def test_the_redraw_of_the_bench_s_figures_gives_the_same_bytes(quick_bench, tmp_path):
-    for stem, draw, columns in (
-        ("auc_vs_updates", metrics.draw_updates, metrics.UPDATES_COLUMNS),
-        ("auc_vs_data", metrics.draw_data, metrics.DATA_COLUMNS),
-    ):
-        from replication.outputs import save_figure
+def test_the_redraw_knows_the_bench_s_figures_and_gives_their_bytes_back(quick_bench):
+    from replication.commands import redraw
 
-        save_figure(draw(source_data.read(quick_bench / f"{stem}.source.csv", columns)), tmp_path / "f.png", None)
-        assert (tmp_path / "f.png").read_bytes() == (quick_bench / f"{stem}.png").read_bytes()
+    figures = redraw.survey(quick_bench)
+    assert {png.stem for png in figures} == {"auc_vs_updates", "auc_vs_data"}
+    assert redraw.check(figures) == []
 
 
 class _Data:

@@ -27,7 +27,16 @@ DEFAULT_ROOT = "figures"
 def _kinds() -> dict:
     """figure stem -> (its source data file beside it, the function that draws the figure from that file)."""
     from replication import source_data
-    from replication.analysis import critic_adds, curves, diagnostics, forest, screening, team_size, verdicts
+    from replication.analysis import (
+        critic_adds,
+        critic_bench,
+        curves,
+        diagnostics,
+        forest,
+        screening,
+        team_size,
+        verdicts,
+    )
     from replication.episodes import figures
 
     def read(module, columns="SOURCE_COLUMNS"):
@@ -51,6 +60,14 @@ def _kinds() -> dict:
         "success_vs_n": ("success_vs_n.source.csv", lambda path: team_size.draw(read(team_size)(path))),
         "verdicts": ("verdicts.csv", lambda path: forest.render(verdicts.read(path))),
         "critic_adds": ("critic_adds.csv", lambda path: critic_adds.render(critic_adds.read(path))),
+        "auc_vs_updates": (
+            "auc_vs_updates.source.csv",
+            lambda path: critic_bench.draw_updates(read(critic_bench, "UPDATES_COLUMNS")(path)),
+        ),
+        "auc_vs_data": (
+            "auc_vs_data.source.csv",
+            lambda path: critic_bench.draw_data(read(critic_bench, "DATA_COLUMNS")(path)),
+        ),
     }
 
 
