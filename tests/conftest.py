@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -48,6 +49,52 @@ def _shared_folder(tmp_path_factory, worker_id: str) -> Path:
     """The session's temporary folder common to every xdist worker (each worker's own sits inside it)."""
     base = tmp_path_factory.getbasetemp()
     return base if worker_id == "master" else base.parent
+
+
+def built_once(tmp_path_factory, worker_id: str, name: str, build: Callable[[Path], None]) -> Path:
+    """The folder ``name`` that ``build(folder)`` makes, made once per test session for every xdist worker: the first
+    worker to ask builds it under a file lock in the session's common temporary folder, the others wait for it and
+    read the same folder. A failed build fails every test that asks for it, with the first failure's message."""
+    shared = _shared_folder(tmp_path_factory, worker_id) / "built"
+    shared.mkdir(exist_ok=True)
+    folder, failure = shared / name, shared / f"{name}.failed"
+    with FileLock(shared / f"{name}.lock"):
+        if not failure.exists() and not folder.exists():
+            try:
+                build(folder)
+            except BaseException as error:  # pytest.fail's Failed is not an Exception
+                failure.write_text(f"{type(error).__name__}: {error}")
+                raise
+    if failure.exists():
+        pytest.fail(f"the shared build {name} failed: {failure.read_text()}")
+    return folder
+
+
+# Tests that read a smoke DAG build wait minutes for it: they are slow, so the fast tier (-m "not slow") starts none.
+DAG_FIXTURES = ("smoke_dag", "smoke_replay", "smoke_runs", "runs")
+# Slow tests whose module carries no marker for them (the redraw of every committed figure, and two more redraws).
+SLOW_BY_NAME = (
+    "test_redraw.py::test_every_committed_figure_is_what_its_source_draws",
+    "test_redraw.py::test_a_folder_without_source_data_and_a_bad_source_file_are_refused_in_one_line",
+)
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(items):
+    """Mark slow every test that needs a smoke DAG build, before ``-m`` selects: no such test can be left unmarked.
+
+    And run the tests that need none first, while the DAG builds: in each half of the order (what pytest-xdist's
+    worksteal hands each of two workers at the start) they come before those that wait for it, so neither worker
+    waits while the other still has work that needs no DAG.
+    """
+    needs_dag = [any(name in item.fixturenames for name in DAG_FIXTURES) for item in items]
+    for item, waits in zip(items, needs_dag, strict=True):
+        if waits or item.nodeid.endswith(SLOW_BY_NAME):
+            item.add_marker(pytest.mark.slow)
+    free = [item for item, waits in zip(items, needs_dag, strict=True) if not waits]
+    waiting = [item for item, waits in zip(items, needs_dag, strict=True) if waits]
+    half_free, half_waiting = len(free) // 2, len(waiting) // 2
+    items[:] = free[:half_free] + waiting[:half_waiting] + free[half_free:] + waiting[half_waiting:]
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -62,6 +62,7 @@ def test_the_committed_tables_agree_with_themselves_and_a_small_shift_stays_with
     assert "| figures | attention | heldout_success_rate |" in out.read_text()
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not (ROOT / ".git").exists(), reason="a release archive has no git revisions to compare with")
 def test_a_git_revision_is_the_committed_side_too(tmp_path):
     result, _ = _agree(_rerun(tmp_path), tmp_path, "--against", "HEAD")
@@ -78,6 +79,7 @@ def test_a_shift_beyond_noise_and_a_moved_verdict_are_named(tmp_path):
     assert f"| figures | `{claim}` |" in out.read_text() and "1 of 32 verdicts differ" in result.stdout
 
 
+@pytest.mark.slow
 def test_an_unknown_revision_is_one_line(tmp_path):
     result, _ = _agree(_rerun(tmp_path), tmp_path, "--against", "no-such-revision")
     assert result.returncode == 2

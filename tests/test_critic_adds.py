@@ -63,6 +63,7 @@ def test_the_chart_is_drawn_from_its_csv_alone_byte_for_byte(tmp_path):
     assert (tmp_path / "one.svg").read_bytes() == (tmp_path / "two.svg").read_bytes()
 
 
+@pytest.mark.slow
 def test_a_critic_free_control_without_its_twin_stops_the_dag_before_any_job(tmp_path):
     repo = copy_repo(tmp_path)
     lonely = "sac: {critic_free_actor: true, actor_gradient: own}\n"  # no scenario and not the main config trains it

@@ -319,6 +319,7 @@ def test_validate_env_accepts_listed_departures_and_refuses_a_key_the_config_kee
     ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("scenario", "message"),
     [
@@ -339,6 +340,7 @@ def test_an_unlisted_or_wrongly_listed_departure_stops_the_dag_naming_it(tmp_pat
     assert result.returncode != 0 and message in result.stdout + result.stderr
 
 
+@pytest.mark.slow
 def test_a_listed_departure_passes_validate_env_and_writes_departures_md(tmp_path):
     repo = copy_repo(tmp_path)
     scenario = {"sac": {"n_step": 3}, "departures": {"sac.n_step": "faster credit"}, "variants": ["baseline"]}
@@ -357,6 +359,7 @@ def test_a_listed_departure_passes_validate_env_and_writes_departures_md(tmp_pat
     ]
 
 
+@pytest.mark.slow
 def test_validate_env_reports_a_listed_departure_and_refuses_an_unlisted_one(tmp_path, capsys):
     cfg = _smoke({"sac": {"n_step": 3}})
     path = tmp_path / "run.yaml"

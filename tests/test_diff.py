@@ -42,6 +42,7 @@ def repo(tmp_path):
     return repo
 
 
+@pytest.mark.slow
 def test_diff_lists_the_moved_verdict_first_then_every_changed_number_and_figure(repo):
     result = _diff(repo, "HEAD~1", "HEAD")
     assert result.returncode == 0, result.stderr
@@ -59,6 +60,7 @@ def test_diff_lists_the_moved_verdict_first_then_every_changed_number_and_figure
     assert _diff(repo, "HEAD", "--fail-on-verdict").returncode == 0, "B defaults to the work tree, here HEAD's"
 
 
+@pytest.mark.slow
 def test_a_tolerance_hides_small_changes_and_a_bad_revision_is_one_line(repo):
     assert "0 number(s) changed" in _diff(repo, "HEAD~1", "HEAD", "--tolerance", "2").stdout
     result = _diff(repo, "no-such-rev")
@@ -85,6 +87,7 @@ def _curve_source(shift: float) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=curves.SOURCE_COLUMNS)
 
 
+@pytest.mark.slow
 def test_a_changed_curve_figure_is_drawn_over_its_old_source_data_in_grey(tmp_path):
     import numpy as np
     from PIL import Image

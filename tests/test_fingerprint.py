@@ -60,6 +60,7 @@ def _python(code: str, **env: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env={**clean, **env})
 
 
+@pytest.mark.slow
 def test_a_job_sees_the_profile_before_numpy_and_torch_load():
     code = (
         "import replication, numpy, torch, json, os;"
@@ -108,6 +109,7 @@ def test_the_native_opt_out_is_marked_exploratory():
     assert json.loads(result.stdout) == {"name": "native", "variables": {}, "exploratory": True}
 
 
+@pytest.mark.slow
 def test_doctor_reports_where_the_profile_is_not_in_effect():
     result = _python("import sys; from replication.cli import main; sys.exit(main(['doctor']))", MKL_CBWR="AUTO")
     assert result.returncode == 0

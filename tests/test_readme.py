@@ -6,6 +6,7 @@ import re
 from pathlib import Path
 
 import pandas as pd
+import pytest
 import yaml
 from conftest import copy_repo, snakemake
 
@@ -50,6 +51,7 @@ def test_the_readme_test_command_is_the_one_ci_runs():
     assert command in README
 
 
+@pytest.mark.slow
 def test_the_rule_graph_of_docs_dag_md_is_the_one_snakemake_draws(tmp_path):
     drawn = snakemake(copy_repo(tmp_path), "--rulegraph", "mermaid-js").stdout
     committed = re.search(r"```mermaid\n(.*?)```", (ROOT / "docs" / "dag.md").read_text(), re.S).group(1)

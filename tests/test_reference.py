@@ -55,6 +55,7 @@ def test_reference_seeds_are_their_own_and_held_out(cfg):
     assert evaluation.reference_env_seeds(3) == evaluation.reference_env_seeds(200)[:3]
 
 
+@pytest.mark.slow
 def test_reference_command_writes_the_contracted_table(tmp_path):
     out = tmp_path / "reference.csv"
     assert cli.main(["reference", "--config", "config.yaml", "--out", str(out)]) == 0

@@ -9,6 +9,7 @@ from conftest import copy_repo, snakemake
 DECLINED = "Specify a conda environment or container for each rule."
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("overlay", [[], ["--configfile", "paper/scaling.yaml"], ["--configfile", "tests/smoke.yaml"]])
 def test_snakemake_lint_reports_only_the_declined_conda_lint(tmp_path, overlay):
     result = snakemake(copy_repo(tmp_path), "--lint", *overlay, check=False)

@@ -72,6 +72,7 @@ def test_reference_controllers_fly_the_whole_team(n):
         assert action.shape == (n, 2) and np.all(np.abs(action) <= 1), name
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n", TEAMS)
 def test_a_trained_team_records_and_draws_every_uav(n, tmp_path):
     cfg = team_cfg(n)

@@ -33,6 +33,7 @@ def run_cli(*args: str) -> subprocess.CompletedProcess:
     )
 
 
+@pytest.mark.slow
 def test_validate_env_on_config_yaml_writes_deterministic_json(tmp_path):
     outs = [tmp_path / "a" / "env_spec.json", tmp_path / "b" / "env_spec.json"]
     for out in outs:
@@ -84,6 +85,7 @@ def test_mismatch_fails_naming_key_values_and_section(tmp_path):
     assert list(tmp_path.iterdir()) == [bad]  # not even a temporary file
 
 
+@pytest.mark.slow
 def test_smoke_config_fails_unless_resizing_is_allowed(tmp_path):
     out = tmp_path / "env_spec.json"
     result = run_cli("--config", "config.yaml", "--config", "tests/smoke.yaml", "--out", str(out))
