@@ -102,13 +102,15 @@ def test_smoke_dag_from_scratch_again_gives_identical_bytes(smoke_dag, smoke_rep
 
 
 @pytest.mark.slow
-def test_report_embeds_the_figures(smoke_dag):
-    snakemake(smoke_dag, "--configfile", "tests/smoke.yaml", "--report", "results/smoke/report.html")
-    html = (smoke_dag / "results/smoke/report.html").read_text(errors="replace")
+def test_report_embeds_the_figures(smoke_dag, tmp_path):
+    # Written outside the shared smoke DAG: a report under results/smoke would be a new file to its fingerprint.
+    snakemake(smoke_dag, "--configfile", "tests/smoke.yaml", "--report", str(tmp_path / "report.html"))
+    html = (tmp_path / "report.html").read_text(errors="replace")
     for name in ("fig3_reward.png", "fig4_steps.png", "table1_results.md", "claims.md"):
         assert name in html
 
 
+@pytest.mark.slow
 def test_bad_config_stops_the_dag_before_any_job_naming_every_problem(tmp_path):
     repo = copy_repo(tmp_path)
     bad = "variants: [attention, transformer]\nseeds: []\nsac: {episodes: 0, batch_size: many}\n"
@@ -125,6 +127,7 @@ def test_bad_config_stops_the_dag_before_any_job_naming_every_problem(tmp_path):
     assert not (repo / "results").exists(), "no job may run on a bad config"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("extra", [[], ["paper/ten_seeds.yaml"]], ids=["paper", "ten_seeds"])
 def test_paper_dag_plans_two_training_runs_per_seed_and_scenario(tmp_path, extra):
     repo = copy_repo(tmp_path)
@@ -146,6 +149,7 @@ def test_paper_dag_plans_two_training_runs_per_seed_and_scenario(tmp_path, extra
     assert outputs and all(o.startswith(folders) for o in outputs)
 
 
+@pytest.mark.slow
 def test_cluster_profile_dry_runs(tmp_path):
     pytest.importorskip("snakemake_executor_plugin_slurm")
     repo = copy_repo(tmp_path)
