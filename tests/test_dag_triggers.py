@@ -7,7 +7,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
-from conftest import snakemake
+from conftest import built_once, snakemake, why_bytes_cannot_match
 
 from replication import config
 from replication.analysis import forest
@@ -31,7 +31,11 @@ RETRAIN = {"run_config", "validate_env", "train", "imitation", "reference", *AFT
 def planned(repo: Path, *configfiles: str, target: str | None = None) -> dict[str, int]:
     """{rule: job count} of a dry run on the smoke config plus ``configfiles`` (``all`` left out)."""
     args = ["-n", *([target] if target else []), *SMOKE, *configfiles]  # --configfile takes every word after it
-    out = snakemake(repo, *args).stdout
+    return job_counts(snakemake(repo, *args).stdout)
+
+
+def job_counts(out: str) -> dict[str, int]:
+    """{rule: job count} of a dry run's output (``all`` left out)."""
     if "Nothing to be done" in out:
         return {}
     table = out.split("Job stats:", 1)[1].split("total", 1)[0]
@@ -58,6 +62,40 @@ def done_dag(smoke_dag, tmp_path):
     repo = tmp_path / "repo"
     shutil.copytree(smoke_dag, repo, symlinks=True)
     return repo
+
+
+# Two scenarios that share the smoke runs (another bootstrap, another stats seed) and two regimes over them:
+# tight_stats' claims stand in for a replicate of the smoke regime (the same runs, another bootstrap).
+SCREENED = {"tight_stats": "stats: {bootstrap_samples: 100}\n", "other_seed": "stats: {seed: 54321}\n"}
+SCREENING = (
+    "scenarios: [tight_stats, other_seed]\n"
+    "regimes:\n  - {name: smoke, figures: results/smoke/figures, replicates: [results/smoke/figures/tight_stats]}\n"
+    "  - {name: tight_stats, figures: results/smoke/figures/tight_stats}\n"
+)
+SUMMARY = [f"results/smoke/figures/summary{name}" for name in (".csv", ".md", "_success.png", "_success.svg")]
+VERDICTS = [f"results/smoke/figures/verdicts.{ext}" for ext in ("md", "csv", "png", "svg")]
+FIRST_BUILD = "first"  # in the screened copy: the outputs as the first invocation wrote them, before they were forced
+
+
+@pytest.fixture(scope="session")
+def screened(smoke_dag, tmp_path_factory, worker_id):
+    """A copy of the finished smoke DAG that screened SCREENED in one invocation (the summary and the verdicts, whose
+    log is screening.log), then had both rules forced again (FIRST_BUILD keeps what the first run wrote); built once
+    for every xdist worker, since the summary's and the verdicts' tests need the same scenario jobs. Read-only."""
+
+    def build(repo: Path) -> None:
+        shutil.copytree(smoke_dag, repo, symlinks=True)
+        write_scenarios(repo, **SCREENED)
+        listing = overlay(repo, "screening.yaml", SCREENING)
+        # targets first: --configfile takes the rest
+        result = snakemake(repo, "-j2", *SUMMARY, *VERDICTS, *SMOKE, listing)
+        (repo / "screening.log").write_text(result.stdout + result.stderr)
+        for name in [*SUMMARY, *VERDICTS]:
+            (repo / FIRST_BUILD / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(repo / name, repo / FIRST_BUILD / name)
+        snakemake(repo, "-j2", *SUMMARY, *VERDICTS, *SMOKE, listing, "--forcerun", "summary", "verdicts")
+
+    return built_once(tmp_path_factory, worker_id, "screened", build)
 
 
 @pytest.mark.slow
@@ -88,9 +126,13 @@ def test_a_one_key_overlay_plans_exactly_the_rules_that_read_it(smoke_dag, secti
         assert plan["train"] == 4, "a changed run section retrains every run, in the same invocation"
 
 
-@pytest.mark.slow
-def test_a_finished_dag_has_nothing_to_do_and_a_forced_aggregate_writes_the_same_bytes(done_dag):
-    assert planned(done_dag) == {}
+def test_a_forced_aggregate_writes_the_same_bytes_where_no_fingerprint_holds_them(done_dag):
+    """That a finished DAG has nothing to do is test_the_peer_and_showcase_targets_stay_outside_all's first check."""
+    if why_bytes_cannot_match() is None:
+        pytest.skip(
+            "this machine is expected to give the committed fingerprint, which holds the bytes of episodes.parquet "
+            "and every figure: test_fingerprint checks them against another machine's, which a rerun here repeats"
+        )
     smoke = done_dag / "results" / "smoke"
     outputs = [smoke / "episodes.parquet", *sorted((smoke / "figures").glob("*.*"))]
     before = {path: path.read_bytes() for path in outputs}
@@ -149,13 +191,14 @@ def test_a_sac_change_retrains_every_run_in_one_invocation_beside_the_old_ones(d
     smoke = done_dag / "results" / "smoke"
     (old,) = (smoke / "runs").iterdir()
     before = {p: p.read_bytes() for p in old.rglob("*.csv")}
-    changed = overlay(done_dag, "sac.yaml", "sac: {batch_size: 16}")
+    # Seed 0 alone: both critics' runs retrain in the one invocation (the dry-run test plans all 4 of two seeds).
+    changed = overlay(done_dag, "sac.yaml", "sac: {batch_size: 16}\nseeds: [0]\n")
     # The runs and their aggregate are what a real rerun of a run section writes; the rules after them are the
     # stats test's (a real rerun to a fixed point) and the dry-run test's (all planned in one invocation).
     snakemake(done_dag, "-j2", "results/smoke/episodes.parquet", *SMOKE, changed)
     merged = config.load([done_dag / "config.yaml", done_dag / "tests" / "smoke.yaml", done_dag / changed])
     new = smoke / "runs" / config.config_hash(merged)
-    assert len(list(new.glob("*/seed*/episodes.csv"))) == 4
+    assert sorted(p.parent.parent.name for p in new.glob("*/seed*/episodes.csv")) == ["attention", "baseline"]
     assert {p: p.read_bytes() for p in old.rglob("*.csv")} == before, "a run of another config is never touched"
     episodes = pd.read_parquet(smoke / "episodes.parquet")
     new_rows = pd.read_csv(new / "baseline" / "seed0" / "episodes.csv")
@@ -188,28 +231,22 @@ def test_scenarios_run_beside_the_main_config_and_share_its_runs(done_dag):
     assert "results/smoke/figures/summary.csv" in out, "the screening summary of the named scenarios"
 
 
-@pytest.mark.slow
-def test_the_screening_summary_has_a_row_per_scenario_and_critic_and_redraws_its_chart_byte_for_byte(done_dag):
-    write_scenarios(done_dag, tight_stats="stats: {bootstrap_samples: 100}\n", other_seed="stats: {seed: 54321}\n")
-    listing = overlay(done_dag, "screening.yaml", "scenarios: [tight_stats, other_seed]\n")
-    names = ("summary.csv", "summary.md", "summary_success.png", "summary_success.svg")
-    outputs = [f"results/smoke/figures/{name}" for name in names]
-    result = snakemake(done_dag, "-j2", *outputs, *SMOKE, listing)  # targets first: --configfile takes the rest
-    assert "rule train:" not in result.stdout + result.stderr, "both scenarios share the smoke runs"
-    summary = pd.read_csv(done_dag / "results/smoke/figures/summary.csv")
-    smoke = config.load([done_dag / "config.yaml", done_dag / "tests/smoke.yaml"])
+def test_the_screening_summary_has_a_row_per_scenario_and_critic_and_redraws_its_chart_byte_for_byte(screened):
+    assert "rule train:" not in (screened / "screening.log").read_text(), "both scenarios share the smoke runs"
+    summary = pd.read_csv(screened / "results/smoke/figures/summary.csv")
+    smoke = config.load([screened / "config.yaml", screened / "tests/smoke.yaml"])
     rows = sorted(zip(summary["scenario"], summary["variant"], strict=True))
-    assert rows == sorted((s, v) for s in ("tight_stats", "other_seed") for v in smoke["variants"])
+    assert rows == sorted((s, v) for s in SCREENED for v in smoke["variants"])
     assert (summary["n_seeds"] == len(smoke["seeds"])).all() and summary["eval_success_rate"].between(0, 1).all()
-    assert (done_dag / "results/smoke/figures/summary_success.png").stat().st_size > 10_000
-    before = {name: (done_dag / name).read_bytes() for name in outputs}
-    snakemake(done_dag, "-j2", *outputs, *SMOKE, listing, "--forcerun", "summary")
-    assert {name: (done_dag / name).read_bytes() for name in outputs} == before, "the ranked chart's bytes included"
+    assert (screened / "results/smoke/figures/summary_success.png").stat().st_size > 10_000
+    forced = {name: (screened / name).read_bytes() for name in SUMMARY}
+    assert forced == {name: (screened / FIRST_BUILD / name).read_bytes() for name in SUMMARY}, "the chart's bytes too"
 
 
 def test_the_soft_return_of_every_screened_policy_is_written_on_request_only(done_dag):
-    # One scenario sharing the smoke runs: each policy is 100 held-out rollouts, the test's whole cost.
-    write_scenarios(done_dag, tight_stats="stats: {bootstrap_samples: 100}\n")
+    # One scenario sharing the smoke runs: each policy is 100 held-out rollouts, the test's whole cost, so one seed's
+    # two (a policy per critic).
+    write_scenarios(done_dag, tight_stats="stats: {bootstrap_samples: 100}\nseeds: [0]\nrecord: {seeds: [0]}\n")
     listing = overlay(done_dag, "screening.yaml", "scenarios: [tight_stats]\n")
     assert "soft_return" not in planned(done_dag, listing, target="scenarios"), "a diagnosis, asked for by its file"
     target = "results/smoke/figures/soft_return.csv"
@@ -217,7 +254,7 @@ def test_the_soft_return_of_every_screened_policy_is_written_on_request_only(don
     assert "rule train:" not in result.stdout + result.stderr, "it reads the runs the scenarios share"
     table = pd.read_csv(done_dag / target)
     smoke = config.load([done_dag / "config.yaml", done_dag / "tests/smoke.yaml"])
-    expected = {f"tight_stats/{v}/seed{k}" for v in smoke["variants"] for k in smoke["seeds"]}
+    expected = {f"tight_stats/{v}/seed0" for v in smoke["variants"]}
     assert set(table["policy"]) == expected and table["q_realised"].notna().any()
     assert (done_dag / "results/smoke/figures/soft_return.md").read_text().startswith("# Under SAC's objective")
 
@@ -246,6 +283,7 @@ def test_a_screening_with_a_control_writes_what_the_critic_adds(done_dag):
     assert table[["scenario", "control", "variant"]].values.tolist() == [["figures", "main_free", "baseline"]]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("scenario", "message"),
     [
@@ -274,27 +312,15 @@ def test_every_command_declares_the_sections_it_reads():
         assert config.config_hash(sliced, sections) == config.config_hash(cfg, sections)
 
 
-@pytest.mark.slow
-def test_verdicts_put_two_smoke_regimes_side_by_side(done_dag):
-    write_scenarios(done_dag, tight_stats="stats: {bootstrap_samples: 100}\n")
-    listing = overlay(
-        done_dag,
-        "regimes.yaml",
-        "scenarios: [tight_stats]\n"
-        # tight_stats' claims stand in for a replicate of the smoke regime (the same runs, another bootstrap)
-        "regimes:\n  - {name: smoke, figures: results/smoke/figures, replicates: [results/smoke/figures/tight_stats]}\n"
-        "  - {name: tight_stats, figures: results/smoke/figures/tight_stats}\n",
-    )
-    verdicts = [f"results/smoke/figures/verdicts.{ext}" for ext in ("md", "csv", "png", "svg")]
-    result = snakemake(done_dag, "-j2", *verdicts, *SMOKE, listing)  # targets first: --configfile takes the rest
-    assert "rule train:" not in result.stdout + result.stderr, "tight_stats shares the smoke runs"
-    long = pd.read_csv(done_dag / "results/smoke/figures/verdicts.csv")
-    claims = pd.read_csv(done_dag / "results/smoke/figures/claims.csv")
+def test_verdicts_put_two_smoke_regimes_side_by_side(screened):
+    assert "rule train:" not in (screened / "screening.log").read_text(), "tight_stats shares the smoke runs"
+    long = pd.read_csv(screened / "results/smoke/figures/verdicts.csv")
+    claims = pd.read_csv(screened / "results/smoke/figures/claims.csv")
     assert list(dict.fromkeys(long["regime"])) == ["smoke", "tight_stats"]
     assert len(long) == 2 * (len(claims) + 1) and long["claim"].iloc[0] == "heldout_success"
     main = long[long["regime"] == "smoke"].set_index("claim")
     assert (main.loc[claims["id"], "verdict"].to_numpy() == claims["verdict"].to_numpy()).all()
-    markdown = (done_dag / "results/smoke/figures/verdicts.md").read_text()
+    markdown = (screened / "results/smoke/figures/verdicts.md").read_text()
     assert "| claim | smoke | tight_stats |" in markdown
     replicated = long[long["regime"] == "smoke"].iloc[1:]
     assert set(replicated["held"]) <= {"yes", "no"} and (replicated["replicates"] == 1).all()
@@ -307,10 +333,9 @@ def test_verdicts_put_two_smoke_regimes_side_by_side(done_dag):
     assert all(list(g) == ["smoke", "tight_stats"] for _, g in plotted.groupby("claim", sort=False)["regime"])
     assert plotted[["prob_claimed", "prob_low", "prob_high"]].stack().between(0, 1).all()
     assert set(plotted["kind"]) <= set(forest.KINDS)
-    assert (done_dag / "results/smoke/figures/verdicts.png").stat().st_size > 10_000
-    before = {name: (done_dag / name).read_bytes() for name in verdicts}
-    snakemake(done_dag, "-j2", *verdicts, *SMOKE, listing, "--forcerun", "verdicts")
-    assert {name: (done_dag / name).read_bytes() for name in verdicts} == before, "the forest plot's bytes included"
+    assert (screened / "results/smoke/figures/verdicts.png").stat().st_size > 10_000
+    forced = {name: (screened / name).read_bytes() for name in VERDICTS}
+    assert forced == {name: (screened / FIRST_BUILD / name).read_bytes() for name in VERDICTS}, "the forest plot's too"
 
 
 @pytest.mark.slow
@@ -319,6 +344,6 @@ def test_the_peer_and_showcase_targets_stay_outside_all(smoke_dag):
     plan = planned(smoke_dag, target="peers")
     learners, seeds = 2, 2
     assert plan == {"peer": learners * seeds, "peer_table": 1, "peers": 1, "config_slice": 1}
-    assert planned(smoke_dag, target="showcase") == {"showcase_recording": 1, "showcase": 1}
     out = snakemake(smoke_dag, "-n", "showcase", *SMOKE).stdout
+    assert job_counts(out) == {"showcase_recording": 1, "showcase": 1}
     assert "--episodes 2 --variant attention --out results/smoke/figures/showcase_attention.rrd" in out
