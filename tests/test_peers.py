@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import torch
+from conftest import built_once
 
 from replication import cli, config
 from replication.analysis import aggregate, curves, peers, verdicts
@@ -26,13 +27,15 @@ SMOKE = ["--config", str(ROOT / "config.yaml"), "--config", str(ROOT / "tests" /
 PEER_STEPS = 300  # a few hundred env steps: past the smoke warm-up (60), so SB3 makes real gradient steps
 
 
-@pytest.fixture(scope="module")
-def peer_run(tmp_path_factory):
-    """A real sb3_sac run on the smoke config through the CLI."""
-    out = tmp_path_factory.mktemp("peer") / "sb3_sac" / "seed0"
-    argv = ["peer", *SMOKE, "--learner", "sb3_sac", "--seed", "0", "--env-steps", str(PEER_STEPS), "--out", str(out)]
-    assert cli.main(argv) == 0
-    return out
+@pytest.fixture(scope="session")
+def peer_run(tmp_path_factory, worker_id):
+    """A real sb3_sac run on the smoke config through the CLI, made once for every xdist worker. Read-only."""
+
+    def build(folder: Path) -> None:
+        argv = ["peer", *SMOKE, "--learner", "sb3_sac", "--seed", "0", "--env-steps", str(PEER_STEPS)]
+        assert cli.main([*argv, "--out", str(folder / "sb3_sac" / "seed0")]) == 0
+
+    return built_once(tmp_path_factory, worker_id, "peer_run", build) / "sb3_sac" / "seed0"
 
 
 @pytest.mark.parametrize("learner", PEER_LEARNERS)
@@ -117,6 +120,7 @@ def test_the_peer_sees_exactly_our_actor_s_rows_and_the_scaled_team_reward(smoke
             break
 
 
+@pytest.mark.slow
 def test_a_peer_run_writes_files_the_held_out_readers_accept(peer_run, smoke_cfg):
     finals = aggregate.load_final_evals([peer_run])
     assert list(finals.columns) == FINAL_EVAL_COLUMNS and set(finals["variant"]) == {"sb3_sac"}
@@ -126,6 +130,7 @@ def test_a_peer_run_writes_files_the_held_out_readers_accept(peer_run, smoke_cfg
     assert provenance.loc[0, "update_rounds"] == PEER_STEPS - smoke_cfg["sac"]["warmup_steps"]
 
 
+@pytest.mark.slow
 def test_a_peer_run_is_byte_deterministic(peer_run, tmp_path):
     argv = [
         "peer",
@@ -201,6 +206,7 @@ def test_imitation_acts_on_each_row_alone(smoke_cfg):
     torch.testing.assert_close(swapped, together.flip(0))
 
 
+@pytest.mark.slow
 def test_imitation_on_the_competent_view_flies_far_better_than_random():
     # Measured (60 held-out seeds, hidden 64 x 64, 1000 samples and steps): 0.42-0.45 over training seeds 0 and 1,
     # 0.57 at 2000; random 0.083. The threshold, 0.25, is three times random and well under what was measured.

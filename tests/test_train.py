@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from replication import config
+from replication import cli, config
 from replication.errors import CheckpointError, ConfigError, NonFiniteLoss
 from replication.learn import train
 from replication.world.env import MultiUAVEnv
@@ -27,12 +27,16 @@ def cfg():
     return config.load(SMOKE)
 
 
-def train_cli(out: Path, variant="attention", seed=0, checkpoint: Path | None = None, extra=()):
-    cmd = [sys.executable, "-m", "replication", "train", *sum((["--config", c] for c in [*SMOKE, *extra]), [])]
-    cmd += ["--variant", variant, "--seed", str(seed), "--out", str(out), "--no-progress"]
-    if checkpoint is not None:
-        cmd += ["--checkpoint", str(checkpoint)]
-    return cmd
+def train_argv(out: Path, variant="attention", seed=0, checkpoint: Path | None = None, extra=()) -> list[str]:
+    """``replication train``'s arguments for a smoke run; cli.main takes them in this process (no interpreter start)."""
+    argv = ["train", *sum((["--config", c] for c in [*SMOKE, *extra]), [])]
+    argv += ["--variant", variant, "--seed", str(seed), "--out", str(out), "--no-progress"]
+    return argv + (["--checkpoint", str(checkpoint)] if checkpoint is not None else [])
+
+
+def train_cli(*args, **kwargs) -> list[str]:
+    """The same as a command of its own process, for a test that kills it."""
+    return [sys.executable, "-m", "replication", *train_argv(*args, **kwargs)]
 
 
 @pytest.mark.parametrize("variant", ["attention", "baseline"])
@@ -62,6 +66,7 @@ def test_run_writes_the_contracted_files(tmp_path, cfg, variant):
         assert key in stored
 
 
+@pytest.mark.slow
 def test_same_config_and_seed_give_identical_bytes(tmp_path, cfg):
     train.run(cfg, "attention", 3, tmp_path / "a", progress=False)
     train.run(cfg, "attention", 3, tmp_path / "b", progress=False)
@@ -104,23 +109,24 @@ def _checkpoint_of(cfg, variant, path: Path) -> None:
     trainer.save_checkpoint(path)
 
 
-def test_checkpoint_of_another_run_is_refused_and_nothing_is_overwritten(tmp_path, cfg):
+@pytest.mark.slow
+def test_checkpoint_of_another_run_is_refused_and_nothing_is_overwritten(tmp_path, cfg, capsys):
     checkpoint, out = tmp_path / "ck.pt", tmp_path / "out"
     _checkpoint_of(cfg, "baseline", checkpoint)
     out.mkdir()
     (out / "episodes.csv").write_text("precious\n")
     before = checkpoint.read_bytes()
-    result = subprocess.run(train_cli(out, "attention", checkpoint=checkpoint), capture_output=True, text=True)
-    assert result.returncode == 2
-    assert "variant is 'baseline'" in result.stderr and "'attention'" in result.stderr
+    assert cli.main(train_argv(out, "attention", checkpoint=checkpoint)) == 2
+    stderr = capsys.readouterr().err
+    assert "variant is 'baseline'" in stderr and "'attention'" in stderr
     assert checkpoint.read_bytes() == before
     assert (out / "episodes.csv").read_text() == "precious\n"
 
     other = tmp_path / "other.yaml"
     other.write_text("sac: {gamma: 0.9}\n")
     _checkpoint_of(cfg, "attention", checkpoint)
-    result = subprocess.run(train_cli(out, checkpoint=checkpoint, extra=[str(other)]), capture_output=True, text=True)
-    assert result.returncode == 2 and "config_hash" in result.stderr
+    assert cli.main(train_argv(out, checkpoint=checkpoint, extra=[str(other)])) == 2
+    assert "config_hash" in capsys.readouterr().err
 
 
 def test_corrupt_checkpoint_is_refused(tmp_path, cfg):
@@ -161,10 +167,9 @@ def test_action_bias_of_the_wrong_length_is_refused(cfg):
         train.Trainer(bad, "attention", 0)
 
 
-def test_bad_config_fails_before_any_work(tmp_path):
+def test_bad_config_fails_before_any_work(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text("sac: {episodes: 0}\n")
-    result = subprocess.run(train_cli(tmp_path / "out", extra=[str(bad)]), capture_output=True, text=True)
-    assert result.returncode == 2
-    assert "sac.episodes: got 0, expected a value >= 1" in result.stderr
+    assert cli.main(train_argv(tmp_path / "out", extra=[str(bad)])) == 2
+    assert "sac.episodes: got 0, expected a value >= 1" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
