@@ -125,7 +125,10 @@ def describe(scores: Mapping) -> str:
 def summary_markdown(summary: pd.DataFrame) -> str:
     """The summary as a table: one row per (dataset, critic, design), training and held-out side by side."""
     wide = summary.pivot_table(
-        index=["dataset", "critic", "design"], columns="split", values=["auc", "spread_ratio", "corr"], sort=False
+        index=["dataset", "critic", "design"],
+        columns="split",
+        values=["auc", "spread_ratio", "spread_ratio_last", "corr"],
+        sort=False,
     )
     shown = [("auc", "train"), ("auc", "heldout"), ("spread_ratio", "train"), ("spread_ratio", "heldout")]
     shown += [("spread_ratio_last", "heldout"), ("corr", "heldout")]
