@@ -27,9 +27,12 @@ def add_parser(subparsers) -> None:
     p.add_argument("--config", action="append", metavar="PATH", help="config files (default config.yaml)")
     p.add_argument("--scenario", default="competent", help="whose training env is flown (default competent)")
     p.add_argument("--variants", type=_names, default=["attention", "baseline"], metavar="A,B")
-    p.add_argument("--designs", type=_names, default=["sac"], metavar="D,E+F", help="designs; a+b combines them")
+    p.add_argument(
+        "--designs", type=_names, default=["sac"], metavar="D,E+F", help="designs; a+b combines them; '' fits none"
+    )
     p.add_argument("--datasets", type=_names, default=["mix"], metavar="mix,policy")
     p.add_argument("--policy-model", metavar="MODEL", help="model.pt whose policy flies the 'policy' dataset")
+    p.add_argument("--policy-name", default="policy", metavar="NAME", help="that dataset's name in the outputs")
     p.add_argument(
         "--trained-critic",
         action="append",
@@ -121,7 +124,8 @@ def run(args: argparse.Namespace) -> int:
         else:
             behaviour = critic_bench.trained_policy(cfg, load_model(args.policy_model))
         train = critic_bench.collect(cfg, behaviour, "train", flown)
-        datasets[dataset] = (train, critic_bench.collect(cfg, behaviour, "heldout", sizes.heldout_episodes))
+        name = args.policy_name if dataset == "policy" else dataset
+        datasets[name] = (train, critic_bench.collect(cfg, behaviour, "heldout", sizes.heldout_episodes))
         print(f"{dataset}: {train.count} training episodes ({len(train.obs)} transitions) flown")
     summary, by_updates, by_data = critic_bench.run(
         cfg, args.variants, args.designs, datasets, sizes, args.data_sizes, references=not args.no_references
@@ -131,11 +135,12 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     keys = ["critic", "design", "dataset"]
     summary = _merged(out / "summary.csv", summary, [*keys, "split"], metrics.SUMMARY_COLUMNS)
-    by_updates = _merged(out / "auc_vs_updates.source.csv", by_updates, keys, metrics.UPDATES_COLUMNS)
     write_text(out / "summary.csv", source_data.text(summary))
     write_text(out / "summary.md", metrics.summary_markdown(summary))
-    source = source_data.through(by_updates, out / "auc_vs_updates.source.csv", metrics.UPDATES_COLUMNS)
-    save_figure(metrics.draw_updates(source), out / "auc_vs_updates.png", out / "auc_vs_updates.svg")
+    if len(by_updates):  # nothing was fitted when only trained critics were measured
+        by_updates = _merged(out / "auc_vs_updates.source.csv", by_updates, keys, metrics.UPDATES_COLUMNS)
+        source = source_data.through(by_updates, out / "auc_vs_updates.source.csv", metrics.UPDATES_COLUMNS)
+        save_figure(metrics.draw_updates(source), out / "auc_vs_updates.png", out / "auc_vs_updates.svg")
     if len(by_data):
         by_data = _merged(out / "auc_vs_data.source.csv", by_data, [*keys, "episodes"], metrics.DATA_COLUMNS)
         source = source_data.through(by_data, out / "auc_vs_data.source.csv", metrics.DATA_COLUMNS)
