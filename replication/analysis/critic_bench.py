@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from scipy import stats as scipy_stats
 
 from replication.outputs import DPI, FIGURE_RC
@@ -146,11 +147,19 @@ def summary_markdown(summary: pd.DataFrame) -> str:
 
 def _panels(keys: list[str], title: str) -> tuple[Figure, list]:
     with matplotlib.rc_context(FIGURE_RC):
-        fig = Figure(figsize=(4.2 * len(keys), 3.6), dpi=DPI)
+        fig = Figure(figsize=(4.2 * len(keys), 4.2), dpi=DPI)
         FigureCanvasAgg(fig)
         axes = fig.subplots(1, len(keys), squeeze=False)[0]
         fig.suptitle(title, fontsize=10)
     return fig, list(axes)
+
+
+def _legend(fig: Figure, colours: Mapping[str, tuple]) -> None:
+    """One legend of every design below the panels (each panel may show only some), then the layout."""
+    handles = [Line2D([], [], color=colour, lw=1.3, label=design) for design, colour in colours.items()]
+    fig.legend(handles=handles, loc="lower center", ncol=min(3, len(handles)), fontsize=7, frameon=False)
+    rows = math.ceil(len(handles) / 3)
+    fig.tight_layout(rect=(0, 0.05 + 0.045 * rows, 1, 1))
 
 
 def draw_updates(source: pd.DataFrame) -> Figure:
@@ -167,13 +176,11 @@ def draw_updates(source: pd.DataFrame) -> Figure:
                 for split, style in (("heldout", "-"), ("train", "--")):
                     line = part[(part["design"] == design) & (part["split"] == split)]
                     if len(line):
-                        label = design if split == "heldout" else None
-                        ax.plot(line["updates"], line["auc"], style, color=colours[design], label=label, lw=1.3)
+                        ax.plot(line["updates"], line["auc"], style, color=colours[design], lw=1.3)
             ax.axhline(0.5, color="grey", lw=0.8, ls=":")
             ax.set(title=f"{critic} critic, {dataset} data", xlabel="critic updates", ylim=(0.0, 1.02))
             ax.set_ylabel("AUC (dashed: training layouts)")
-        axes[0].legend(fontsize=7, loc="lower right")
-        fig.tight_layout()
+        _legend(fig, colours)
     return fig
 
 
@@ -188,11 +195,10 @@ def draw_data(source: pd.DataFrame) -> Figure:
             part = source[(source["dataset"] == dataset) & (source["critic"] == critic)]
             for design in designs:
                 line = part[part["design"] == design].sort_values("episodes")
-                ax.plot(line["episodes"], line["auc"], "o-", color=colours[design], label=design, lw=1.3, ms=3)
+                ax.plot(line["episodes"], line["auc"], "o-", color=colours[design], lw=1.3, ms=3)
             ax.axhline(0.5, color="grey", lw=0.8, ls=":")
             ax.set_xscale("log")
             ax.set(title=f"{critic} critic, {dataset} data", xlabel="training episodes", ylim=(0.0, 1.02))
             ax.set_ylabel("held-out AUC")
-        axes[0].legend(fontsize=7, loc="lower right")
-        fig.tight_layout()
+        _legend(fig, colours)
     return fig
