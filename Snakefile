@@ -67,7 +67,9 @@ rule scenarios:
 rule redraw:
     log:
         f"{LOGS}/redraw.log",
-    threads: workflow.cores  # its figures are drawn in parallel: one worker process per core it is given
+    # Its figures are drawn in parallel, one worker process per thread; snakemake gives a local run at most its
+    # --cores. Not workflow.cores: an executor that sets no --cores (the SLURM profile) refuses a workflow that reads it.
+    threads: 2
     shell:
         "python -m replication redraw --jobs {threads} figures > {log} 2>&1"
 
