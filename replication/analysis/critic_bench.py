@@ -11,7 +11,7 @@ terminated episodes; Q - G per ending over the last 3 steps.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import matplotlib
 import numpy as np
@@ -162,43 +162,46 @@ def _legend(fig: Figure, colours: Mapping[str, tuple]) -> None:
     fig.tight_layout(rect=(0, 0.05 + 0.045 * rows, 1, 1))
 
 
-def draw_updates(source: pd.DataFrame) -> Figure:
-    """Held-out (solid) and training (dashed) AUC against updates, one panel per (dataset, critic), a line per design:
-    a gap that opens as the updates go on is a critic memorising the training layouts."""
+def _draw(source: pd.DataFrame, title: str, plot: Callable, xlabel: str, ylabel: str, log_x: bool = False) -> Figure:
+    """One panel per (dataset, critic), ``plot(ax, rows of one design, colour)`` per design, one legend below."""
     keys = sorted({(d, c) for d, c in zip(source["dataset"], source["critic"], strict=True)})
     designs = sorted(source["design"].unique())
     colours = dict(zip(designs, matplotlib.colormaps["tab10"].colors, strict=False))
     with matplotlib.rc_context(FIGURE_RC):
-        fig, axes = _panels([f"{d}/{c}" for d, c in keys], "Critic bench: does Q rank a success above a crash?")
+        fig, axes = _panels([f"{d}/{c}" for d, c in keys], title)
         for ax, (dataset, critic) in zip(axes, keys, strict=True):
             part = source[(source["dataset"] == dataset) & (source["critic"] == critic)]
             for design in designs:
-                for split, style in (("heldout", "-"), ("train", "--")):
-                    line = part[(part["design"] == design) & (part["split"] == split)]
-                    if len(line):
-                        ax.plot(line["updates"], line["auc"], style, color=colours[design], lw=1.3)
+                plot(ax, part[part["design"] == design], colours[design])
             ax.axhline(0.5, color="grey", lw=0.8, ls=":")
-            ax.set(title=f"{critic} critic, {dataset} data", xlabel="critic updates", ylim=(0.0, 1.02))
-            ax.set_ylabel("AUC (dashed: training layouts)")
+            if log_x:
+                ax.set_xscale("log")
+            ax.set(title=f"{critic} critic, {dataset} data", xlabel=xlabel, ylim=(0.0, 1.02))
+            ax.set_ylabel(ylabel)
         _legend(fig, colours)
     return fig
+
+
+def draw_updates(source: pd.DataFrame) -> Figure:
+    """Held-out (solid) and training (dashed) AUC against updates, one panel per (dataset, critic), a line per design:
+    a gap that opens as the updates go on is a critic memorising the training layouts."""
+
+    def plot(ax, rows: pd.DataFrame, colour) -> None:
+        for split, style in (("heldout", "-"), ("train", "--")):
+            line = rows[rows["split"] == split]
+            if len(line):
+                ax.plot(line["updates"], line["auc"], style, color=colour, lw=1.3)
+
+    title = "Critic bench: does Q rank a success above a crash?"
+    return _draw(source, title, plot, "critic updates", "AUC (dashed: training layouts)")
 
 
 def draw_data(source: pd.DataFrame) -> Figure:
     """Held-out AUC against the training episodes fitted, one panel per (dataset, critic), a line per design."""
-    keys = sorted({(d, c) for d, c in zip(source["dataset"], source["critic"], strict=True)})
-    designs = sorted(source["design"].unique())
-    colours = dict(zip(designs, matplotlib.colormaps["tab10"].colors, strict=False))
-    with matplotlib.rc_context(FIGURE_RC):
-        fig, axes = _panels([f"{d}/{c}" for d, c in keys], "Critic bench: held-out AUC against data")
-        for ax, (dataset, critic) in zip(axes, keys, strict=True):
-            part = source[(source["dataset"] == dataset) & (source["critic"] == critic)]
-            for design in designs:
-                line = part[part["design"] == design].sort_values("episodes")
-                ax.plot(line["episodes"], line["auc"], "o-", color=colours[design], lw=1.3, ms=3)
-            ax.axhline(0.5, color="grey", lw=0.8, ls=":")
-            ax.set_xscale("log")
-            ax.set(title=f"{critic} critic, {dataset} data", xlabel="training episodes", ylim=(0.0, 1.02))
-            ax.set_ylabel("held-out AUC")
-        _legend(fig, colours)
-    return fig
+
+    def plot(ax, rows: pd.DataFrame, colour) -> None:
+        line = rows.sort_values("episodes")
+        ax.plot(line["episodes"], line["auc"], "o-", color=colour, lw=1.3, ms=3)
+
+    title = "Critic bench: held-out AUC against data"
+    return _draw(source, title, plot, "training episodes", "held-out AUC", log_x=True)

@@ -313,6 +313,12 @@ def _rows(key: dict, scores: Mapping[str, Mapping], episodes: int, updates: int,
     return [metrics.row({**key, "split": s}, episodes, updates, v, round(seconds, 1)) for s, v in scores.items()]
 
 
+def _at_end(curve: list[dict]) -> dict[str, dict]:
+    """The scores by split at a fit's last update: the curve's final points, which already measured them."""
+    last = curve[-1]["updates"]
+    return {point["split"]: point for point in curve if point["updates"] == last}
+
+
 def _q_scores(agent: SAC, splits: Mapping[str, Episodes]) -> dict[str, dict]:
     return {split: metrics.measure(predict(agent, data), data) for split, data in splits.items()}
 
@@ -349,16 +355,15 @@ def run(
             for design in designs:
                 key = {"critic": variant, "design": design, "dataset": dataset}
                 started = time.perf_counter()
-                agent, curve = fit_td(cfg, variant, design, train, heldout, sizes)
+                _, curve = fit_td(cfg, variant, design, train, heldout, sizes)
                 seconds = time.perf_counter() - started
-                summary += _rows(key, _q_scores(agent, splits), train.count, sizes.updates, seconds)
+                summary += _rows(key, _at_end(curve), train.count, sizes.updates, seconds)
                 by_updates += [{**key, **point} for point in curve]
                 progress(f"{dataset} {variant} {design}: held-out {metrics.describe(curve[-1])} ({seconds:.0f} s)")
                 for episodes in data_sizes:
                     subset = pool.first(episodes)
-                    fitted, _ = fit_td(cfg, variant, design, subset, heldout, once)
-                    held_out = metrics.measure(predict(fitted, heldout), heldout)
-                    by_data.append({**key, "episodes": subset.count, **held_out})
+                    _, points = fit_td(cfg, variant, design, subset, heldout, once)
+                    by_data.append({**key, "episodes": subset.count, **_at_end(points)["heldout"]})
             if references:
                 started = time.perf_counter()
                 mc = fit_monte_carlo(cfg, variant, train, sizes)

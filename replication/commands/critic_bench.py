@@ -14,10 +14,6 @@ DEFAULT_OUT = "figures/critic_bench"
 DATASETS = ("mix", "policy")
 
 
-def _split(token: str) -> tuple[str, str, str]:
-    return token.partition(":")
-
-
 def _names(text: str) -> list[str]:
     return [t for t in text.split(",") if t]
 
@@ -130,7 +126,8 @@ def run(args: argparse.Namespace) -> int:
     summary, by_updates, by_data = critic_bench.run(
         cfg, args.variants, args.designs, datasets, sizes, args.data_sizes, references=not args.no_references
     )
-    trained = [critic_bench.measure_trained(load_model(m), n, datasets) for n, _, m in map(_split, args.trained_critic)]
+    named = [token.partition(":") for token in args.trained_critic]
+    trained = [critic_bench.measure_trained(load_model(model), name, datasets) for name, _, model in named]
     summary = pd.concat([summary, *trained], ignore_index=True)
     out = Path(args.out)
     keys = ["critic", "design", "dataset"]
