@@ -11,7 +11,9 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
+import traceback
 from collections.abc import Callable
 from pathlib import Path
 
@@ -220,8 +222,55 @@ def _env(repo: Path) -> dict[str, str]:
 
 
 def snakemake(repo: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    cmd = [sys.executable, "-m", "snakemake", *args]
-    result = subprocess.run(cmd, cwd=repo, capture_output=True, text=True, env=_env(repo))
+    """``snakemake *args`` in ``repo`` with that copy's package, as ``python -m snakemake`` runs it: its exit status,
+    stdout and stderr; a failure fails the test unless ``check`` is false."""
+    run = _snakemake_forked if hasattr(os, "fork") else _snakemake_process
+    result = run(repo, list(args))
     if check and result.returncode != 0:
         pytest.fail(f"snakemake {' '.join(args)} failed:\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}")
     return result
+
+
+def _snakemake_process(repo: Path, args: list[str]) -> subprocess.CompletedProcess:
+    cmd = [sys.executable, "-m", "snakemake", *args]
+    return subprocess.run(cmd, cwd=repo, capture_output=True, text=True, env=_env(repo))
+
+
+def _snakemake_forked(repo: Path, args: list[str]) -> subprocess.CompletedProcess:
+    """``snakemake.cli.main(args)`` in a child forked from this test process, which imports snakemake once: a fresh
+    ``python -m snakemake`` spends about 1.5 of its 2.5 CPU seconds importing it, and the suite starts ~60. The child
+    sees what a fresh process would: ``repo`` as its folder, environment and first import path, the copy's package
+    imported anew (so a change made in the copy is the code that runs), and its own stdout and stderr files."""
+    import snakemake.cli
+    import snakemake.workflow
+
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        pid = os.fork()
+        if pid == 0:  # the child: never returns into pytest
+            code = 1
+            try:
+                os.dup2(out.fileno(), 1)
+                os.dup2(err.fileno(), 2)
+                sys.stdout, sys.stderr = (open(fd, "w", closefd=False) for fd in (1, 2))  # noqa: SIM115
+                os.chdir(repo)
+                os.environ.update(_env(repo))
+                for name in [m for m in sys.modules if m == "replication" or m.startswith("replication.")]:
+                    del sys.modules[name]
+                sys.path.insert(0, str(repo))
+                sys.argv = [str(Path(snakemake.__file__).with_name("__main__.py")), *args]  # as `python -m` sets it
+                snakemake.workflow.Workflow._rundir = str(repo)  # read from the folder at snakemake's import
+                snakemake.cli.main(args)
+            except SystemExit as stop:
+                code = stop.code if isinstance(stop.code, int) else 0 if stop.code is None else 1
+            except BaseException:
+                traceback.print_exc()
+            finally:
+                sys.stdout.flush()
+                sys.stderr.flush()
+                os._exit(code)
+        _, status = os.waitpid(pid, 0)
+        out.seek(0)
+        err.seek(0)
+        return subprocess.CompletedProcess(
+            ["snakemake", *args], os.waitstatus_to_exitcode(status), out.read().decode(), err.read().decode()
+        )
