@@ -74,11 +74,6 @@ def built_once(tmp_path_factory, worker_id: str, name: str, build: Callable[[Pat
 
 # Tests that read a smoke DAG build wait minutes for it: they are slow, so the fast tier (-m "not slow") starts none.
 DAG_FIXTURES = ("smoke_dag", "smoke_replay", "smoke_runs", "runs")
-# Slow tests whose module carries no marker for them (the redraw of every committed figure, and two more redraws).
-SLOW_BY_NAME = (
-    "test_redraw.py::test_every_committed_figure_is_what_its_source_draws",
-    "test_redraw.py::test_a_folder_without_source_data_and_a_bad_source_file_are_refused_in_one_line",
-)
 
 
 @pytest.hookimpl(tryfirst=True)
@@ -91,7 +86,7 @@ def pytest_collection_modifyitems(items):
     """
     needs_dag = [any(name in item.fixturenames for name in DAG_FIXTURES) for item in items]
     for item, waits in zip(items, needs_dag, strict=True):
-        if waits or item.nodeid.endswith(SLOW_BY_NAME):
+        if waits:
             item.add_marker(pytest.mark.slow)
     free = [item for item, waits in zip(items, needs_dag, strict=True) if not waits]
     waiting = [item for item, waits in zip(items, needs_dag, strict=True) if waits]

@@ -1,6 +1,7 @@
 """The critic bench (issue 44): its quick size end to end through the CLI, its metrics on hand-made cases, its
 layouts, and that it fits the critic with training's own critic step."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -18,7 +19,8 @@ from replication.learn.train import eval_env_seeds
 def quick_bench(tmp_path_factory):
     """``critic-bench --quick`` of two designs and the data curve, both critics, into a fresh folder."""
     out = tmp_path_factory.mktemp("critic_bench")
-    argv = ["critic-bench", "--quick", "--designs", "sac,collision+terminal25", "--data-sizes", "6,24", "--out"]
+    argv = ["critic-bench", "--quick", "--designs", "sac,collision+terminal25", "--data-sizes", "6,24"]
+    argv += ["--exact-rollouts", "2", "--out"]
     assert cli.main([*argv, str(out)]) == 0
     return out
 
@@ -33,6 +35,10 @@ def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_
         for design in ("sac", "collision+terminal25", "monte_carlo"):
             assert {(critic, design, "train"), (critic, design, "heldout")} <= keys
     assert {("per_uav", "classifier", "train"), ("per_uav", "classifier", "heldout")} <= keys
+    exact = summary[summary["design"] == "exact_q"]
+    assert list(zip(exact["critic"], exact["split"], strict=True)) == [("behaviour", "heldout")]
+    assert (exact["episodes"] == critic_bench.QUICK.heldout_episodes).all()
+    summary = summary[summary["design"] != "exact_q"]
     assert (summary["episodes"] == critic_bench.QUICK.train_episodes).all()
     assert summary["auc"].dropna().between(0, 1).all() and summary["auc"].notna().any()
     for stem, columns in (("auc_vs_updates", metrics.UPDATES_COLUMNS), ("auc_vs_data", metrics.DATA_COLUMNS)):
@@ -46,8 +52,22 @@ def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_
 
 def test_a_second_call_replaces_its_own_rows_and_keeps_the_others(quick_bench):
     before = pd.read_csv(quick_bench / "summary.csv")
-    assert cli.main(["critic-bench", "--quick", "--variants", "baseline", "--designs", "sac", "--no-references",
-                     "--out", str(quick_bench)]) == 0
+    assert (
+        cli.main(
+            [
+                "critic-bench",
+                "--quick",
+                "--variants",
+                "baseline",
+                "--designs",
+                "sac",
+                "--no-references",
+                "--out",
+                str(quick_bench),
+            ]
+        )
+        == 0
+    )
     after = pd.read_csv(quick_bench / "summary.csv")
     assert len(after) == len(before)
     key = ["critic", "design", "dataset", "split"]
@@ -147,3 +167,18 @@ def test_a_trained_critic_is_measured_on_the_episodes_its_own_policy_flies(tmp_p
     trained = summary[summary["design"] == "trained_sac"]
     assert list(trained["split"]) == ["heldout"] and list(trained["dataset"]) == ["policy"]
     assert trained["auc"].notna().all()
+
+
+def test_the_exact_reference_replays_each_episode_and_scores_the_last_step_as_its_realised_return():
+    cfg = config.scenario_config(config.load(["config.yaml"]), "competent")
+    behaviour = critic_bench.controller_mix(cfg)
+    data = critic_bench.collect(cfg, behaviour, "heldout", 6)
+    q = critic_bench.exact_q(cfg, behaviour, data, "heldout", 2)
+    decided = (data.ending != metrics.OTHER).any(axis=1)[:, None] & (data.steps_to_end < metrics.LAST_STEPS)[:, None]
+    assert decided.any() and np.isfinite(q[np.broadcast_to(decided, q.shape)]).all()
+    assert np.isnan(q[~np.broadcast_to(decided, q.shape)]).all()
+    last = np.broadcast_to((data.steps_to_end == 0)[:, None] & decided, q.shape)
+    assert np.allclose(q[last], data.returns[last], rtol=1e-6, atol=1e-6)  # (o, a) decides the last return
+    moved = dataclasses.replace(data, action=data.action[::-1].copy())  # actions that were not flown there
+    with pytest.raises(RuntimeError, match="left the flown path"):
+        critic_bench.exact_q(cfg, behaviour, moved, "heldout", 1)

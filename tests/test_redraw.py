@@ -21,6 +21,7 @@ def _redraw(*args, cwd=ROOT) -> subprocess.CompletedProcess:
     )
 
 
+@pytest.mark.slow
 def test_every_committed_figure_is_what_its_source_draws(tmp_path):
     repo = copy_repo(tmp_path)
     snakemake(repo, "-j2", "redraw")  # no results/ in the copy: nothing trained
@@ -74,6 +75,7 @@ def test_in_workers_a_stale_copy_of_a_figure_drawn_once_is_named_and_redrawn_to_
     assert redraw.check(figures, jobs=2) == []
 
 
+@pytest.mark.slow
 def test_a_folder_without_source_data_and_a_bad_source_file_are_refused_in_one_line(tmp_path):
     (tmp_path / "old").mkdir()
     shutil.copy(ROOT / "figures" / "competent" / "fig3_reward.png", tmp_path / "old" / "fig3_reward.png")

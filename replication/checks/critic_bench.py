@@ -4,8 +4,9 @@ A behaviour (the scripted or the straight controller, half the episodes each, or
 training's noise and pulses on seeded training layouts; every UAV's realised discounted return G is recorded. The
 critic is fitted exactly as SAC's training fits it (``replication.learn.critic_step``: the same sampling, target and
 loss), with the behaviour's next action in place of the policy's and no entropy term, and then compared with G on
-those layouts and on disjoint held-out ones. References: the same critic regressed on G (Monte Carlo) and a per-UAV
-classifier of "this step ends in an obstacle crash" on (o_i, a_i). Metrics: ``replication.analysis.critic_bench``.
+those layouts and on disjoint held-out ones. References: the same critic regressed on G (Monte Carlo), a per-UAV
+classifier of "this step ends in an obstacle crash" on (o_i, a_i), and on request the behaviour's own Q by rollouts
+(``exact_q``: what an exact critic would score). Metrics: ``replication.analysis.critic_bench``.
 """
 
 from __future__ import annotations
@@ -308,6 +309,59 @@ def safety_score(model: CrashClassifier, data: Episodes) -> np.ndarray:
     return -torch.sigmoid(model(torch.from_numpy(data.obs), torch.from_numpy(data.action))).numpy().astype(np.float64)
 
 
+def exact_q(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int) -> np.ndarray:
+    """Q of the behaviour itself, Q^b(o_t, a_t) (T, N), estimated by ``rollouts`` continuations from each of the last
+    ``LAST_STEPS`` steps of every episode that ends in a success or a crash (NaN elsewhere): each replays the episode
+    from its layout with the actions flown (checked against the observations), flies a_t, then the behaviour with
+    fresh noise to the episode's end (a continuation cut by the step limit keeps the return it had). What an exact
+    critic scores there, so its spread ratio is the most the metric allows: below 1 where the noise still decides
+    the outcome. (The env is replayed, not copied: its state arrays are views, which a deep copy would part.)"""
+    env = uav_env_factory(cfg)()
+    per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
+    gamma, scale = cfg["sac"]["gamma"], cfg["sac"]["reward_scale"]
+    seeds = layouts(split, data.count)
+    out = np.full(data.returns.shape, np.nan)
+    with torch.random.fork_rng():  # a policy's own sampling draws from torch: the bench's fits stay as they were
+        for k in range(data.count):
+            rows = np.flatnonzero(data.episode == k)
+            if (data.ending[rows[-1]] == metrics.OTHER).all():
+                continue
+            for t in np.flatnonzero(data.steps_to_end[rows] < metrics.LAST_STEPS):
+                returns = []
+                for r in range(rollouts):
+                    _replay(env, seeds[k], data, rows[: t + 1], f"critic bench {split} episode {k}")
+                    rng = np.random.default_rng(derive_seed(2, f"critic_bench_{split}_rollout", k, t, r))
+                    torch.manual_seed(derive_seed(2, f"critic_bench_{split}_rollout_torch", k, t, r))
+                    returns.append(_continuation(env, data.action[rows[t]], behaviour, k, rng, gamma, per_agent))
+                g = np.mean(returns, axis=0) * scale
+                out[rows[t]] = g if per_agent else np.full(out.shape[1], g)
+    return out
+
+
+def _replay(env, env_seed: int, data: Episodes, rows: np.ndarray, name: str) -> None:
+    """``env`` reset to the layout and flown by the recorded actions of ``rows`` but the last, to its observation."""
+    obs, _ = env.reset(seed=env_seed)
+    for step, row in enumerate(rows):
+        if not np.array_equal(obs, data.obs[row]):
+            raise RuntimeError(f"{name}: the replay left the flown path at step {step}")
+        if step < len(rows) - 1:
+            obs = env.step(data.action[row])[0]
+
+
+def _continuation(
+    env, action: np.ndarray, behaviour: Behaviour, episode: int, rng: np.random.Generator, gamma: float, per_agent: bool
+) -> np.ndarray:
+    """sum_j gamma^j r_{t+j} (unscaled) of one continuation: ``action`` first, then ``behaviour`` to the end."""
+    total, discount = 0.0, 1.0
+    while True:
+        obs, reward, terminated, truncated, info = env.step(action)
+        total = total + discount * np.asarray(info["agent_rewards"] if per_agent else reward, dtype=np.float64)
+        if terminated or truncated:
+            return total
+        discount *= gamma
+        action = behaviour(obs, episode, rng)
+
+
 def _rows(key: dict, scores: Mapping[str, Mapping], episodes: int, updates: int, seconds: float) -> list[dict]:
     """Summary rows of one fit: ``scores`` by split."""
     return [metrics.row({**key, "split": s}, episodes, updates, v, round(seconds, 1)) for s, v in scores.items()]
@@ -330,6 +384,18 @@ def measure_trained(agent: SAC, name: str, datasets: Mapping[str, tuple[Episodes
         key = {"critic": agent.variant, "design": name, "dataset": dataset}
         rows += _rows(key, _q_scores(agent, {"heldout": heldout}), 0, 0, 0.0)
     return pd.DataFrame(rows)
+
+
+def measure_exact(
+    cfg: Mapping, behaviour: Behaviour, dataset: str, heldout: Episodes, rollouts: int
+) -> tuple[pd.DataFrame, float]:
+    """The reference ``exact_q`` (critic ``behaviour``): the behaviour's own Q by rollouts, measured on a dataset's
+    held-out episodes; with the seconds it took."""
+    started = time.perf_counter()
+    scores = {"heldout": metrics.measure(exact_q(cfg, behaviour, heldout, "heldout", rollouts), heldout)}
+    seconds = time.perf_counter() - started
+    key = {"critic": "behaviour", "design": "exact_q", "dataset": dataset}
+    return pd.DataFrame(_rows(key, scores, heldout.count, 0, seconds)), seconds
 
 
 def run(

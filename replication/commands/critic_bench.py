@@ -41,6 +41,13 @@ def add_parser(subparsers) -> None:
     p.add_argument("--updates", type=int, help="critic updates per fit (default 8000)")
     p.add_argument("--data-sizes", type=lambda t: [int(x) for x in _names(t)], default=[], metavar="100,400,...")
     p.add_argument("--no-references", action="store_true", help="skip the Monte Carlo and classifier references")
+    p.add_argument(
+        "--exact-rollouts",
+        type=int,
+        default=0,
+        metavar="K",
+        help="also measure the behaviour's own Q, by K rollouts from each of the last steps (default 0: not)",
+    )
     p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR")
     p.set_defaults(func=run)
 
@@ -68,6 +75,8 @@ def _check(args: argparse.Namespace) -> None:
     for size in args.data_sizes:
         if not 2 <= size <= MAX_DATA_SIZE:
             raise ConfigError(f"--data-sizes: got {size}, expected episode counts from 2 to {MAX_DATA_SIZE}")
+    if args.exact_rollouts < 0:
+        raise ConfigError(f"--exact-rollouts: got {args.exact_rollouts}, expected a count of rollouts (0: none)")
     for flag in ("train_episodes", "updates"):
         value = getattr(args, flag)
         if value is not None and value < 1:
@@ -75,6 +84,7 @@ def _check(args: argparse.Namespace) -> None:
 
 
 MAX_DATA_SIZE = 6400  # episodes: the issue's data curve runs from 100 to 6 400
+
 
 def _merged(path, new, keys: list[str], columns: list[str]):
     """The rows of ``new`` plus those already at ``path`` whose ``keys`` ``new`` does not have."""
@@ -113,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
     )
     torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
     flown = max([sizes.train_episodes, *args.data_sizes])
-    datasets = {}
+    datasets, behaviours = {}, {}
     for dataset in args.datasets:
         if dataset == "mix":
             behaviour = critic_bench.controller_mix(cfg)
@@ -122,13 +132,22 @@ def run(args: argparse.Namespace) -> int:
         train = critic_bench.collect(cfg, behaviour, "train", flown)
         name = args.policy_name if dataset == "policy" else dataset
         datasets[name] = (train, critic_bench.collect(cfg, behaviour, "heldout", sizes.heldout_episodes))
+        behaviours[name] = behaviour
         print(f"{dataset}: {train.count} training episodes ({len(train.obs)} transitions) flown")
     summary, by_updates, by_data = critic_bench.run(
         cfg, args.variants, args.designs, datasets, sizes, args.data_sizes, references=not args.no_references
     )
     named = [token.partition(":") for token in args.trained_critic]
     trained = [critic_bench.measure_trained(load_model(model), name, datasets) for name, _, model in named]
-    summary = pd.concat([summary, *trained], ignore_index=True)
+    exact = []
+    for name, (_, heldout) in datasets.items() if args.exact_rollouts else ():
+        rows, seconds = critic_bench.measure_exact(cfg, behaviours[name], name, heldout, args.exact_rollouts)
+        exact.append(rows)
+        print(
+            f"{name} behaviour exact_q ({args.exact_rollouts} rollouts): held-out {metrics.describe(rows.iloc[0])}"
+            f" ({seconds:.0f} s)"
+        )
+    summary = pd.concat([summary, *trained, *exact], ignore_index=True)
     out = Path(args.out)
     keys = ["critic", "design", "dataset"]
     summary = _merged(out / "summary.csv", summary, [*keys, "split"], metrics.SUMMARY_COLUMNS)
