@@ -74,3 +74,6 @@ sac.collision_critic: {value: none, section: "§3.4", scope: training, note: "on
 sac.completion_critic: {value: none, section: "§3.4", scope: training, note: "one critic pair fits the whole reward", optional: true}
 sac.critic_mirror: {value: false, section: "§3.4", scope: training, note: "the critic learns from the transitions as flown", optional: true}
 sac.critic_weight_decay: {value: 0, section: "§4.1", scope: training, note: "the critic's optimiser has no weight decay", optional: true}
+sac.critic_value_bins: {value: 0, section: "§4.1", scope: training, note: "Q is regressed by MSE (no histogram)", optional: true}
+sac.critic_value_min: {value: -10, section: "§4.1", scope: training, note: "read only with critic_value_bins > 0", optional: true}
+sac.critic_value_max: {value: 30, section: "§4.1", scope: training, note: "read only with critic_value_bins > 0", optional: true}

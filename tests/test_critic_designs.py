@@ -175,6 +175,39 @@ def test_weight_decay_makes_the_critic_s_optimiser_adamw_and_leaves_the_actor_s_
     assert type(SAC("baseline", N, OBS, ACT, SACParams(hidden_sizes=(16,))).critic_optimizer) is torch.optim.Adam
 
 
+@pytest.mark.parametrize("variant", ["attention", "baseline"])
+def test_a_histogram_critic_reads_q_as_its_mean_fits_a_target_by_hl_gauss_and_saves_its_support(tmp_path, variant):
+    from replication.learn.model import load_model, save_model
+
+    params = SACParams(
+        hidden_sizes=(16, 16), critic_value_bins=41, critic_value_min=-5.0, critic_value_max=15.0, critic_lr=3e-3
+    )
+    torch.manual_seed(0)
+    agent = SAC(variant, N, OBS, ACT, params)
+    obs, act, reward, next_obs, terminated = _batch()
+    logits = agent.critic(obs, act)[0]
+    assert logits.shape == (2, 16, N, 41)
+    histogram = agent.value_histogram
+    assert torch.allclose(agent.q(obs, act), torch.softmax(logits, -1) @ histogram.centres)
+    # A target spread over the bins: its own histogram's mean is the target, inside the range and clipped outside.
+    y = torch.tensor([[-7.0, 0.3, 9.9]])
+    probs = torch.special.ndtr((histogram.edges - y.clamp(-5, 15)[..., None]) / histogram.sigma).diff(dim=-1)
+    mean = (probs / probs.sum(-1, keepdim=True)) @ histogram.centres
+    assert mean[0, 1:].tolist() == pytest.approx([0.3, 9.9], abs=1e-3) and mean[0, 0] < -4.4
+    terminal = torch.ones(16)  # a terminal batch: the target is the scaled reward itself, 0 or 4 here
+    reward = torch.where(torch.arange(16)[:, None] < 8, 0.0, 16.0).expand(16, N)
+    for _ in range(400):
+        agent.update_critic(obs, act, reward, next_obs, terminal)
+    assert torch.allclose(agent.q(obs, act), params.reward_scale * reward, atol=0.1)
+    save_model(tmp_path / "model.pt", agent, "0" * 16)
+    loaded = load_model(tmp_path / "model.pt")
+    assert (loaded.params.critic_value_min, loaded.params.critic_value_max) == (-5.0, 15.0) and torch.equal(
+        loaded.q(obs, act), agent.q(obs, act)
+    )
+    with pytest.raises(ConfigError, match="sac.critic_value_bins"):
+        SAC(variant, N, OBS, ACT, SACParams(hidden_sizes=(16, 16), critic_value_bins=1))
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("variant", ["attention", "baseline"])
 def test_every_critic_design_at_once_trains_at_smoke_size_and_resumes_byte_for_byte(tmp_path, variant):
@@ -185,6 +218,7 @@ def test_every_critic_design_at_once_trains_at_smoke_size_and_resumes_byte_for_b
         "completion_critic": "critic",
         "critic_mirror": True,
         "critic_weight_decay": 0.1,
+        "critic_value_bins": 21,
         "reward_assignment": "per_agent",
         "episodes": 6,
     }

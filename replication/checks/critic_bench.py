@@ -42,6 +42,7 @@ DESIGNS: dict[str, dict] = {
     "completion_own": {"completion_critic": "own"},
     "mirror": {"critic_mirror": True},
     "decay": {"critic_weight_decay": 0.1},
+    "hl_gauss": {"critic_value_bins": 81},  # over the default range [-10, 30]: bins half a unit wide
     "layer_norm": {"critic_layer_norm": True},
 }
 REFERENCES = ("monte_carlo", "classifier")  # fits that are not SAC's: what the critic's inputs allow

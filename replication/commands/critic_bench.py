@@ -99,6 +99,38 @@ def _merged(path, new, keys: list[str], columns: list[str]):
     return pd.concat([old[(kept["_merge"] == "left_only").to_numpy()], new[columns]], ignore_index=True)
 
 
+def _datasets(args: argparse.Namespace, cfg, sizes) -> tuple[dict, dict]:
+    """({name: (training episodes, held-out episodes)}, {name: the behaviour that flew them}) of every dataset."""
+    from replication.checks import critic_bench
+    from replication.learn.model import load_model
+
+    flown = max([sizes.train_episodes, *args.data_sizes])
+    datasets, behaviours = {}, {}
+    for dataset in args.datasets:
+        if dataset == "mix":
+            behaviour = critic_bench.controller_mix(cfg)
+        else:
+            behaviour = critic_bench.trained_policy(cfg, load_model(args.policy_model))
+        train = critic_bench.collect(cfg, behaviour, "train", flown)
+        name = args.policy_name if dataset == "policy" else dataset
+        datasets[name] = (train, critic_bench.collect(cfg, behaviour, "heldout", sizes.heldout_episodes))
+        behaviours[name] = behaviour
+        print(f"{dataset}: {train.count} training episodes ({len(train.obs)} transitions) flown")
+    return datasets, behaviours
+
+
+def _exact_rows(cfg, behaviour, name: str, heldout, rollouts: int):
+    """The ``exact_q`` reference's summary rows for one dataset, reported as they are measured."""
+    from replication.analysis import critic_bench as metrics
+    from replication.checks import critic_bench
+
+    rows, seconds = critic_bench.measure_exact(cfg, behaviour, name, heldout, rollouts)
+    print(
+        f"{name} behaviour exact_q ({rollouts} rollouts): held-out {metrics.describe(rows.iloc[0])} ({seconds:.0f} s)"
+    )
+    return rows
+
+
 def run(args: argparse.Namespace) -> int:
     import dataclasses
     from pathlib import Path
@@ -122,31 +154,14 @@ def run(args: argparse.Namespace) -> int:
         **({"updates": args.updates, "curve_every": max(1, args.updates // 8)} if args.updates else {}),
     )
     torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
-    flown = max([sizes.train_episodes, *args.data_sizes])
-    datasets, behaviours = {}, {}
-    for dataset in args.datasets:
-        if dataset == "mix":
-            behaviour = critic_bench.controller_mix(cfg)
-        else:
-            behaviour = critic_bench.trained_policy(cfg, load_model(args.policy_model))
-        train = critic_bench.collect(cfg, behaviour, "train", flown)
-        name = args.policy_name if dataset == "policy" else dataset
-        datasets[name] = (train, critic_bench.collect(cfg, behaviour, "heldout", sizes.heldout_episodes))
-        behaviours[name] = behaviour
-        print(f"{dataset}: {train.count} training episodes ({len(train.obs)} transitions) flown")
+    datasets, behaviours = _datasets(args, cfg, sizes)
     summary, by_updates, by_data = critic_bench.run(
         cfg, args.variants, args.designs, datasets, sizes, args.data_sizes, references=not args.no_references
     )
     named = [token.partition(":") for token in args.trained_critic]
     trained = [critic_bench.measure_trained(load_model(model), name, datasets) for name, _, model in named]
-    exact = []
-    for name, (_, heldout) in datasets.items() if args.exact_rollouts else ():
-        rows, seconds = critic_bench.measure_exact(cfg, behaviours[name], name, heldout, args.exact_rollouts)
-        exact.append(rows)
-        print(
-            f"{name} behaviour exact_q ({args.exact_rollouts} rollouts): held-out {metrics.describe(rows.iloc[0])}"
-            f" ({seconds:.0f} s)"
-        )
+    rollouts = args.exact_rollouts
+    exact = [_exact_rows(cfg, behaviours[n], n, heldout, rollouts) for n, (_, heldout) in datasets.items() if rollouts]
     summary = pd.concat([summary, *trained, *exact], ignore_index=True)
     out = Path(args.out)
     keys = ["critic", "design", "dataset"]

@@ -80,7 +80,7 @@ def policy_episode(agent: SAC, env: MultiUAVEnv, env_seed: int, cfg: Mapping) ->
         with torch.no_grad():
             observed = torch.from_numpy(obs)[None]
             action, log_prob = agent.actor.sample(observed)
-            predicted.append(agent.critic(observed, action)[0].min(dim=0).values[0].numpy())
+            predicted.append(agent.q(observed, action).min(dim=0).values[0].numpy())
         pulls.append(_pull_to_scripted(agent, observed, action, expert(obs)))
         obs, reward, terminated, truncated, info = env.step(action[0].numpy())
         rewards.append(scale * _rewards(reward, info, len(obs), per_agent))

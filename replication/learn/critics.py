@@ -1,10 +1,10 @@
 """Twin critics Q_k(o, a)_i for every agent i: the MAAC-style attention critic and the twin-Q MLP baseline.
 
 Both take observations (B, N, obs_dim) and actions (B, N, act_dim) and return Q of shape (2, B, N):
-one value per twin k and agent i. Both twins live in one module with stacked weights, so one batched
-matmul (``torch.baddbmm``) evaluates both. Weights are shared across agents (agent-symmetric), and
-agents sit in the batch dimension, never in a Python loop. Both critics see the same information:
-agent i's own observation and action and all other agents' observations and actions.
+one value per twin k and agent i (with ``value_bins``, its histogram's logits, (2, B, N, bins)). Both twins live
+in one module with stacked weights, so one batched matmul (``torch.baddbmm``) evaluates both. Weights are shared
+across agents (agent-symmetric), and agents sit in the batch dimension, never in a Python loop. Both critics see
+the same information: agent i's own observation and action and all other agents' observations and actions.
 
 A new critic is a class with that ``forward(obs, act, need_weights=False) -> (q, weights or None)``, built as
 ``Class(n_agents, obs_dim, act_dim, hidden_sizes[, heads], layer_norm=False)``; register it in
@@ -77,6 +77,7 @@ class BaselineCritic(nn.Module):
         hidden_sizes: list[int],
         layer_norm: bool = False,
         factored: bool = False,
+        value_bins: int = 0,
     ):
         super().__init__()
         self.register_buffer("order", cyclic_order(n_agents), persistent=False)
@@ -92,7 +93,8 @@ class BaselineCritic(nn.Module):
         else:
             sizes = [n_agents * own, *hidden_sizes]
             self.hidden = nn.ModuleList(TwinLinear(a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True))
-        self.out = TwinLinear(hidden_sizes[-1], 1)
+        self.out = TwinLinear(hidden_sizes[-1], max(1, value_bins))
+        self.value_shape = (value_bins,) if value_bins else ()
         self.norms = _norms(list(hidden_sizes), layer_norm)
 
     def forward(self, obs: torch.Tensor, act: torch.Tensor, need_weights: bool = False) -> tuple[torch.Tensor, None]:
@@ -103,7 +105,7 @@ class BaselineCritic(nn.Module):
         for k, layer in enumerate(self.hidden, start=int(self.factored)):
             x = layer(x) if self.norms is None else self.norms[k](layer(x))
             x = F.relu(x, inplace=True)
-        return self.out(x).view(N_TWINS, batch, n), None
+        return self.out(x).view(N_TWINS, batch, n, *self.value_shape), None
 
     def _factored_input(self, x: torch.Tensor) -> torch.Tensor:
         """[relu(local(o_i, a_i)), relu(interaction(the others' rows))]: (2, B*N, 2 * embed)."""
@@ -146,7 +148,14 @@ class AttentionCritic(nn.Module):
     """
 
     def __init__(
-        self, n_agents: int, obs_dim: int, act_dim: int, hidden_sizes: list[int], heads: int, layer_norm: bool = False
+        self,
+        n_agents: int,
+        obs_dim: int,
+        act_dim: int,
+        hidden_sizes: list[int],
+        heads: int,
+        layer_norm: bool = False,
+        value_bins: int = 0,
     ):
         super().__init__()
         if len(hidden_sizes) != 2:
@@ -161,7 +170,8 @@ class AttentionCritic(nn.Module):
         self.merge_own = TwinLinear(embed, merged)
         bound = 1.0 / math.sqrt(2 * embed)
         self.merge_attended = nn.Parameter(torch.empty(N_TWINS, embed, merged).uniform_(-bound, bound))
-        self.out = TwinLinear(merged, 1)
+        self.out = TwinLinear(merged, max(1, value_bins))
+        self.value_shape = (value_bins,) if value_bins else ()
         self.register_buffer("self_mask", torch.eye(n_agents, dtype=torch.bool), persistent=False)
         self.norms = _norms([embed, merged], layer_norm)  # after the encoder and after the merge layer
 
@@ -185,7 +195,7 @@ class AttentionCritic(nn.Module):
         x = torch.baddbmm(self.merge_own(e), attended, self.merge_attended)
         x = F.relu(x if self.norms is None else self.norms[1](x), inplace=True)
         weights = self._weights(q, k).view(N_TWINS, batch, self.heads, n, n) if need_weights else None
-        return self.out(x).view(N_TWINS, batch, n), weights
+        return self.out(x).view(N_TWINS, batch, n, *self.value_shape), weights
 
     @torch.no_grad()
     def _weights(self, q: torch.Tensor, k: torch.Tensor) -> torch.Tensor:
@@ -206,14 +216,17 @@ def make_critic(
     heads: int,
     layer_norm: bool = False,
     factored: bool = False,
+    value_bins: int = 0,
 ):
     """The critic of a variant name, as ``replication.variants.VARIANTS`` registers it; ``factored`` asks for its
-    own (o_i, a_i) apart from the others' (a critic factored by construction, the attention critic, is built as is)."""
+    own (o_i, a_i) apart from the others' (a critic factored by construction, the attention critic, is built as is);
+    ``value_bins`` > 0 makes each Q a histogram: logits (2, B, N, bins) in place of values (2, B, N)."""
     if variant not in VARIANTS:
         raise ConfigError(f"variant: got {variant!r}, expected one of {', '.join(VARIANTS)}")
     spec = VARIANTS[variant]
     extra = (heads,) if spec.takes_heads else ()
     options = {"factored": True} if factored and not spec.factored else {}
+    options |= {"value_bins": value_bins} if value_bins else {}
     return spec.critic_class()(n_agents, obs_dim, act_dim, hidden_sizes, *extra, layer_norm=layer_norm, **options)
 
 

@@ -21,6 +21,14 @@ def save_model(path: str | Path, agent: SAC, config_hash: str) -> None:
         "attention_heads": agent.params.attention_heads,
         **({"critic_layer_norm": True} if agent.params.critic_layer_norm else {}),  # only where it departs
         **({"critic_input": agent.params.critic_input} if agent.params.critic_input != "joint" else {}),
+        **(
+            {
+                "value_bins": agent.params.critic_value_bins,
+                "value_range": [agent.params.critic_value_min, agent.params.critic_value_max],
+            }
+            if agent.params.critic_value_bins
+            else {}
+        ),
         "config_hash": config_hash,
         "actor": agent.actor.state_dict(),
         "critic": agent.critic.state_dict(),
@@ -63,6 +71,10 @@ def load_model(
         critic_layer_norm=payload.get("critic_layer_norm", False),
         critic_input=payload.get("critic_input", "joint"),
         reward_scale=payload.get("reward_scale", SACParams.reward_scale),
+        critic_value_bins=payload.get("value_bins", 0),
+        **dict(zip(("critic_value_min", "critic_value_max"), payload["value_range"], strict=True))
+        if "value_range" in payload
+        else {},
         **{f"{name}_critic": event["kind"] for name, event in events.items()},
     )
     rewards = {"event_rewards": {name: event["reward"] for name, event in events.items()}} if events else {}

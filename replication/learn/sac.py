@@ -34,7 +34,8 @@ drawn from terminal transitions; replay.py); ``collision_critic`` and ``completi
 term: probability critics of agent i's collision and of its reaching the target beside the task critic, Q their
 weighted sum, still the return of the paper's reward; event_critics.py); ``critic_mirror`` (each critic batch row
 reflected by one of the world's exact symmetries or left as it is, uniformly; world/symmetry.py);
-``critic_weight_decay`` (AdamW's decoupled decay on the critic, Loshchilov and Hutter 2019).
+``critic_weight_decay`` (AdamW's decoupled decay on the critic, Loshchilov and Hutter 2019); ``critic_value_bins``
+(Q a histogram fitted by HL-Gauss's cross-entropy, Farebrother et al. 2024; ``ValueHistogram``).
 """
 
 from __future__ import annotations
@@ -84,6 +85,9 @@ class SACParams:
     completion_critic: str = "none"  # "none", or a critic of reaching the target: "critic" or "own"
     critic_mirror: bool = False  # critic batches augmented by the world's exact mirror symmetries
     critic_weight_decay: float = 0.0  # AdamW's decoupled weight decay on the critic (0: the paper's Adam)
+    critic_value_bins: int = 0  # 0: Q regressed by MSE (the paper's); > 0: a histogram fitted by HL-Gauss
+    critic_value_min: float = -10.0  # the histogram's support, in the TD target's scaled units
+    critic_value_max: float = 30.0
 
     @classmethod
     def from_config(cls, sac_cfg: Mapping) -> SACParams:
@@ -108,6 +112,37 @@ def _stacked_mirrors(mirrors) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]
         torch.cat((torch.ones_like(signs[:1]), signs)),
         torch.cat((torch.ones_like(turns[:1]), turns)),
     )
+
+
+class ValueHistogram:
+    """Q as a histogram over ``critic_value_bins`` equal bins from ``critic_value_min`` to ``critic_value_max``,
+    fitted by cross-entropy to the TD target spread as a Gaussian over the bins (HL-Gauss, Farebrother et al. 2024,
+    "Stop Regressing"; sigma 0.75 bin widths, as there): a classification loss, so that a rare terminal row is not
+    averaged down by the MSE."""
+
+    def __init__(self, params: SACParams):
+        low, high, bins = params.critic_value_min, params.critic_value_max, params.critic_value_bins
+        if bins < 2 or not low < high:
+            raise ConfigError(
+                f"sac.critic_value_bins, critic_value_min, critic_value_max: got {bins}, {low}, {high}; expected at "
+                "least 2 bins, and min < max"
+            )
+        self.edges = torch.linspace(low, high, bins + 1)
+        self.centres = (self.edges[:-1] + self.edges[1:]) / 2
+        self.sigma = 0.75 * (high - low) / bins
+
+    def mean(self, logits: torch.Tensor) -> torch.Tensor:
+        """The histogram's expected value: (..., bins) logits -> (...)."""
+        return torch.softmax(logits, dim=-1) @ self.centres
+
+    def loss(self, logits: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+        """Mean over twins, batch and agents of the cross-entropy to the target's Gaussian histogram (target clipped
+        into the range)."""
+        y = target.clamp(self.edges[0].item(), self.edges[-1].item())[..., None]
+        cdf = torch.special.ndtr((self.edges - y) / self.sigma)  # (B, N, bins + 1)
+        probs = cdf[..., 1:] - cdf[..., :-1]
+        probs = probs / probs.sum(dim=-1, keepdim=True)
+        return -(probs * torch.log_softmax(logits, dim=-1)).sum(dim=-1).mean()
 
 
 AUTO_ALPHA = "auto"
@@ -139,7 +174,8 @@ class SAC:
         factored = params.critic_input == "factored"
         layout = (params.attention_heads, params.critic_layer_norm, factored)
         build = (variant, n_agents, obs_dim, act_dim, hidden, *layout)
-        self.critic = make_critic(*build)
+        self.critic = make_critic(*build, value_bins=params.critic_value_bins)
+        self.value_histogram = ValueHistogram(params) if params.critic_value_bins else None
         self.target_critic = copy.deepcopy(self.critic).requires_grad_(False)
         self.events = event_critics.build(params, build, event_rewards)
         trained = list(self.critic.parameters()) + [p for e in self.events for p in e.critic.parameters()]
@@ -180,7 +216,7 @@ class SAC:
     def q(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         """The twin Q (2, B, N) that acts and is read: the critic's, or with event critics the task critic's plus
         each event's value times its probability."""
-        q = self.critic(obs, action)[0]
+        q = self._values(self.critic(obs, action)[0])
         for event in self.events:
             q = q + event.value * torch.sigmoid(event.logits(obs, action))
         return q
@@ -198,14 +234,13 @@ class SAC:
         p = self.params
         if next_action is None:
             next_action, next_log_prob = self.actor.sample(next_obs)
-        target_q, _ = self.target_critic(next_obs, next_action)
+        target_q = self._values(self.target_critic(next_obs, next_action)[0])
         soft_value = target_q.min(dim=0).values  # (B, N)
         if next_log_prob is not None:
             soft_value = soft_value - self.alpha * next_log_prob
         reward = reward if reward.dim() == 2 else reward[:, None]  # (B, N) per agent, or the team's (B,)
         bootstrap = p.gamma if discount is None else discount[:, None]
         return p.reward_scale * reward + bootstrap * (1.0 - terminated)[:, None] * soft_value
-
 
     def _mirrored(self, obs, action, next_obs, next_action):
         """Each batch row reflected by one of the world's symmetries or left as it is, drawn uniformly."""
@@ -254,7 +289,10 @@ class SAC:
             self.bound_share = float((floor > y).float().mean())
             y = torch.maximum(y, floor)
         q, weights = self.critic(obs, action, need_weights=True)
-        loss = 0.5 * (F.mse_loss(q[0], y) + F.mse_loss(q[1], y))
+        if self.value_histogram is None:
+            loss = 0.5 * (F.mse_loss(q[0], y) + F.mse_loss(q[1], y))
+        else:
+            loss, q = self.value_histogram.loss(q, y), self._values(q)
         if self.events:
             bootstrap = (self.params.gamma if discount is None else discount[:, None]) * (1.0 - terminated)[:, None]
         for event in self.events:
@@ -267,6 +305,10 @@ class SAC:
         self.critic_optimizer.step()
         entropy = None if weights is None else float(attention_entropy(weights))
         return loss.item(), entropy, q.detach().mean().item()
+
+    def _values(self, raw: torch.Tensor) -> torch.Tensor:
+        """Q (2, B, N) from what the critic returns: its values, or its histogram's mean."""
+        return raw if self.value_histogram is None else self.value_histogram.mean(raw)
 
     def conservative_gap(self, demo_obs: torch.Tensor, demo_action: torch.Tensor) -> torch.Tensor:
         """mean_k,i(Q_k(o_d, a)_i - Q_k(o_d, a_d)_i), a ~ pi(o_d) resampled for every agent (no actor gradient):

@@ -90,6 +90,9 @@ UNEXPRESSED = {
             "completion_critic",
             "critic_mirror",
             "critic_weight_decay",
+            "critic_value_bins",
+            "critic_value_min",
+            "critic_value_max",
         )
     },
     "train.demonstrations": (Schedule, "demonstrations"),
