@@ -38,6 +38,8 @@ def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_
     exact = summary[summary["design"] == "exact_q"]
     assert list(zip(exact["critic"], exact["split"], strict=True)) == [("behaviour", "heldout")]
     assert (exact["episodes"] == critic_bench.QUICK.heldout_episodes).all()
+    detour = source_data.read(quick_bench / "detour.csv", metrics.DETOUR_COLUMNS)
+    assert detour[["critic", "design", "dataset"]].values.tolist() == [["behaviour", "exact_q", "mix"]]
     summary = summary[summary["design"] != "exact_q"]
     assert (summary["episodes"] == critic_bench.QUICK.train_episodes).all()
     assert summary["auc"].dropna().between(0, 1).all() and summary["auc"].notna().any()
@@ -182,3 +184,21 @@ def test_the_exact_reference_replays_each_episode_and_scores_the_last_step_as_it
     moved = dataclasses.replace(data, action=data.action[::-1].copy())  # actions that were not flown there
     with pytest.raises(RuntimeError, match="left the flown path"):
         critic_bench.exact_q(cfg, behaviour, moved, "heldout", 1)
+
+
+def test_the_detour_measure_counts_where_q_prefers_the_scripted_action_and_a_critic_is_read_per_crashing_uav():
+    assert metrics.detour(np.array([1.0, 2.0, 3.0]), np.array([2.0, 2.0, 0.0])) == {
+        "pairs": 3,
+        "detour_preferred": 0.5,
+        "detour_gain": pytest.approx(-2 / 3),
+    }
+    assert math.isnan(metrics.detour(np.array([]), np.array([]))["detour_preferred"])
+    cfg = config.scenario_config(config.load(["config.yaml"]), "competent")
+    data = critic_bench.collect(cfg, critic_bench.controller_mix(cfg), "heldout", 16)
+    rows, uavs, instead = critic_bench.detour_pairs(cfg, data)
+    assert len(rows) and (data.ending[rows, uavs] == metrics.CRASH).all()
+    others = np.ones(instead.shape[:2], dtype=bool)
+    others[np.arange(len(rows)), uavs] = False
+    assert np.array_equal(instead[others], data.action[rows][others])  # only the crashing UAV's action changes
+    agent = critic_bench._agent(cfg, "baseline", "sac", critic_bench.QUICK, data.obs.shape[1:] + (2,), 0)
+    assert critic_bench.critic_detour(agent, cfg, data)["pairs"] == len(rows)

@@ -42,6 +42,7 @@ SUMMARY_COLUMNS = [
     "n_crash",
     "seconds",
 ]
+DETOUR_COLUMNS = ["critic", "design", "dataset", "pairs", "detour_preferred", "detour_gain"]
 UPDATES_COLUMNS = ["critic", "design", "dataset", "split", "updates", "auc", "spread_ratio"]
 DATA_COLUMNS = ["critic", "design", "dataset", "episodes", "auc", "spread_ratio"]
 
@@ -55,6 +56,34 @@ def endings(outcome: str, reached: np.ndarray, collided: np.ndarray) -> np.ndarr
     elif outcome == "collision_obstacle":
         ending[np.asarray(collided, dtype=bool)] = CRASH
     return ending
+
+
+def crash_window(data) -> np.ndarray:
+    """(T, N) bool: UAV i hits an obstacle within the last ``LAST_STEPS`` steps of this transition's episode."""
+    return (data.steps_to_end < LAST_STEPS)[:, None] & (data.ending == CRASH)
+
+
+def detour(flown: np.ndarray, instead: np.ndarray) -> dict[str, float]:
+    """How a score (Q) rates the scripted controller's action against the flown one at each (step, UAV) of a crash
+    window: the share of pairs where it prefers the scripted action (ties count half) and the mean gain."""
+    gain = np.asarray(instead, dtype=np.float64) - np.asarray(flown, dtype=np.float64)
+    if not len(gain):
+        return {"pairs": 0, "detour_preferred": math.nan, "detour_gain": math.nan}
+    preferred = float(((gain > 0) + 0.5 * (gain == 0)).mean())
+    return {"pairs": len(gain), "detour_preferred": preferred, "detour_gain": float(gain.mean())}
+
+
+def detour_markdown(table: pd.DataFrame) -> str:
+    """detour.md: per critic and dataset, how often Q prefers the scripted action where the flown one crashes."""
+    lines = [
+        "| dataset | critic | design | pairs | scripted action preferred | mean Q gain |",
+        "|---|---|---|---:|---:|---:|",
+    ]
+    for r in table.itertuples():
+        lines.append(
+            f"| {r.dataset} | {r.critic} | {r.design} | {r.pairs} | {r.detour_preferred:.3f} | {r.detour_gain:+.3f} |"
+        )
+    return "\n".join(lines) + "\n"
 
 
 def crash_step(data) -> np.ndarray:

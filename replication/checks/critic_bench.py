@@ -378,25 +378,80 @@ def _q_scores(agent: SAC, splits: Mapping[str, Episodes]) -> dict[str, dict]:
     return {split: metrics.measure(predict(agent, data), data) for split, data in splits.items()}
 
 
-def measure_trained(agent: SAC, name: str, datasets: Mapping[str, tuple[Episodes, Episodes]]) -> pd.DataFrame:
-    """A trained SAC critic as it left training (design ``name``), measured on each dataset's held-out episodes."""
-    rows = []
+def detour_pairs(cfg: Mapping, data: Episodes) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(rows, UAVs, joint actions) of every (step, UAV) in a crash window (``metrics.crash_window``): the flown joint
+    action with that UAV's replaced by the scripted controller's there, the others' as flown."""
+    rows, uavs = np.nonzero(metrics.crash_window(data))
+    scripted = controllers.scripted(uav_env_factory(cfg)().params)
+    instead = data.action[rows].copy()
+    for k, (row, uav) in enumerate(zip(rows, uavs, strict=True)):
+        instead[k, uav] = scripted(data.obs[row])[uav]
+    return rows, uavs, instead
+
+
+@torch.no_grad()
+def critic_detour(agent: SAC, cfg: Mapping, data: Episodes) -> dict[str, float]:
+    """``metrics.detour`` of a critic's min_k Q_i: the flown action against the scripted one in each crash window."""
+    rows, uavs, instead = detour_pairs(cfg, data)
+    obs = torch.from_numpy(data.obs[rows])
+    flown = agent.q(obs, torch.from_numpy(data.action[rows])).min(0).values.numpy()
+    other = agent.q(obs, torch.from_numpy(instead)).min(0).values.numpy()
+    pick = np.arange(len(rows))
+    return metrics.detour(flown[pick, uavs], other[pick, uavs])
+
+
+def exact_detour(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int) -> dict[str, float]:
+    """``metrics.detour`` of the behaviour's own Q by rollouts: from each crash window's step, the flown action and
+    the scripted one for that UAV each continued ``rollouts`` times on the same noise (common random numbers)."""
+    env = uav_env_factory(cfg)()
+    per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
+    gamma = cfg["sac"]["gamma"]
+    seeds = layouts(split, data.count)
+    rows, uavs, instead = detour_pairs(cfg, data)
+    flown, other = np.empty(len(rows)), np.empty(len(rows))
+    with torch.random.fork_rng():
+        for k, (row, uav) in enumerate(zip(rows, uavs, strict=True)):
+            episode = int(data.episode[row])
+            steps = np.flatnonzero(data.episode == episode)
+            t = int(np.flatnonzero(steps == row)[0])
+            totals = {}
+            for name, action in (("flown", data.action[row]), ("instead", instead[k])):
+                returns = []
+                for r in range(rollouts):
+                    _replay(env, seeds[episode], data, steps[: t + 1], f"critic bench {split} episode {episode}")
+                    rng = np.random.default_rng(derive_seed(2, f"critic_bench_{split}_detour", episode, t, r))
+                    torch.manual_seed(derive_seed(2, f"critic_bench_{split}_detour_torch", episode, t, r))
+                    g = _continuation(env, action, behaviour, episode, rng, gamma, per_agent)
+                    returns.append(g[uav] if per_agent else g)
+                totals[name] = float(np.mean(returns))
+            flown[k], other[k] = totals["flown"], totals["instead"]
+    return metrics.detour(flown, other)
+
+
+def measure_trained(
+    agent: SAC, name: str, cfg: Mapping, datasets: Mapping[str, tuple[Episodes, Episodes]]
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """A trained SAC critic as it left training (design ``name``), measured on each dataset's held-out episodes:
+    (summary rows, detour rows)."""
+    rows, detours = [], []
     for dataset, (_, heldout) in datasets.items():
         key = {"critic": agent.variant, "design": name, "dataset": dataset}
         rows += _rows(key, _q_scores(agent, {"heldout": heldout}), 0, 0, 0.0)
-    return pd.DataFrame(rows)
+        detours.append({**key, **critic_detour(agent, cfg, heldout)})
+    return pd.DataFrame(rows), pd.DataFrame(detours, columns=metrics.DETOUR_COLUMNS)
 
 
 def measure_exact(
     cfg: Mapping, behaviour: Behaviour, dataset: str, heldout: Episodes, rollouts: int
-) -> tuple[pd.DataFrame, float]:
+) -> tuple[pd.DataFrame, pd.DataFrame, float]:
     """The reference ``exact_q`` (critic ``behaviour``): the behaviour's own Q by rollouts, measured on a dataset's
-    held-out episodes; with the seconds it took."""
+    held-out episodes: (summary rows, detour rows, the seconds it took)."""
     started = time.perf_counter()
     scores = {"heldout": metrics.measure(exact_q(cfg, behaviour, heldout, "heldout", rollouts), heldout)}
-    seconds = time.perf_counter() - started
     key = {"critic": "behaviour", "design": "exact_q", "dataset": dataset}
-    return pd.DataFrame(_rows(key, scores, heldout.count, 0, seconds)), seconds
+    detours = pd.DataFrame([{**key, **exact_detour(cfg, behaviour, heldout, "heldout", rollouts)}])
+    seconds = time.perf_counter() - started
+    return pd.DataFrame(_rows(key, scores, heldout.count, 0, seconds)), detours, seconds
 
 
 def run(

@@ -1,6 +1,8 @@
 """``critic-bench``: critic designs judged by policy evaluation of a fixed behaviour, in minutes, without SAC
 (replication.checks.critic_bench). Writes ``summary.csv`` / ``summary.md`` (one row per critic, design, dataset and
-split), ``auc_vs_updates`` and, with ``--data-sizes``, ``auc_vs_data`` (PNG, SVG and source data) into ``--out``.
+split), ``auc_vs_updates`` and, with ``--data-sizes``, ``auc_vs_data`` (PNG, SVG and source data) into ``--out``;
+with ``--trained-critic`` or ``--exact-rollouts``, ``detour.csv`` / ``detour.md`` (does Q prefer the scripted
+controller's action where the flown one crashes?).
 
 Rows of an earlier run in ``--out`` with other keys are kept, so designs can be screened one call at a time;
 everything is written at the end, so a failed run leaves the folder as it was.
@@ -120,15 +122,15 @@ def _datasets(args: argparse.Namespace, cfg, sizes) -> tuple[dict, dict]:
 
 
 def _exact_rows(cfg, behaviour, name: str, heldout, rollouts: int):
-    """The ``exact_q`` reference's summary rows for one dataset, reported as they are measured."""
+    """The ``exact_q`` reference's summary and detour rows for one dataset, reported as they are measured."""
     from replication.analysis import critic_bench as metrics
     from replication.checks import critic_bench
 
-    rows, seconds = critic_bench.measure_exact(cfg, behaviour, name, heldout, rollouts)
+    rows, detours, seconds = critic_bench.measure_exact(cfg, behaviour, name, heldout, rollouts)
     print(
         f"{name} behaviour exact_q ({rollouts} rollouts): held-out {metrics.describe(rows.iloc[0])} ({seconds:.0f} s)"
     )
-    return rows
+    return rows, detours
 
 
 def run(args: argparse.Namespace) -> int:
@@ -159,15 +161,20 @@ def run(args: argparse.Namespace) -> int:
         cfg, args.variants, args.designs, datasets, sizes, args.data_sizes, references=not args.no_references
     )
     named = [token.partition(":") for token in args.trained_critic]
-    trained = [critic_bench.measure_trained(load_model(model), name, datasets) for name, _, model in named]
+    trained = [critic_bench.measure_trained(load_model(model), name, cfg, datasets) for name, _, model in named]
     rollouts = args.exact_rollouts
     exact = [_exact_rows(cfg, behaviours[n], n, heldout, rollouts) for n, (_, heldout) in datasets.items() if rollouts]
-    summary = pd.concat([summary, *trained, *exact], ignore_index=True)
+    summary = pd.concat([summary, *(rows for rows, _ in trained + exact)], ignore_index=True)
+    detours = [table for _, table in trained + exact]
     out = Path(args.out)
     keys = ["critic", "design", "dataset"]
     summary = _merged(out / "summary.csv", summary, [*keys, "split"], metrics.SUMMARY_COLUMNS)
     write_text(out / "summary.csv", source_data.text(summary))
     write_text(out / "summary.md", metrics.summary_markdown(summary))
+    if detours:  # the trained critics' and the exact reference's preference for the scripted action
+        detour = _merged(out / "detour.csv", pd.concat(detours, ignore_index=True), keys, metrics.DETOUR_COLUMNS)
+        write_text(out / "detour.csv", source_data.text(detour))
+        write_text(out / "detour.md", metrics.detour_markdown(detour))
     if len(by_updates):  # nothing was fitted when only trained critics were measured
         by_updates = _merged(out / "auc_vs_updates.source.csv", by_updates, keys, metrics.UPDATES_COLUMNS)
         source = source_data.through(by_updates, out / "auc_vs_updates.source.csv", metrics.UPDATES_COLUMNS)
