@@ -22,6 +22,14 @@ STUDIES = {  # a study's config files over config.yaml, as its README command pa
     "critic_taught": ["paper/scenarios/ct_bc_hold150_until200_cql1.yaml", "paper/critic_taught.yaml"],
     "scaling": ["paper/scaling.yaml"],
     "critic_taught_scaling": ["paper/scenarios/ct_bc_hold150_until200_cql1.yaml", "paper/critic_taught_scaling.yaml"],
+    "critic_taught_mirror": [
+        "paper/scenarios/ct_bc_hold150_until200_cql1_mirror_terminal25.yaml",
+        "paper/critic_taught_mirror.yaml",
+    ],
+    "critic_taught_mirror_scaling": [
+        "paper/scenarios/ct_bc_hold150_until200_cql1_mirror_terminal25.yaml",
+        "paper/critic_taught_mirror_scaling.yaml",
+    ],
     "ten_seeds": ["paper/ten_seeds.yaml"],
     "seeds_5_9": ["paper/seeds_5_9.yaml"],
 }
