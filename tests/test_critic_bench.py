@@ -39,7 +39,10 @@ def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_
     assert list(zip(exact["critic"], exact["split"], strict=True)) == [("behaviour", "heldout")]
     assert (exact["episodes"] == critic_bench.QUICK.heldout_episodes).all()
     detour = source_data.read(quick_bench / "detour.csv", metrics.DETOUR_COLUMNS)
-    assert detour[["critic", "design", "dataset"]].values.tolist() == [["behaviour", "exact_q", "mix"]]
+    fitted = [[c, d, "mix"] for c in ("attention", "baseline") for d in ("sac", "collision+terminal25")]
+    assert detour[["critic", "design", "dataset"]].values.tolist() == [*fitted, ["behaviour", "exact_q", "mix"]]
+    assert (detour["pairs"] > 0).all(), "every critic read on the same crash windows"
+    assert detour["pairs"].nunique() == 1
     summary = summary[summary["design"] != "exact_q"]
     assert (summary["episodes"] == critic_bench.QUICK.train_episodes).all()
     assert summary["auc"].dropna().between(0, 1).all() and summary["auc"].notna().any()

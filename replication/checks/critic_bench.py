@@ -463,12 +463,13 @@ def run(
     data_sizes: list[int] = (),
     references: bool = True,
     progress: Callable[[str], None] = print,
-) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """Every (critic, design, dataset) fitted and measured, with the references unless told not to; returns
-    (summary, AUC against updates, held-out AUC against data). Each dataset is (training episodes, held-out
-    episodes); the first ``sizes.train_episodes`` training episodes are the fitted set, and ``data_sizes`` are the
-    training episode counts at which each design is refitted for the data curve (at most the episodes there)."""
-    summary, by_updates, by_data = [], [], []
+    (summary, AUC against updates, held-out AUC against data, each fitted critic's held-out detour). Each dataset
+    is (training episodes, held-out episodes); the first ``sizes.train_episodes`` training episodes are the fitted
+    set, and ``data_sizes`` are the training episode counts at which each design is refitted for the data curve (at
+    most the episodes there)."""
+    summary, by_updates, by_data, detours = [], [], [], []
     once = dataclasses.replace(sizes, curve_every=sizes.updates)
     for dataset, (pool, heldout) in datasets.items():
         train = pool.first(sizes.train_episodes)
@@ -477,9 +478,10 @@ def run(
             for design in designs:
                 key = {"critic": variant, "design": design, "dataset": dataset}
                 started = time.perf_counter()
-                _, curve = fit_td(cfg, variant, design, train, heldout, sizes)
+                agent, curve = fit_td(cfg, variant, design, train, heldout, sizes)
                 seconds = time.perf_counter() - started
                 summary += _rows(key, _at_end(curve), train.count, sizes.updates, seconds)
+                detours.append({**key, **critic_detour(agent, cfg, heldout)})
                 by_updates += [{**key, **point} for point in curve]
                 progress(f"{dataset} {variant} {design}: held-out {metrics.describe(curve[-1])} ({seconds:.0f} s)")
                 for episodes in data_sizes:
@@ -502,4 +504,5 @@ def run(
             }
             key = {"critic": "per_uav", "design": "classifier", "dataset": dataset}
             summary += _rows(key, scores, train.count, sizes.updates, seconds)
-    return pd.DataFrame(summary), pd.DataFrame(by_updates), pd.DataFrame(by_data)
+    detour_table = pd.DataFrame(detours, columns=metrics.DETOUR_COLUMNS)
+    return pd.DataFrame(summary), pd.DataFrame(by_updates), pd.DataFrame(by_data), detour_table

@@ -1,8 +1,8 @@
 """``critic-bench``: critic designs judged by policy evaluation of a fixed behaviour, in minutes, without SAC
 (replication.checks.critic_bench). Writes ``summary.csv`` / ``summary.md`` (one row per critic, design, dataset and
 split), ``auc_vs_updates`` and, with ``--data-sizes``, ``auc_vs_data`` (PNG, SVG and source data) into ``--out``;
-with ``--trained-critic`` or ``--exact-rollouts``, ``detour.csv`` / ``detour.md`` (does Q prefer the scripted
-controller's action where the flown one crashes?).
+and ``detour.csv`` / ``detour.md`` for every critic fitted or measured (does Q prefer the scripted controller's
+action where the flown one crashes?).
 
 Rows of an earlier run in ``--out`` with other keys are kept, so designs can be screened one call at a time;
 everything is written at the end, so a failed run leaves the folder as it was.
@@ -157,7 +157,7 @@ def run(args: argparse.Namespace) -> int:
     )
     torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
     datasets, behaviours = _datasets(args, cfg, sizes)
-    summary, by_updates, by_data = critic_bench.run(
+    summary, by_updates, by_data, fitted_detours = critic_bench.run(
         cfg, args.variants, args.designs, datasets, sizes, args.data_sizes, references=not args.no_references
     )
     named = [token.partition(":") for token in args.trained_critic]
@@ -165,7 +165,7 @@ def run(args: argparse.Namespace) -> int:
     rollouts = args.exact_rollouts
     exact = [_exact_rows(cfg, behaviours[n], n, heldout, rollouts) for n, (_, heldout) in datasets.items() if rollouts]
     summary = pd.concat([summary, *(rows for rows, _ in trained + exact)], ignore_index=True)
-    detours = [table for _, table in trained + exact]
+    detours = [table for table in [fitted_detours, *(table for _, table in trained + exact)] if len(table)]
     out = Path(args.out)
     keys = ["critic", "design", "dataset"]
     summary = _merged(out / "summary.csv", summary, [*keys, "split"], metrics.SUMMARY_COLUMNS)
