@@ -205,3 +205,13 @@ def test_the_detour_measure_counts_where_q_prefers_the_scripted_action_and_a_cri
     assert np.array_equal(instead[others], data.action[rows][others])  # only the crashing UAV's action changes
     agent = critic_bench._agent(cfg, "baseline", "sac", critic_bench.QUICK, data.obs.shape[1:] + (2,), 0)
     assert critic_bench.critic_detour(agent, cfg, data)["pairs"] == len(rows)
+
+
+def test_the_exact_detour_is_in_the_critic_s_units_the_reward_scaled_as_in_the_td_target():
+    cfg = config.scenario_config(config.load(["config.yaml"]), "competent")
+    behaviour = critic_bench.controller_mix(cfg)
+    data = critic_bench.collect(cfg, behaviour, "heldout", 16)
+    doubled = {**cfg, "sac": {**cfg["sac"], "reward_scale": 2 * cfg["sac"]["reward_scale"]}}
+    gain = critic_bench.exact_detour(cfg, behaviour, data, "heldout", 1)["detour_gain"]
+    assert gain != 0
+    assert critic_bench.exact_detour(doubled, behaviour, data, "heldout", 1)["detour_gain"] == 2 * gain

@@ -401,11 +401,12 @@ def critic_detour(agent: SAC, cfg: Mapping, data: Episodes) -> dict[str, float]:
 
 
 def exact_detour(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int) -> dict[str, float]:
-    """``metrics.detour`` of the behaviour's own Q by rollouts: from each crash window's step, the flown action and
-    the scripted one for that UAV each continued ``rollouts`` times on the same noise (common random numbers)."""
+    """``metrics.detour`` of the behaviour's own Q by rollouts, scaled as the critic's Q: from each crash window's
+    step, the flown action and the scripted one for that UAV each continued ``rollouts`` times on the same noise
+    (common random numbers)."""
     env = uav_env_factory(cfg)()
     per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
-    gamma = cfg["sac"]["gamma"]
+    gamma, scale = cfg["sac"]["gamma"], cfg["sac"]["reward_scale"]
     seeds = layouts(split, data.count)
     rows, uavs, instead = detour_pairs(cfg, data)
     flown, other = np.empty(len(rows)), np.empty(len(rows))
@@ -423,7 +424,7 @@ def exact_detour(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str,
                     torch.manual_seed(derive_seed(2, f"critic_bench_{split}_detour_torch", episode, t, r))
                     g = _continuation(env, action, behaviour, episode, rng, gamma, per_agent)
                     returns.append(g[uav] if per_agent else g)
-                totals[name] = float(np.mean(returns))
+                totals[name] = float(np.mean(returns)) * scale
             flown[k], other[k] = totals["flown"], totals["instead"]
     return metrics.detour(flown, other)
 
