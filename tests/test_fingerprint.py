@@ -121,3 +121,14 @@ def test_doctor_says_whether_this_machine_should_give_the_committed_bytes():
     assert "profile:   avx2" in text or PROFILE != "avx2"
     assert f"committed bytes expected here: {'yes' if expected else 'no'}" in text
     assert expected == (why_bytes_cannot_match() is None)
+
+
+def test_a_fingerprint_bound_to_its_vendor_is_expected_there_and_not_on_another_vendor_s_cpu():
+    if PROFILE not in doctor.VENDOR_BOUND:
+        pytest.skip(f"profile {PROFILE!r} is not bound to a vendor")
+    origin = doctor.made_on(COMMITTED)
+    same, other = ("AuthenticAMD", "GenuineIntel") if "AuthenticAMD" in origin else ("GenuineIntel", "AuthenticAMD")
+    machine = {"arch": "x86_64", "model": "a CPU", "features": dict.fromkeys(doctor.SHOWN_FEATURES, True)}
+    assert doctor.expectation({**machine, "vendor": same}, [], ROOT)[0]
+    expected, why = doctor.expectation({**machine, "vendor": other}, [], ROOT)
+    assert not expected and "another vendor's CPU" in why and "does not hold across vendors" in why

@@ -16,6 +16,14 @@ X86_64 = ("x86_64", "AMD64")
 NEEDED_FEATURES = ("AVX2", "FMA3")  # what the profile pins every CPU down to
 SHOWN_FEATURES = ("AVX2", "FMA3", "AVX512F", "X86_V3", "X86_V4")
 MADE_ON = "made on: "  # the fingerprint header line naming the CPU it was made on
+# Profiles whose bytes hold only on the vendor of the CPU that made the fingerprint, as measured
+# (docs/numeric_profile.md): MKL's AVX2 branch takes other kernels on an Intel CPU than on an AMD one.
+VENDOR_BOUND = {
+    "avx2": "an Intel Xeon (AVX-512) host gave other bytes than the AMD EPYC fingerprint under it, in 34 of its 56 "
+    "files (every trained one: MKL's AVX2 branch is the vendor's own)",
+    "compatible": "an Intel Xeon (AVX-512) host gave the AMD EPYC fingerprint's bytes under it in 53 of its 56 "
+    "files, every SAC run's included, but not the imitation reference's evaluation (3 files)",
+}
 
 
 def _cpuinfo(field: str) -> str | None:
@@ -93,6 +101,11 @@ def expectation(machine: dict, mismatches: list[str], root: Path) -> tuple[bool,
         return False, f"no committed fingerprint for profile {profile['name']!r} ({committed})"
     origin = made_on(committed) or "an unnamed CPU"
     same_vendor = machine["vendor"] is not None and machine["vendor"] in origin
+    if not same_vendor and profile["name"] in VENDOR_BOUND:
+        return False, (
+            f"the fingerprint of profile {profile['name']!r} was made on {origin}, another vendor's CPU, and does not "
+            f"hold across vendors: {VENDOR_BOUND[profile['name']]}; the suite replays the smoke DAG here instead"
+        )
     caveat = (
         ""
         if same_vendor
