@@ -20,6 +20,7 @@ from torch.utils.flop_counter import FlopCounterMode
 
 from replication.checks.timing import best_of, median_step_us
 from replication.learn.sac import SAC, SACParams
+from replication.learn.train import critic_design_inputs
 from replication.variants import VARIANTS
 from replication.world.env import MultiUAVEnv
 from replication.world.params import EnvParams
@@ -82,9 +83,12 @@ def random_batch(batch: int, n: int, obs_dim: int, act_dim: int) -> tuple[torch.
     )
 
 
-def update_gflop(variant: str, n: int, obs_dim: int, act_dim: int, params: SACParams) -> float:
-    """GFLOP of one update round (critic step, actor step, Polyak) at these sizes; deterministic."""
-    agent = SAC(variant, n, obs_dim, act_dim, params)
+def update_gflop(
+    variant: str, n: int, obs_dim: int, act_dim: int, params: SACParams, design_inputs: Mapping | None = None
+) -> float:
+    """GFLOP of one update round (critic step, actor step, Polyak) at these sizes; deterministic. ``design_inputs``:
+    what the critic designs take from the world (``train.critic_design_inputs``), for a config that uses them."""
+    agent = SAC(variant, n, obs_dim, act_dim, params, **(design_inputs or {}))
     with FlopCounterMode(display=False) as flops:
         _update_fn(agent, random_batch(params.batch_size, n, obs_dim, act_dim))()
     return flops.get_total_flops() / 1e9
@@ -158,5 +162,8 @@ def with_train_gflop(provenance, cfg: Mapping):
     (n, obs_dim), act_dim = env.observation_space.shape, env.action_space.shape[1]
     params = SACParams.from_config(cfg["sac"])
     steps = max(cfg["sac"]["critic_updates"], cfg["sac"]["actor_updates"])
-    per_update = {v: steps * update_gflop(v, n, obs_dim, act_dim, params) for v in provenance["variant"].unique()}
+    inputs = critic_design_inputs(env)
+    per_update = {
+        v: steps * update_gflop(v, n, obs_dim, act_dim, params, inputs) for v in provenance["variant"].unique()
+    }
     return provenance.assign(train_gflop=provenance["update_rounds"] * provenance["variant"].map(per_update))
