@@ -215,3 +215,17 @@ def test_the_exact_detour_is_in_the_critic_s_units_the_reward_scaled_as_in_the_t
     gain = critic_bench.exact_detour(cfg, behaviour, data, "heldout", 1)["detour_gain"]
     assert gain != 0
     assert critic_bench.exact_detour(doubled, behaviour, data, "heldout", 1)["detour_gain"] == 2 * gain
+
+
+def test_a_policy_s_dataset_is_the_same_whatever_the_global_torch_stream_and_leaves_it_as_it_was():
+    import torch
+
+    cfg = config.scenario_config(config.load(["config.yaml"]), "competent")
+    agent = critic_bench._agent(cfg, "baseline", "sac", critic_bench.QUICK, (3, 31, 2), 0)
+    behaviour = critic_bench.trained_policy(cfg, agent)
+    datasets = []
+    for seed in (1, 2):
+        torch.manual_seed(seed)
+        datasets.append(critic_bench.collect(cfg, behaviour, "heldout", 3))
+        assert torch.initial_seed() == seed, "the global stream is left as it was"
+    assert np.array_equal(datasets[0].obs, datasets[1].obs) and np.array_equal(datasets[0].action, datasets[1].action)

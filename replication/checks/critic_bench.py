@@ -145,13 +145,20 @@ def trained_policy(cfg: Mapping, agent: SAC) -> Behaviour:
 
 def collect(cfg: Mapping, behaviour: Behaviour, split: str, count: int) -> Episodes:
     """Fly ``behaviour`` once on each of ``count`` layouts of a split in the training env, each episode with its own
-    noise stream (so an episode's data does not depend on how many were flown); every transition with its returns."""
+    noise streams, numpy's and the policy's own torch sampling (so an episode's data is the same in every process
+    and does not depend on how many were flown); every transition with its returns."""
+    with torch.random.fork_rng():  # the global stream is left as it was for what follows
+        return _collect(cfg, behaviour, split, count)
+
+
+def _collect(cfg: Mapping, behaviour: Behaviour, split: str, count: int) -> Episodes:
     env = uav_env_factory(cfg)()
     per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
     gamma, scale = cfg["sac"]["gamma"], cfg["sac"]["reward_scale"]
     rows: dict[str, list] = {f.name: [] for f in dataclasses.fields(Episodes)}
     for k, env_seed in enumerate(layouts(split, count)):
         rng = np.random.default_rng(derive_seed(1, f"critic_bench_{split}_noise", k))
+        torch.manual_seed(derive_seed(1, f"critic_bench_{split}_policy", k))
         obs, _ = env.reset(seed=env_seed)
         action = behaviour(obs, k, rng)
         start = len(rows["obs"])
