@@ -30,6 +30,8 @@ REGIME_STYLES = (  # one per regime, in the order of config.yaml's regimes
     {"color": "#d62728", "marker": "D"},
     {"color": "#2ca02c", "marker": "^"},
     {"color": "#9467bd", "marker": "v"},
+    {"color": "#ff7f0e", "marker": "P"},
+    {"color": "#8c564b", "marker": "X"},
 )
 VERDICT_WORDS = {"supported": "supported", "not supported": "not supp.", "inconclusive": "inconcl."}
 
