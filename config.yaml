@@ -20,6 +20,7 @@ regimes:                          # assumed: committed figure folders whose verd
   - {name: learned_5_seeds, figures: figures/learned,                    # paper/learned.yaml (departs)
      replicates: [figures/replicates/intel-avx512-322f09f/learned]}
   - {name: critic_taught_5_seeds, figures: figures/critic_taught}           # paper/critic_taught.yaml (departs)
+  - {name: critic_taught_mirror_5_seeds, figures: figures/critic_taught_mirror}  # paper/critic_taught_mirror.yaml
 departures: {}                    # assumed: none; an overlay lists each paper value it changes, key -> reason
 variants: [attention, baseline]   # paper §4: critic with multi-head attention vs classical double Q-network
 seeds: [0, 1, 2, 3, 4]            # assumed: the paper reports one run; 5 seeds give a 95% CI
