@@ -335,12 +335,8 @@ def exact_q(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, roll
             if (data.ending[rows[-1]] == metrics.OTHER).all():
                 continue
             for t in np.flatnonzero(data.steps_to_end[rows] < metrics.LAST_STEPS):
-                returns = []
-                for r in range(rollouts):
-                    _replay(env, seeds[k], data, rows[: t + 1], f"critic bench {split} episode {k}")
-                    rng = np.random.default_rng(derive_seed(2, f"critic_bench_{split}_rollout", k, t, r))
-                    torch.manual_seed(derive_seed(2, f"critic_bench_{split}_rollout_torch", k, t, r))
-                    returns.append(_continuation(env, data.action[rows[t]], behaviour, k, rng, gamma, per_agent))
+                start = (env, seeds[k], data, rows[: t + 1], split, k, t)
+                returns = _rollouts(*start, data.action[rows[t]], behaviour, "rollout", rollouts, gamma, per_agent)
                 g = np.mean(returns, axis=0) * scale
                 out[rows[t]] = g if per_agent else np.full(out.shape[1], g)
     return out
@@ -354,6 +350,33 @@ def _replay(env, env_seed: int, data: Episodes, rows: np.ndarray, name: str) -> 
             raise RuntimeError(f"{name}: the replay left the flown path at step {step}")
         if step < len(rows) - 1:
             obs = env.step(data.action[row])[0]
+
+
+def _rollouts(
+    env,
+    env_seed: int,
+    data: Episodes,
+    rows: np.ndarray,
+    split: str,
+    episode: int,
+    t: int,
+    action: np.ndarray,
+    behaviour: Behaviour,
+    purpose: str,
+    count: int,
+    gamma: float,
+    per_agent: bool,
+) -> list[np.ndarray]:
+    """``count`` continuations (``_continuation``) from step ``t`` of an episode replayed to it (``_replay`` of
+    ``rows``), each on its own noise, numpy's and torch's, seeded by ``purpose``, the episode, the step and its
+    index: the same noise for every action flown there (common random numbers)."""
+    returns = []
+    for r in range(count):
+        _replay(env, env_seed, data, rows, f"critic bench {split} episode {episode}")
+        rng = np.random.default_rng(derive_seed(2, f"critic_bench_{split}_{purpose}", episode, t, r))
+        torch.manual_seed(derive_seed(2, f"critic_bench_{split}_{purpose}_torch", episode, t, r))
+        returns.append(_continuation(env, action, behaviour, episode, rng, gamma, per_agent))
+    return returns
 
 
 def _continuation(
@@ -423,15 +446,10 @@ def exact_detour(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str,
             steps = np.flatnonzero(data.episode == episode)
             t = int(np.flatnonzero(steps == row)[0])
             totals = {}
+            start = (env, seeds[episode], data, steps[: t + 1], split, episode, t)
             for name, action in (("flown", data.action[row]), ("instead", instead[k])):
-                returns = []
-                for r in range(rollouts):
-                    _replay(env, seeds[episode], data, steps[: t + 1], f"critic bench {split} episode {episode}")
-                    rng = np.random.default_rng(derive_seed(2, f"critic_bench_{split}_detour", episode, t, r))
-                    torch.manual_seed(derive_seed(2, f"critic_bench_{split}_detour_torch", episode, t, r))
-                    g = _continuation(env, action, behaviour, episode, rng, gamma, per_agent)
-                    returns.append(g[uav] if per_agent else g)
-                totals[name] = float(np.mean(returns)) * scale
+                returns = _rollouts(*start, action, behaviour, "detour", rollouts, gamma, per_agent)
+                totals[name] = float(np.mean([g[uav] if per_agent else g for g in returns])) * scale
             flown[k], other[k] = totals["flown"], totals["instead"]
     return metrics.detour(flown, other)
 

@@ -130,6 +130,7 @@ class ValueHistogram:
         self.edges = torch.linspace(low, high, bins + 1)
         self.centres = (self.edges[:-1] + self.edges[1:]) / 2
         self.sigma = 0.75 * (high - low) / bins
+        self.clip = (self.edges[0].item(), self.edges[-1].item())  # targets outside the support go to its ends
 
     def mean(self, logits: torch.Tensor) -> torch.Tensor:
         """The histogram's expected value: (..., bins) logits -> (...)."""
@@ -138,7 +139,7 @@ class ValueHistogram:
     def loss(self, logits: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
         """Mean over twins, batch and agents of the cross-entropy to the target's Gaussian histogram (target clipped
         into the range)."""
-        y = target.clamp(self.edges[0].item(), self.edges[-1].item())[..., None]
+        y = target.clamp(*self.clip)[..., None]
         cdf = torch.special.ndtr((self.edges - y) / self.sigma)  # (B, N, bins + 1)
         probs = cdf[..., 1:] - cdf[..., :-1]
         probs = probs / probs.sum(dim=-1, keepdim=True)
