@@ -14,7 +14,7 @@ from replication import numeric_profile
 from replication.checks import doctor, fingerprint
 
 PROFILE = numeric_profile.in_effect()["name"]
-COMMITTED = fingerprint.path_for(PROFILE, ROOT)
+COMMITTED = fingerprint.path_for(PROFILE, doctor.cpu()["vendor"], ROOT)
 
 
 @pytest.mark.slow
@@ -123,12 +123,13 @@ def test_doctor_says_whether_this_machine_should_give_the_committed_bytes():
     assert expected == (why_bytes_cannot_match() is None)
 
 
-def test_a_fingerprint_bound_to_its_vendor_is_expected_there_and_not_on_another_vendor_s_cpu():
-    if PROFILE not in doctor.VENDOR_BOUND:
-        pytest.skip(f"profile {PROFILE!r} is not bound to a vendor")
-    origin = doctor.made_on(COMMITTED)
-    same, other = ("AuthenticAMD", "GenuineIntel") if "AuthenticAMD" in origin else ("GenuineIntel", "AuthenticAMD")
+def test_a_fingerprint_is_expected_on_its_vendor_s_cpus_and_on_no_other_vendor_s():
+    made = fingerprint.vendors(PROFILE, ROOT)
+    assert made, f"no fingerprint of profile {PROFILE!r} committed"
     machine = {"arch": "x86_64", "model": "a CPU", "features": dict.fromkeys(doctor.SHOWN_FEATURES, True)}
-    assert doctor.expectation({**machine, "vendor": same}, [], ROOT)[0]
-    expected, why = doctor.expectation({**machine, "vendor": other}, [], ROOT)
-    assert not expected and "another vendor's CPU" in why and "does not hold across vendors" in why
+    for vendor in made:
+        assert vendor in doctor.made_on(fingerprint.path_for(PROFILE, vendor, ROOT)), "the file names its maker"
+        assert doctor.expectation({**machine, "vendor": vendor}, [], ROOT)[0]
+    expected, why = doctor.expectation({**machine, "vendor": "HygonGenuine"}, [], ROOT)
+    assert not expected
+    assert f"made on a HygonGenuine CPU is committed ({PROFILE}.HygonGenuine.sha256; made on: {', '.join(made)})" in why

@@ -16,9 +16,9 @@ X86_64 = ("x86_64", "AMD64")
 NEEDED_FEATURES = ("AVX2", "FMA3")  # what the profile pins every CPU down to
 SHOWN_FEATURES = ("AVX2", "FMA3", "AVX512F", "X86_V3", "X86_V4")
 MADE_ON = "made on: "  # the fingerprint header line naming the CPU it was made on
-# Profiles whose bytes hold only on the vendor of the CPU that made the fingerprint, as measured
-# (docs/numeric_profile.md): MKL's AVX2 branch takes other kernels on an Intel CPU than on an AMD one.
-VENDOR_BOUND = {
+# Why a fingerprint is per CPU vendor (tests/fingerprint/<profile>.<vendor>.sha256), as measured on an Intel host
+# against the AMD host's fingerprints (docs/numeric_profile.md): MKL's AVX2 branch is the vendor's own.
+ACROSS_VENDORS = {
     "avx2": "an Intel Xeon (AVX-512) host gave other bytes than the AMD EPYC fingerprint under it, in 34 of its 56 "
     "files (every trained one: MKL's AVX2 branch is the vendor's own)",
     "compatible": "an Intel Xeon (AVX-512) host gave the AMD EPYC fingerprint's bytes under it in 53 of its 56 "
@@ -96,24 +96,18 @@ def expectation(machine: dict, mismatches: list[str], root: Path) -> tuple[bool,
         return False, "the numeric profile is not in effect: " + "; ".join(problems)
     if mismatches:
         return False, "libraries differ from constraints.txt: " + ", ".join(mismatches)
-    committed = fingerprint.path_for(profile["name"], root)
+    committed = fingerprint.path_for(profile["name"], machine["vendor"], root)
     if not committed.is_file():
-        return False, f"no committed fingerprint for profile {profile['name']!r} ({committed})"
-    origin = made_on(committed) or "an unnamed CPU"
-    same_vendor = machine["vendor"] is not None and machine["vendor"] in origin
-    if not same_vendor and profile["name"] in VENDOR_BOUND:
+        made = fingerprint.vendors(profile["name"], root)
         return False, (
-            f"the fingerprint of profile {profile['name']!r} was made on {origin}, another vendor's CPU, and does not "
-            f"hold across vendors: {VENDOR_BOUND[profile['name']]}; the suite replays the smoke DAG here instead"
+            f"no fingerprint of profile {profile['name']!r} made on a {machine['vendor']} CPU is committed "
+            f"({committed.name}; made on: {', '.join(made) or 'none'}), and bytes do not hold across vendors"
+            + (f": {ACROSS_VENDORS[profile['name']]}" if profile["name"] in ACROSS_VENDORS else "")
+            + "; the suite replays the smoke DAG here instead"
         )
-    caveat = (
-        ""
-        if same_vendor
-        else "; it was made on another vendor's CPU, so `python -m pytest tests/test_fingerprint.py` is the proof"
-    )
     return True, (
-        f"x86-64 with AVX2 and FMA, profile {profile['name']!r}, the pinned libraries (fingerprint made on {origin}"
-        f"{caveat})"
+        f"x86-64 with AVX2 and FMA, profile {profile['name']!r}, the pinned libraries, a {machine['vendor']} CPU "
+        f"(fingerprint made on {made_on(committed) or 'an unnamed CPU'})"
     )
 
 

@@ -1,9 +1,10 @@
 """The smoke DAG's fingerprint: the sha256 of every output it writes, to check that a machine gives the same bytes.
 
-``tests/fingerprint/<profile>.sha256`` holds one line per file (``sha256  ./relative/path``, as ``sha256sum``
-prints it) under ``results/smoke``, made under that numeric profile. Files whose bytes differ between identical runs
-on one machine are left out: provenance.json (wall times) and .rrd recordings (time-based ids); so are logs,
-benchmarks and snakemake's own folders.
+``tests/fingerprint/<profile>.<vendor>.sha256`` holds one line per file (``sha256  ./relative/path``, as
+``sha256sum`` prints it) under ``results/smoke``, made under that numeric profile on a CPU of that vendor (its
+``vendor_id``: MKL's AVX2 branch is the vendor's own, so the bytes are per vendor; docs/numeric_profile.md). Files
+whose bytes differ between identical runs on one machine are left out: provenance.json (wall times) and .rrd
+recordings (time-based ids); so are logs, benchmarks and snakemake's own folders.
 """
 
 from __future__ import annotations
@@ -12,15 +13,21 @@ import hashlib
 from collections.abc import Mapping
 from pathlib import Path
 
-FOLDER = Path("tests") / "fingerprint"  # one <profile>.sha256 per numeric profile, beside the smoke config
+FOLDER = Path("tests") / "fingerprint"  # one <profile>.<vendor>.sha256 per numeric profile and CPU vendor
 VOLATILE_NAMES = ("provenance.json",)
 VOLATILE_SUFFIXES = (".rrd",)
 SKIPPED_DIRS = ("logs", "benchmarks", ".snakemake", "checkpoints")
 
 
-def path_for(profile: str, root: Path | str = ".") -> Path:
-    """Where the fingerprint of ``profile`` lives in the repository at ``root``."""
-    return Path(root) / FOLDER / f"{profile}.sha256"
+def path_for(profile: str, vendor: str, root: Path | str = ".") -> Path:
+    """Where the fingerprint of ``profile`` made on a ``vendor`` CPU (``GenuineIntel``, ``AuthenticAMD``) lives in
+    the repository at ``root``."""
+    return Path(root) / FOLDER / f"{profile}.{vendor}.sha256"
+
+
+def vendors(profile: str, root: Path | str = ".") -> list[str]:
+    """The CPU vendors a fingerprint of ``profile`` is committed for, sorted."""
+    return sorted(p.name.split(".")[1] for p in (Path(root) / FOLDER).glob(f"{profile}.*.sha256"))
 
 
 def _kept(relative: Path) -> bool:
