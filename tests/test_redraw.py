@@ -10,6 +10,7 @@ import pandas as pd
 import pytest
 from conftest import ROOT, copy_repo, snakemake
 
+from replication import redraw_record
 from replication.commands import redraw
 
 SMOKE_FIGURES = "results/smoke/figures"
@@ -22,18 +23,88 @@ def _redraw(*args, cwd=ROOT) -> subprocess.CompletedProcess:
 
 
 @pytest.mark.slow
-def test_every_committed_figure_is_what_its_source_draws(tmp_path):
-    repo = copy_repo(tmp_path)
-    snakemake(repo, "-j2", "redraw")  # no results/ in the copy: nothing trained
+def test_every_committed_figure_is_what_its_source_draws():
+    """Drawn again where the committed record (figures/redrawn.sha256) no longer describes a figure, and one of each
+    kind always; compared with the record's sha256 elsewhere (test_the_record_... below proves that this is exact)."""
     drawable = redraw.survey(ROOT / "figures")  # refuses, naming it, a figure without its source data
     assert len(drawable) > 250, "every study's figures"
-    changed = [
-        str(png.relative_to(ROOT))
-        for png in drawable
-        for path in (png, png.with_suffix(".svg"))
-        if (repo / path.relative_to(ROOT)).read_bytes() != path.read_bytes()
-    ]
-    assert changed == [], f"stale figures (their committed bytes are not what their source data draws): {changed}"
+    result = _redraw("--check", "figures")
+    assert result.returncode == 0, (
+        f"stale figures (their committed bytes are not what their source data draws):\n{result.stdout}"
+    )
+    assert f"checked {len(drawable)} figure(s): 0 differ" in result.stdout
+
+
+@pytest.mark.slow
+def test_snakemake_redraw_draws_with_no_runs_present_and_records_what_it_drew(tmp_path):
+    repo = copy_repo(tmp_path)  # no results/ in the copy: nothing trained
+    kept = repo / "figures" / "competent"
+    for path in (repo / "figures").iterdir():
+        if path != kept:
+            shutil.rmtree(path) if path.is_dir() else path.unlink()
+    snakemake(repo, "-j2", "redraw")
+    figures = redraw.survey(kept)
+    for png in figures:
+        for path in (png, png.with_suffix(".svg")):
+            assert path.read_bytes() == (ROOT / path.relative_to(repo)).read_bytes(), path
+    key, entries = redraw_record.read(repo / "figures")
+    assert key == redraw_record.code_key()
+    assert sorted(entries) == [f"./competent/{png.name}" for png in figures]
+
+
+def _figures_with_a_record(tmp_path):
+    """a/fig3_reward and b/fig3_reward (other source data), a/fig4_steps, redrawn here with their record."""
+    for folder, study, stems in (("a", "competent", ("fig3_reward", "fig4_steps")), ("b", "learned", ("fig3_reward",))):
+        (tmp_path / folder).mkdir()
+        for stem in stems:
+            for suffix in (".png", ".svg", ".source.csv"):
+                shutil.copy(ROOT / "figures" / study / f"{stem}{suffix}", tmp_path / folder / f"{stem}{suffix}")
+    figures = redraw.survey(tmp_path)
+    redraw.redraw(figures, record=tmp_path)
+    return figures
+
+
+def test_the_record_spares_only_what_it_still_describes_and_only_where_a_drawn_figure_bears_it_out(tmp_path):
+    figures = _figures_with_a_record(tmp_path)
+    a_curve, a_steps, b_curve = (
+        tmp_path / "a" / "fig3_reward.png",
+        tmp_path / "a" / "fig4_steps.png",
+        tmp_path / "b" / "fig3_reward.png",
+    )
+    assert figures == [a_curve, a_steps, b_curve]
+    assert redraw.check(figures, record=tmp_path) == ([], 2), "one of each kind drawn, b's compared with the record"
+    committed = b_curve.read_bytes()
+    b_curve.write_bytes(committed + b"stale")
+    assert redraw.check(figures, record=tmp_path) == ([b_curve], 2), "a stale file is caught without drawing it"
+    b_curve.write_bytes(committed)
+    source = tmp_path / "b" / "fig3_reward.source.csv"
+    table = pd.read_csv(source, keep_default_na=False, na_values=[""])
+    table.loc[table.index[table["element"] == "curve"][0], "y"] += 5.0
+    source.write_text(table.to_csv(index=False, lineterminator="\n"))
+    assert redraw.check(figures, record=tmp_path) == ([b_curve, b_curve.with_suffix(".svg")], 3), "new source: drawn"
+    assert redraw.check(figures) == ([b_curve, b_curve.with_suffix(".svg")], 3), "no record: every figure drawn"
+
+
+def test_a_record_this_machine_does_not_bear_out_or_of_other_code_spares_nothing(tmp_path, monkeypatch):
+    figures = _figures_with_a_record(tmp_path)
+    record = tmp_path / redraw_record.FILE_NAME
+    text = record.read_text()
+    key, entries = redraw_record.read(tmp_path)
+    witness = entries["./a/fig3_reward.png"]
+    record.write_text(text.replace(witness.png, "0" * 64))  # a/fig3_reward drew other bytes on the record's machine
+    (tmp_path / "b" / "fig3_reward.png").write_bytes(b"stale")
+    assert redraw.check(figures, record=tmp_path) == ([tmp_path / "b" / "fig3_reward.png"], 3)
+    record.write_text(text)
+    monkeypatch.setattr(redraw_record, "code_key", lambda: "other drawing code")
+    assert redraw.check(figures, record=tmp_path) == ([tmp_path / "b" / "fig3_reward.png"], 3)
+
+
+def test_the_drawing_code_is_every_replication_module_the_redraw_can_import():
+    modules = redraw_record.drawing_modules()
+    assert {"replication", "replication.commands", "replication.commands.redraw", "replication.outputs"} <= set(modules)
+    assert {"replication.analysis.curves", "replication.episodes.figures", "replication.source_data"} <= set(modules)
+    assert "replication.commands.train" not in modules, "only what the redraw imports"
+    assert all(path.is_file() for path in modules.values())
 
 
 @pytest.mark.slow
@@ -69,10 +140,10 @@ def test_in_workers_a_stale_copy_of_a_figure_drawn_once_is_named_and_redrawn_to_
     stale = tmp_path / "b" / "fig3_reward.png"
     stale.write_bytes(stale.read_bytes() + b"stale")
     figures = redraw.survey(tmp_path)
-    assert redraw.check(figures, jobs=2) == [stale]
+    assert redraw.check(figures, jobs=2) == ([stale], 3)
     redraw.redraw(figures, jobs=2)
     assert stale.read_bytes() == (ROOT / "figures" / "competent" / "fig3_reward.png").read_bytes()
-    assert redraw.check(figures, jobs=2) == []
+    assert redraw.check(figures, jobs=2) == ([], 3)
 
 
 @pytest.mark.slow

@@ -16,8 +16,8 @@ def add_parser(subparsers) -> None:
     p.add_argument(
         "--walls",
         action="store_true",
-        help="also time what a contributor waits for: `redraw --check figures` (about a minute on 2 cores) and the "
-        "README's test command (minutes; a checkout only)",
+        help="also time what a contributor waits for: `redraw --check --all figures` (every committed figure drawn: "
+        "about a minute and a half on 2 cores) and the README's test command (minutes; a checkout only)",
     )
     p.set_defaults(func=run)
 

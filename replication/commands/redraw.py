@@ -6,7 +6,9 @@ it from that file. A figure without that file is refused, named: a figure nothin
 
 Figures are drawn by ``--jobs`` worker processes (default: the CPUs this process may use), forked once matplotlib,
 the fonts and the drawing modules are loaded; figures of one kind with byte-identical source data are drawn once.
-Where the time goes, measured: docs/redraw.md.
+A redraw writes what it drew to ``<folder>/redrawn.sha256`` (replication/redraw_record.py); ``--check`` draws again
+only the figures whose source data, drawing code or libraries changed since, and one of each kind to prove the
+record holds on this machine (``--all``: every figure). Where the time goes, measured: docs/redraw.md.
 """
 
 from __future__ import annotations
@@ -19,6 +21,8 @@ import os
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
+
+from replication import redraw_record
 
 DEFAULT_ROOT = "figures"
 
@@ -141,25 +145,71 @@ def rendered(figures: list[Path], jobs: int = 1) -> Iterator[tuple[Path, bytes, 
                 yield png, png_bytes, svg_bytes
 
 
-def redraw(figures: list[Path], jobs: int = 1) -> None:
-    """Re-render every figure and its SVG in place, in ``jobs`` processes."""
+def _source_digest(png: Path) -> str:
+    return redraw_record.digest((png.parent / _kinds()[png.stem][0]).read_bytes())
+
+
+def redraw(figures: list[Path], jobs: int = 1, record: Path | None = None) -> None:
+    """Re-render every figure and its SVG in place, in ``jobs`` processes; with ``record`` (the folder the figures
+    were surveyed in), write there the record of what was drawn."""
     from replication.outputs import atomic_path
 
+    drawn = {}
     for png, png_bytes, svg_bytes in rendered(figures, jobs):
         for path, content in ((png, png_bytes), (png.with_suffix(".svg"), svg_bytes)):
             with atomic_path(path) as tmp:
                 tmp.write_bytes(content)
+        drawn[png] = redraw_record.Drawn(
+            _source_digest(png), redraw_record.digest(png_bytes), redraw_record.digest(svg_bytes)
+        )
+    if record is not None:
+        entries = {f"./{png.relative_to(record).as_posix()}": d for png, d in drawn.items()}
+        redraw_record.write(record, redraw_record.code_key(), entries)
 
 
-def check(figures: list[Path], jobs: int = 1) -> list[Path]:
-    """The figures (PNG or SVG) whose committed bytes differ from what their source data draws, in ``jobs``
-    processes."""
-    return [
-        committed
-        for png, png_bytes, svg_bytes in rendered(figures, jobs)
-        for committed, drawn in ((png, png_bytes), (png.with_suffix(".svg"), svg_bytes))
-        if not committed.is_file() or committed.read_bytes() != drawn
-    ]
+def recorded(figures: list[Path], record: Path) -> dict[Path, redraw_record.Drawn]:
+    """The figures whose source data and drawing code are those ``record``'s folder's record drew them with, and
+    what they drew then."""
+    key, entries = redraw_record.read(record)
+    if key is None or key != redraw_record.code_key():
+        return {}
+    known = {}
+    for png in figures:
+        entry = entries.get(f"./{png.relative_to(record).as_posix()}")
+        if entry is not None and entry.source == _source_digest(png):
+            known[png] = entry
+    return known
+
+
+def check(figures: list[Path], jobs: int = 1, record: Path | None = None) -> tuple[list[Path], int]:
+    """(the figures, PNG or SVG, whose committed bytes differ from what their source data draws; how many figures
+    were drawn), in ``jobs`` processes. With ``record``, a figure the record still describes is compared with the
+    sha256 it drew, once one drawn figure of each such kind gave the recorded bytes (otherwise every one is drawn)."""
+    known = recorded(figures, record) if record is not None else {}
+    witnesses = {}
+    for png in known:
+        witnesses.setdefault(png.stem, png)
+    drawn = {
+        png: pair for png, *pair in rendered([p for p in figures if p not in known or p in witnesses.values()], jobs)
+    }
+    if any(
+        (redraw_record.digest(drawn[png][0]), redraw_record.digest(drawn[png][1])) != (known[png].png, known[png].svg)
+        for png in witnesses.values()
+    ):  # this machine does not draw what the record says: it proves nothing here
+        drawn.update({png: pair for png, *pair in rendered([p for p in figures if p not in drawn], jobs)})
+        known = {}
+    differ = []
+    for png in figures:
+        svg = png.with_suffix(".svg")
+        if png in drawn:
+            pairs = ((png, drawn[png][0]), (svg, drawn[png][1]))
+            differ += [path for path, content in pairs if not path.is_file() or path.read_bytes() != content]
+        else:
+            pairs = ((png, known[png].png), (svg, known[png].svg))
+            differ += [
+                path for path, sha in pairs if not path.is_file() or redraw_record.digest(path.read_bytes()) != sha
+            ]
+    return differ, len(drawn)
 
 
 def add_parser(subparsers) -> None:
@@ -167,6 +217,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("folders", nargs="*", default=[DEFAULT_ROOT], metavar="FOLDER", help="default: figures")
     p.add_argument(
         "--check", action="store_true", help="do not write: name every figure whose bytes differ (exit 1 if any)"
+    )
+    p.add_argument(
+        "--all", action="store_true", help="with --check: draw every figure, whatever the folder's record says"
     )
     p.add_argument(
         "--jobs", type=int, default=available_cpus(), metavar="N", help="worker processes (default: the CPUs usable)"
@@ -177,20 +230,25 @@ def add_parser(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from replication.errors import RunFileError
 
-    figures = []
-    for folder in args.folders:
-        if not Path(folder).is_dir():
+    surveyed = []
+    for folder in map(Path, args.folders):
+        if not folder.is_dir():
             raise RunFileError(f"{folder}: no such figures folder")
         found = survey(folder)
         if not found:
             raise RunFileError(f"{folder}: a figures folder without figures (nothing to redraw)")
-        figures += found
+        surveyed.append((folder, found))
     if not args.check:
-        redraw(figures, args.jobs)
-        print(f"redrew {len(figures)} figure(s) from their source data")
+        for folder, figures in surveyed:
+            redraw(figures, args.jobs, record=folder)
+            print(f"redrew {len(figures)} figure(s) from their source data ({folder / redraw_record.FILE_NAME})")
         return 0
-    differ = check(figures, args.jobs)
-    for path in differ:
-        print(f"differs from what its source data draws: {path}")
-    print(f"checked {len(figures)} figure(s): {len(differ)} differ")
-    return 1 if differ else 0
+    total = differing = 0
+    for folder, figures in surveyed:
+        differ, drawn = check(figures, args.jobs, record=None if args.all else folder)
+        for path in differ:
+            print(f"differs from what its source data draws: {path}")
+        total, differing = total + len(figures), differing + len(differ)
+        print(f"{folder}: {drawn} drawn, {len(figures) - drawn} compared with {redraw_record.FILE_NAME}")
+    print(f"checked {total} figure(s): {differing} differ")
+    return 1 if differing else 0
