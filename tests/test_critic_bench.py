@@ -87,7 +87,7 @@ def test_the_redraw_knows_the_bench_s_figures_and_gives_their_bytes_back(quick_b
 
     figures = redraw.survey(quick_bench)
     assert {png.stem for png in figures} == {"auc_vs_updates", "auc_vs_data"}
-    assert redraw.check(figures) == []
+    assert redraw.check(figures) == ([], 2)
 
 
 class _Data:
