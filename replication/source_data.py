@@ -42,6 +42,13 @@ def through(frame: pd.DataFrame, path: str | Path | None, columns: Sequence[str]
     return read(path, columns)
 
 
+def read_back(frame: pd.DataFrame, columns: Sequence[str]) -> tuple[str, pd.DataFrame]:
+    """The source data file's text and the frame a figure drawn from that file reads, without writing it: a caller
+    that writes several files can draw first, and write nothing if a drawing fails."""
+    content = text(frame)
+    return content, parse(io.BytesIO(content.encode()), columns, "source data in memory")
+
+
 def read(path: str | Path, columns: Sequence[str]) -> pd.DataFrame:
     """A source data file back, exactly as written; RunFileError naming the file if it is not one of ``columns``."""
     path = Path(path)

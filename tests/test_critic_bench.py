@@ -90,6 +90,33 @@ def test_the_redraw_knows_the_bench_s_figures_and_gives_their_bytes_back(quick_b
     assert redraw.check(figures) == ([], 2)
 
 
+def test_a_figure_that_cannot_be_drawn_leaves_the_bench_s_folder_as_it_was(quick_bench, monkeypatch):
+    before = {p.name: p.read_bytes() for p in quick_bench.iterdir()}
+
+    def fails(source):
+        raise ValueError("cannot draw")
+
+    monkeypatch.setattr(metrics, "draw_data", fails)
+    argv = ["critic-bench", "--quick", "--variants", "baseline", "--designs", "terminal25", "--no-references"]
+    with pytest.raises(ValueError, match="cannot draw"):
+        cli.main([*argv, "--data-sizes", "6", "--out", str(quick_bench)])
+    assert {p.name: p.read_bytes() for p in quick_bench.iterdir()} == before
+
+
+def test_a_curve_figure_gives_each_of_up_to_twenty_designs_its_own_colour_and_refuses_more():
+    rows = [
+        {"critic": "baseline", "design": f"d{i:02d}", "dataset": "mix", "split": "heldout", "updates": u, "auc": 0.5}
+        for i in range(21)
+        for u in (1, 2)
+    ]
+    source = pd.DataFrame(rows, columns=metrics.UPDATES_COLUMNS)
+    fig = metrics.draw_updates(source[source["design"] != "d20"])
+    colours = [tuple(line.get_color()) for line in fig.axes[0].get_lines() if line.get_linestyle() == "-"]
+    assert len(set(colours)) == 20
+    with pytest.raises(ValueError, match="21 designs in one figure, expected at most 20"):
+        metrics.draw_updates(source)
+
+
 class _Data:
     """Two episodes of two UAVs: UAV 0 succeeds in episode 0, UAV 1 crashes in episode 1; 4 steps each."""
 

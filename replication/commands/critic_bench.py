@@ -169,19 +169,22 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     keys = ["critic", "design", "dataset"]
     summary = _merged(out / "summary.csv", summary, [*keys, "split"], metrics.SUMMARY_COLUMNS)
-    write_text(out / "summary.csv", source_data.text(summary))
-    write_text(out / "summary.md", metrics.summary_markdown(summary))
+    texts = {"summary.csv": source_data.text(summary), "summary.md": metrics.summary_markdown(summary)}
     if detours:  # the trained critics' and the exact reference's preference for the scripted action
         detour = _merged(out / "detour.csv", pd.concat(detours, ignore_index=True), keys, metrics.DETOUR_COLUMNS)
-        write_text(out / "detour.csv", source_data.text(detour))
-        write_text(out / "detour.md", metrics.detour_markdown(detour))
+        texts |= {"detour.csv": source_data.text(detour), "detour.md": metrics.detour_markdown(detour)}
+    figures = {}  # drawn before anything is written: a figure that cannot be drawn leaves the folder as it was
     if len(by_updates):  # nothing was fitted when only trained critics were measured
         by_updates = _merged(out / "auc_vs_updates.source.csv", by_updates, keys, metrics.UPDATES_COLUMNS)
-        source = source_data.through(by_updates, out / "auc_vs_updates.source.csv", metrics.UPDATES_COLUMNS)
-        save_figure(metrics.draw_updates(source), out / "auc_vs_updates.png", out / "auc_vs_updates.svg")
+        texts["auc_vs_updates.source.csv"], source = source_data.read_back(by_updates, metrics.UPDATES_COLUMNS)
+        figures["auc_vs_updates"] = metrics.draw_updates(source)
     if len(by_data):
         by_data = _merged(out / "auc_vs_data.source.csv", by_data, [*keys, "episodes"], metrics.DATA_COLUMNS)
-        source = source_data.through(by_data, out / "auc_vs_data.source.csv", metrics.DATA_COLUMNS)
-        save_figure(metrics.draw_data(source), out / "auc_vs_data.png", out / "auc_vs_data.svg")
+        texts["auc_vs_data.source.csv"], source = source_data.read_back(by_data, metrics.DATA_COLUMNS)
+        figures["auc_vs_data"] = metrics.draw_data(source)
+    for name, text in texts.items():
+        write_text(out / name, text)
+    for stem, fig in figures.items():
+        save_figure(fig, out / f"{stem}.png", out / f"{stem}.svg")
     print(f"critic bench: {len(summary)} rows -> {out}/summary.csv")
     return 0
