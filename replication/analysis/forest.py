@@ -24,6 +24,7 @@ KINDS = ("reward", "success", "steps", "coverage", "collisions", "convergence", 
 BASE_WIDTH = 9.0  # inches, for up to three regimes
 AXES_LEFT, AXES_WIDTH = 0.25, 0.47  # the axes' left edge and width, in widths of the base figure
 VERDICT_COLUMN = 0.16  # width of one regime's column of verdict words right of the axes, in axes widths
+LEGEND_ROW = 0.2  # inches: the height of one row of the legend (fontsize 8)
 REGIME_STYLES = (  # one per regime, in the order of config.yaml's regimes
     {"color": "#1f4fbf", "marker": "o"},
     {"color": "#6a9bd8", "marker": "s"},
@@ -63,9 +64,16 @@ def render(long: pd.DataFrame) -> Figure:
     with matplotlib.rc_context(FIGURE_RC):
         # The axes keep their size in inches; each regime past the third widens the figure by one verdict column.
         width = BASE_WIDTH + VERDICT_COLUMN * AXES_WIDTH * BASE_WIDTH * max(0, len(regimes) - 3)
-        fig = Figure(figsize=(width, 0.36 * len(claims) + 1.9), dpi=DPI)
+        # The legend: one row of regimes up to four; past that three a row (it is centred on the axes, left of the
+        # verdict columns, and four long labels a row would reach past the figure's left edge). Each row past the
+        # second heightens the figure above the axes, which keep their size and place in inches.
+        columns = len(regimes) if len(regimes) <= 4 else 3
+        base_height = 0.36 * len(claims) + 1.9
+        height = base_height + LEGEND_ROW * max(0, -(-len(regimes) // columns) - 2)
+        fig = Figure(figsize=(width, height), dpi=DPI)
         FigureCanvasAgg(fig)
-        ax = fig.add_axes((AXES_LEFT * BASE_WIDTH / width, 0.1, AXES_WIDTH * BASE_WIDTH / width, 0.8))
+        scale = base_height / height
+        ax = fig.add_axes((AXES_LEFT * BASE_WIDTH / width, 0.1 * scale, AXES_WIDTH * BASE_WIDTH / width, 0.8 * scale))
         for r, regime in enumerate(regimes):
             style = REGIME_STYLES[r % len(REGIME_STYLES)]
             part = data[data["regime"] == regime]
@@ -103,8 +111,6 @@ def render(long: pd.DataFrame) -> Figure:
             )
         ax.set_xlabel(label)
         ax.grid(True, axis="x", linewidth=0.5, alpha=0.4)
-        # One row of regimes up to four; past that two rows, so the legend stays within the figure's width.
-        columns = len(regimes) if len(regimes) <= 4 else -(-len(regimes) // 2)
         ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=columns, frameon=False, fontsize=8)
         fig.suptitle("The paper's claims across regimes (attention vs baseline critic)", fontsize=11, y=0.995)
     return fig
