@@ -79,6 +79,7 @@ def test_the_walls_are_timed_only_when_asked_and_printed_beside_the_benchmark(mo
     assert json.loads(out) == {**json.loads(bench.as_json(FAKE_MEASURED)), "walls_s": {"redraw": 12.5}}
 
 
+@pytest.mark.slow  # two commands in their own processes
 def test_the_redraw_wall_times_a_check_of_committed_figures_and_refuses_a_folder_it_cannot_check(tmp_path):
     import shutil
 
