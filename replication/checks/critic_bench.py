@@ -44,6 +44,9 @@ DESIGNS: dict[str, dict] = {
     "decay": {"critic_weight_decay": 0.1},
     "hl_gauss": {"critic_value_bins": 81},  # over the default range [-10, 30]: bins half a unit wide
     "layer_norm": {"critic_layer_norm": True},
+    # The network's size (hidden_sizes, paper §4.1: 256 x 256; it sizes the actor too, which the bench never fits)
+    "narrow": {"hidden_sizes": [64, 64]},
+    "wide": {"hidden_sizes": [512, 512]},
 }
 REFERENCES = ("monte_carlo", "classifier")  # fits that are not SAC's: what the critic's inputs allow
 HELDOUT_SEED_COUNT = 205  # the DAG's held-out evaluation seeds, which the bench's layouts must avoid
