@@ -256,3 +256,17 @@ def test_a_policy_s_dataset_is_the_same_whatever_the_global_torch_stream_and_lea
         datasets.append(critic_bench.collect(cfg, behaviour, "heldout", 3))
         assert torch.initial_seed() == seed, "the global stream is left as it was"
     assert np.array_equal(datasets[0].obs, datasets[1].obs) and np.array_equal(datasets[0].action, datasets[1].action)
+
+
+def test_a_design_name_merges_its_parts_overlays_and_a_size_design_sets_the_network_s_layers():
+    assert critic_bench.design_overlay("mirror+terminal25+narrow") == {
+        "critic_mirror": True,
+        "critic_terminal_share": 0.25,
+        "hidden_sizes": [64, 64],
+    }
+    from replication.learn.sac import SACParams
+
+    params = SACParams.from_config({**config.load(["config.yaml"])["sac"], **critic_bench.design_overlay("wide")})
+    assert params.hidden_sizes == (512, 512)
+    with pytest.raises(config.ConfigError, match="got 'tiny' in 'mirror\\+tiny', expected one of"):
+        critic_bench.design_overlay("mirror+tiny")
