@@ -33,6 +33,7 @@ class Drawn:
 
 
 def digest(data: bytes) -> str:
+    """The sha256 of ``data``, as the record and ``sha256sum`` write it."""
     return hashlib.sha256(data).hexdigest()
 
 

@@ -146,6 +146,7 @@ def rendered(figures: list[Path], jobs: int = 1) -> Iterator[tuple[Path, bytes, 
 
 
 def _source_digest(png: Path) -> str:
+    """The sha256 of the source data file a figure is drawn from."""
     return redraw_record.digest((png.parent / _kinds()[png.stem][0]).read_bytes())
 
 
