@@ -115,7 +115,7 @@ def read(folder: Path) -> tuple[str | None, dict[str, Drawn]]:
 
 def write(folder: Path, key: str, entries: dict[str, Drawn]) -> None:
     """``folder``'s record: the code key, then one ``source png svg ./path`` line per figure, sorted by path."""
-    from replication.outputs import atomic_path
+    from replication.outputs import write_text
 
     lines = [
         "# what `python -m replication redraw` drew here: per figure, the sha256 of its source data, PNG and SVG",
@@ -123,5 +123,4 @@ def write(folder: Path, key: str, entries: dict[str, Drawn]) -> None:
         KEY_LINE + key,
         *(f"{d.source}  {d.png}  {d.svg}  {name}" for name, d in sorted(entries.items())),
     ]
-    with atomic_path(Path(folder) / FILE_NAME) as tmp:
-        tmp.write_text("\n".join(lines) + "\n")
+    write_text(Path(folder) / FILE_NAME, "\n".join(lines) + "\n")

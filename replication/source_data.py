@@ -38,8 +38,9 @@ def through(frame: pd.DataFrame, path: str | Path | None, columns: Sequence[str]
     """The source data as the figure is drawn from it: written to ``path`` and read back, or as it is without one."""
     if path is None:
         return frame
-    write(frame, path)
-    return read(path, columns)
+    content, back = read_back(frame, columns)
+    write_text(path, content)
+    return back
 
 
 def read_back(frame: pd.DataFrame, columns: Sequence[str]) -> tuple[str, pd.DataFrame]:
