@@ -92,7 +92,8 @@ sac:
   # differentiated through); critic_free_actor: false (a control: true drops the actor's Q term); the critic
   # designs of the critic bench (departures): critic_input: joint, critic_terminal_share: 0,
   # collision_critic: none, completion_critic: none, critic_mirror: false, critic_weight_decay: 0,
-  # critic_value_bins: 0 (with critic_value_min: -10, critic_value_max: 30, read only with bins).
+  # critic_value_bins: 0 (with critic_value_min: -10, critic_value_max: 30, read only with bins),
+  # critic_ensemble: 0, critic_dropout: 0, critic_hidden_sizes: null (the critics sized by hidden_sizes).
 
 exploration:
   pulse_prob: 0.2                 # paper §4.1 (pulse exploration probability)

@@ -77,3 +77,6 @@ sac.critic_weight_decay: {value: 0, section: "§4.1", scope: training, note: "th
 sac.critic_value_bins: {value: 0, section: "§4.1", scope: training, note: "Q is regressed by MSE (no histogram)", optional: true}
 sac.critic_value_min: {value: -10, section: "§4.1", scope: training, note: "read only with critic_value_bins > 0", optional: true}
 sac.critic_value_max: {value: 30, section: "§4.1", scope: training, note: "read only with critic_value_bins > 0", optional: true}
+sac.critic_ensemble: {value: 0, section: "§4.1", scope: training, note: "a twin critic (double Q), no larger ensemble", optional: true}
+sac.critic_dropout: {value: 0, section: "§4.1", scope: training, note: "the critics are plain MLPs without dropout", optional: true}
+sac.critic_hidden_sizes: {value: null, section: "§4.1", scope: training, note: "one size, sac.hidden_sizes, for the actor and the critics", optional: true}

@@ -210,6 +210,15 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
             f"sac.demonstration_bc_until: got {until!r}, expected an episode <= sac.episodes ({episodes!r}), or the "
             "cloning never stops"
         )
+    critic_hidden, heads = sac.get("critic_hidden_sizes"), sac.get("attention_heads")
+    if critic_hidden and heads and critic_hidden[0] % heads:
+        problems.append(
+            f"sac.critic_hidden_sizes: got {critic_hidden!r}, expected a first width that is a multiple of "
+            f"sac.attention_heads ({heads!r}): the attention critic's embedding is split across its heads"
+        )
+    ensemble = sac.get("critic_ensemble", 0)
+    if ensemble in (1, 2):
+        problems.append(f"sac.critic_ensemble: got {ensemble!r}, expected 0 (the paper's twin) or at least 3 critics")
     return problems + _event_critic_problems(env, sac) + _record_problems(cfg)
 
 
@@ -231,9 +240,10 @@ def _event_critic_problems(env: Mapping, sac: Mapping) -> list[str]:
         "sac.n_step": (sac.get("n_step", 1), 1),
         "env.on_collision": (env.get("on_collision", "terminate"), "terminate"),
     }
+    needs |= {f"sac.{k}": (sac.get(k, 0), 0) for k in ("critic_ensemble", "critic_dropout")}  # twins, no dropout
     return [
         f"{key}: got {got!r}, expected {expected!r} wherever sac.{knobs[0]} is set (an event critic splits each "
-        "agent's own event term off a one-step target in episodes a collision ends)"
+        "agent's own event term off a one-step target in episodes a collision ends; it is a twin without dropout)"
         for key, (got, expected) in needs.items()
         if got is not None and got != expected
     ]

@@ -208,6 +208,104 @@ def test_a_histogram_critic_reads_q_as_its_mean_fits_a_target_by_hl_gauss_and_sa
         SAC(variant, N, OBS, ACT, SACParams(hidden_sizes=(16, 16), critic_value_bins=1))
 
 
+@pytest.mark.parametrize("variant", ["attention", "baseline"])
+def test_an_ensemble_fits_k_critics_to_one_target_the_min_of_a_random_pair_and_is_read_as_their_mean(tmp_path, variant):
+    from replication.learn.model import load_model, save_model
+
+    torch.manual_seed(0)
+    agent = SAC(variant, N, OBS, ACT, SACParams(hidden_sizes=(16, 16), critic_ensemble=5, critic_lr=3e-3))
+    obs, act, reward, next_obs, terminated = _batch()
+    q = agent.q(obs, act)
+    assert q.shape == (5, 16, N) and torch.equal(agent.read(q), q.mean(dim=0))
+    # The target's minimum is over two of the five target critics, drawn by torch's stream for each update.
+    next_action = act.flip(0)
+    state = torch.random.get_rng_state()
+    pair = torch.randperm(5)[:2]
+    torch.random.set_rng_state(state)
+    y = agent.td_target(reward, next_obs, terminated, next_action=next_action)
+    target_q = agent.target_critic(next_obs, next_action)[0]
+    assert torch.allclose(y, agent.params.reward_scale * reward + agent.params.gamma * target_q[pair].min(0).values)
+    for _ in range(600):  # every member is fitted to the terminal batch's target
+        agent.update_critic(obs, act, reward, next_obs, torch.ones(16))
+    assert torch.allclose(agent.q(obs, act), agent.params.reward_scale * reward, atol=0.05)
+    save_model(tmp_path / "model.pt", agent, "0" * 16)
+    assert torch.equal(load_model(tmp_path / "model.pt").q(obs, act), agent.q(obs, act))
+    twin = SAC(variant, N, OBS, ACT, SACParams(hidden_sizes=(16, 16)))
+    twin_q = twin.q(obs, act)
+    assert twin_q.shape == (2, 16, N) and torch.equal(twin.read(twin_q), twin_q.min(0).values)
+    with pytest.raises(ConfigError, match="sac.critic_ensemble: got 2"):
+        SAC(variant, N, OBS, ACT, SACParams(hidden_sizes=(16, 16), critic_ensemble=2))
+
+
+@pytest.mark.parametrize("variant", ["attention", "baseline"])
+def test_dropout_perturbs_the_critic_in_training_only_and_q_is_read_without_it(tmp_path, variant):
+    from replication.learn.model import load_model, save_model
+
+    torch.manual_seed(0)
+    params = SACParams(hidden_sizes=(16, 16), critic_dropout=0.5, critic_layer_norm=True)
+    agent = SAC(variant, N, OBS, ACT, params)
+    obs, act, *_ = _batch()
+    assert not torch.equal(agent.q(obs, act), agent.q(obs, act))  # training: each pass drops other units
+    with agent.evaluating():
+        read = agent.q(obs, act)
+        assert torch.equal(read, agent.q(obs, act))
+    assert agent.critic.training and agent.target_critic.training  # the target is dropped as in DroQ
+    save_model(tmp_path / "model.pt", agent, "0" * 16)
+    loaded = load_model(tmp_path / "model.pt")
+    assert loaded.params.critic_dropout == 0.5 and torch.equal(loaded.q(obs, act), read)
+    plain = SAC(variant, N, OBS, ACT, SACParams(hidden_sizes=(16, 16)))
+    assert torch.equal(plain.q(obs, act), plain.q(obs, act))
+    with pytest.raises(ConfigError, match="sac.critic_dropout: got 1.0"):
+        SAC(variant, N, OBS, ACT, SACParams(hidden_sizes=(16, 16), critic_dropout=1.0))
+
+
+def test_an_ensemble_or_dropout_beside_an_event_critic_or_a_twin_sized_ensemble_is_refused_before_any_work():
+    params = SACParams(hidden_sizes=(16, 16), critic_ensemble=3, collision_critic="own")
+    with pytest.raises(ConfigError, match="sac.critic_ensemble, sac.critic_dropout: got 3, 0.0 beside an event"):
+        SAC("baseline", N, OBS, ACT, params, event_rewards={"collision": -150.0})
+    events = {"collision_critic": "own", "reward_assignment": "per_agent"}
+    with pytest.raises(ConfigError, match=r"sac.critic_dropout: got 0.01, expected 0 wherever sac.collision_critic"):
+        _smoke({"sac": {**events, "critic_dropout": 0.01}})
+    with pytest.raises(ConfigError, match=r"sac.critic_ensemble: got 2, expected 0 \(the paper's twin\) or at least 3"):
+        _smoke({"sac": {"critic_ensemble": 2}})
+    with pytest.raises(ConfigError, match=r"sac.critic_dropout: got 1"):
+        _smoke({"sac": {"critic_dropout": 1}})
+    _smoke({"sac": {"critic_ensemble": 10, "critic_dropout": 0.01, "critic_layer_norm": True}})
+
+
+@pytest.mark.parametrize("variant", ["attention", "baseline"])
+def test_the_critic_s_own_widths_size_the_critics_and_leave_the_actor_at_hidden_sizes(tmp_path, variant):
+    from replication.learn.model import load_model, save_model
+
+    agent = SAC(variant, N, OBS, ACT, SACParams(hidden_sizes=(32, 32), critic_hidden_sizes=(8, 8)))
+    assert {p.shape[-1] for p in agent.critic.parameters() if p.dim() == 3} <= {8, 1}
+    assert [m.out_features for m in agent.actor.modules() if isinstance(m, torch.nn.Linear)][0] == 32
+    save_model(tmp_path / "model.pt", agent, "0" * 16)
+    loaded = load_model(tmp_path / "model.pt")
+    obs, act, *_ = _batch()
+    assert loaded.params.critic_hidden_sizes == (8, 8) and torch.equal(loaded.q(obs, act), agent.q(obs, act))
+    assert SACParams.from_config({"critic_hidden_sizes": [8, 8]}).critic_hidden_sizes == (8, 8)
+    with pytest.raises(ConfigError, match=r"sac.critic_hidden_sizes: got \[63, 64\], expected a first width"):
+        _smoke({"sac": {"critic_hidden_sizes": [63, 64]}})
+    with pytest.raises(ConfigError, match=r"sac.critic_hidden_sizes"):
+        _smoke({"sac": {"critic_hidden_sizes": [64]}})
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", ["attention", "baseline"])
+def test_an_ensemble_with_dropout_and_its_own_widths_trains_at_smoke_size_and_resumes_byte_for_byte(tmp_path, variant):
+    designs = {"critic_ensemble": 3, "critic_dropout": 0.01, "critic_layer_norm": True, "critic_hidden_sizes": [8, 8]}
+    designs["episodes"] = 6
+    cfg = _smoke({"sac": designs})
+    whole = train.Trainer(cfg, variant, 0)
+    whole.train(checkpoint=tmp_path / "ckpt.pt", progress=False)
+    assert whole.agent.critic.members == 3
+    resumed = train.Trainer(cfg, variant, 0)
+    resumed.load_checkpoint(tmp_path / "ckpt.pt")
+    resumed.train(progress=False)
+    pd.testing.assert_frame_equal(pd.DataFrame(resumed.episode_rows), pd.DataFrame(whole.episode_rows))
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("variant", ["attention", "baseline"])
 def test_every_critic_design_at_once_trains_at_smoke_size_and_resumes_byte_for_byte(tmp_path, variant):

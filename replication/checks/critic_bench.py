@@ -47,6 +47,8 @@ DESIGNS: dict[str, dict] = {
     # The network's size (hidden_sizes, paper §4.1: 256 x 256; it sizes the actor too, which the bench never fits)
     "narrow": {"hidden_sizes": [64, 64]},
     "wide": {"hidden_sizes": [512, 512]},
+    "droq": {"critic_dropout": 0.01, "critic_layer_norm": True},  # DroQ's critic (Hiraoka et al. 2022)
+    "redq": {"critic_ensemble": 10},  # REDQ's ensemble (Chen et al. 2021): 10 critics, the target's min over 2
 }
 REFERENCES = ("monte_carlo", "classifier")  # fits that are not SAC's: what the critic's inputs allow
 HELDOUT_SEED_COUNT = 205  # the DAG's held-out evaluation seeds, which the bench's layouts must avoid
@@ -237,11 +239,12 @@ def _agent(cfg: Mapping, variant: str, design: str, sizes: Sizes, shape: tuple[i
 
 @torch.no_grad()
 def predict(agent: SAC, data: Episodes, chunk: int = 4096) -> np.ndarray:
-    """min_k Q_k(o, a)_i for every transition and UAV: (T, N), what the actor would read."""
-    parts = [
-        agent.q(torch.from_numpy(data.obs[i : i + chunk]), torch.from_numpy(data.action[i : i + chunk])).min(0).values
-        for i in range(0, len(data.obs), chunk)
-    ]
+    """min_k Q_k(o, a)_i (an ensemble's mean) for every transition and UAV: (T, N), what the actor would read."""
+    with agent.evaluating():
+        parts = [
+            agent.read(agent.q(torch.from_numpy(data.obs[i : i + chunk]), torch.from_numpy(data.action[i : i + chunk])))
+            for i in range(0, len(data.obs), chunk)
+        ]
     return torch.cat(parts).numpy().astype(np.float64)
 
 
@@ -427,8 +430,9 @@ def critic_detour(agent: SAC, cfg: Mapping, data: Episodes) -> dict[str, float]:
     """``metrics.detour`` of a critic's min_k Q_i: the flown action against the scripted one in each crash window."""
     rows, uavs, instead = detour_pairs(cfg, data)
     obs = torch.from_numpy(data.obs[rows])
-    flown = agent.q(obs, torch.from_numpy(data.action[rows])).min(0).values.numpy()
-    other = agent.q(obs, torch.from_numpy(instead)).min(0).values.numpy()
+    with agent.evaluating():
+        flown = agent.read(agent.q(obs, torch.from_numpy(data.action[rows]))).numpy()
+        other = agent.read(agent.q(obs, torch.from_numpy(instead))).numpy()
     pick = np.arange(len(rows))
     return metrics.detour(flown[pick, uavs], other[pick, uavs])
 

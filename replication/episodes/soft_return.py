@@ -80,7 +80,7 @@ def policy_episode(agent: SAC, env: MultiUAVEnv, env_seed: int, cfg: Mapping) ->
         with torch.no_grad():
             observed = torch.from_numpy(obs)[None]
             action, log_prob = agent.actor.sample(observed)
-            predicted.append(agent.q(observed, action).min(dim=0).values[0].numpy())
+            predicted.append(agent.read(agent.q(observed, action))[0].numpy())
         pulls.append(_pull_to_scripted(agent, observed, action, expert(obs)))
         obs, reward, terminated, truncated, info = env.step(action[0].numpy())
         rewards.append(scale * _rewards(reward, info, len(obs), per_agent))
@@ -107,7 +107,7 @@ def _pull_to_scripted(agent: SAC, observed: torch.Tensor, action: torch.Tensor, 
     """Per agent, the cosine between the actor loss's critic gradient at ``action`` (1, N, act) and the step from
     ``action`` to the scripted controller's action there (0 where either is zero)."""
     drawn = action.detach().requires_grad_(True)
-    q = agent.policy_q(observed, drawn).min(dim=0).values
+    q = agent.read(agent.policy_q(observed, drawn))
     (gradient,) = torch.autograd.grad(q.sum(), drawn)
     toward = torch.from_numpy(scripted)[None] - drawn.detach()
     return torch.nn.functional.cosine_similarity(gradient, toward, dim=-1)[0].numpy()

@@ -21,6 +21,13 @@ def save_model(path: str | Path, agent: SAC, config_hash: str) -> None:
         "attention_heads": agent.params.attention_heads,
         **({"critic_layer_norm": True} if agent.params.critic_layer_norm else {}),  # only where it departs
         **({"critic_input": agent.params.critic_input} if agent.params.critic_input != "joint" else {}),
+        **({"critic_ensemble": agent.params.critic_ensemble} if agent.params.critic_ensemble else {}),
+        **({"critic_dropout": agent.params.critic_dropout} if agent.params.critic_dropout else {}),
+        **(
+            {"critic_hidden_sizes": list(agent.params.critic_hidden_sizes)}
+            if agent.params.critic_hidden_sizes is not None
+            else {}
+        ),
         **(
             {
                 "value_bins": agent.params.critic_value_bins,
@@ -70,6 +77,9 @@ def load_model(
         attention_heads=payload["attention_heads"],
         critic_layer_norm=payload.get("critic_layer_norm", False),
         critic_input=payload.get("critic_input", "joint"),
+        critic_ensemble=payload.get("critic_ensemble", 0),
+        critic_dropout=payload.get("critic_dropout", 0.0),
+        critic_hidden_sizes=tuple(payload["critic_hidden_sizes"]) if "critic_hidden_sizes" in payload else None,
         reward_scale=payload.get("reward_scale", SACParams.reward_scale),
         critic_value_bins=payload.get("value_bins", 0),
         **dict(zip(("critic_value_min", "critic_value_max"), payload["value_range"], strict=True))
@@ -83,4 +93,5 @@ def load_model(
     agent.critic.load_state_dict(payload["critic"])
     for event in agent.events:
         event.critic.load_state_dict(payload[f"{event.name}_critic"])
+    agent.critic.eval()  # a saved critic is read, not trained: without dropout where it has some
     return agent

@@ -35,15 +35,20 @@ term: probability critics of agent i's collision and of its reaching the target 
 weighted sum, still the return of the paper's reward; event_critics.py); ``critic_mirror`` (each critic batch row
 reflected by one of the world's exact symmetries or left as it is, uniformly; world/symmetry.py);
 ``critic_weight_decay`` (AdamW's decoupled decay on the critic, Loshchilov and Hutter 2019); ``critic_value_bins``
-(Q a histogram fitted by HL-Gauss's cross-entropy, Farebrother et al. 2024; ``ValueHistogram``).
+(Q a histogram fitted by HL-Gauss's cross-entropy, Farebrother et al. 2024; ``ValueHistogram``);
+``critic_ensemble`` (REDQ, Chen et al. 2021: K critics in place of the twin, each fitted to one target, the minimum
+over a random pair of the K target critics, and Q read as the K critics' mean); ``critic_dropout`` (dropout on the
+critic's hidden layers, before its LayerNorm where there is one: DroQ, Hiraoka et al. 2022); ``critic_hidden_sizes``
+(the critics' layers apart from the actor's, which ``hidden_sizes`` sizes with them in the paper).
 """
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 
 import numpy as np
 import torch
@@ -52,7 +57,7 @@ from torch.nn import functional as F
 from replication.errors import ConfigError
 from replication.learn import event_critics
 from replication.learn.actor import Actor
-from replication.learn.critics import attention_entropy, make_critic
+from replication.learn.critics import N_TWINS, attention_entropy, make_critic
 
 
 @dataclasses.dataclass(frozen=True)
@@ -88,12 +93,17 @@ class SACParams:
     critic_value_bins: int = 0  # 0: Q regressed by MSE (the paper's); > 0: a histogram fitted by HL-Gauss
     critic_value_min: float = -10.0  # the histogram's support, in the TD target's scaled units
     critic_value_max: float = 30.0
+    critic_ensemble: int = 0  # 0: the paper's twin; K >= 3: REDQ's ensemble of K critics
+    critic_dropout: float = 0.0  # dropout rate on the critic's hidden layers (0: none, the paper's)
+    critic_hidden_sizes: tuple[int, ...] | None = None  # the critic's own layers (None: hidden_sizes, the actor's)
 
     @classmethod
     def from_config(cls, sac_cfg: Mapping) -> SACParams:
         names = {f.name for f in dataclasses.fields(cls)}
         values = {k: v for k, v in sac_cfg.items() if k in names}
         values["hidden_sizes"] = tuple(values.get("hidden_sizes", cls.hidden_sizes))
+        if values.get("critic_hidden_sizes") is not None:
+            values["critic_hidden_sizes"] = tuple(values["critic_hidden_sizes"])
         return cls(**values)
 
 
@@ -170,15 +180,27 @@ class SAC:
     ):
         self.variant, self.params = variant, params
         self.shape = {"n_agents": n_agents, "obs_dim": obs_dim, "act_dim": act_dim}
-        hidden = list(params.hidden_sizes)
-        self.actor = Actor(obs_dim, act_dim, hidden)
+        self.actor = Actor(obs_dim, act_dim, list(params.hidden_sizes))
+        critic_hidden = list(params.critic_hidden_sizes or params.hidden_sizes)
         factored = params.critic_input == "factored"
         layout = (params.attention_heads, params.critic_layer_norm, factored)
-        build = (variant, n_agents, obs_dim, act_dim, hidden, *layout)
-        self.critic = make_critic(*build, value_bins=params.critic_value_bins)
+        build = (variant, n_agents, obs_dim, act_dim, critic_hidden, *layout)
+        self.members = params.critic_ensemble or N_TWINS
+        if params.critic_ensemble and not params.critic_ensemble >= 3:
+            raise ConfigError(f"sac.critic_ensemble: got {params.critic_ensemble}, expected 0 (the twin) or at least 3")
+        if not 0.0 <= params.critic_dropout < 1.0:
+            raise ConfigError(f"sac.critic_dropout: got {params.critic_dropout}, expected a rate in [0, 1)")
+        widened = {"members": self.members, "dropout": params.critic_dropout}
+        self.critic = make_critic(*build, value_bins=params.critic_value_bins, **widened)
         self.value_histogram = ValueHistogram(params) if params.critic_value_bins else None
         self.target_critic = copy.deepcopy(self.critic).requires_grad_(False)
         self.events = event_critics.build(params, build, event_rewards)
+        if self.events and (params.critic_ensemble or params.critic_dropout):
+            raise ConfigError(
+                "sac.critic_ensemble, sac.critic_dropout: got "
+                f"{params.critic_ensemble}, {params.critic_dropout} beside an event critic; expected 0 and 0 there "
+                "(the event critics are twins without dropout)"
+            )
         trained = list(self.critic.parameters()) + [p for e in self.events for p in e.critic.parameters()]
         if params.critic_mirror and not mirrors:
             raise ConfigError("sac.critic_mirror: got true, but this env declares no mirror symmetries")
@@ -215,12 +237,27 @@ class SAC:
         return self.actor.sample_before_squash(obs)
 
     def q(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
-        """The twin Q (2, B, N) that acts and is read: the critic's, or with event critics the task critic's plus
-        each event's value times its probability."""
+        """The twin Q (2, B, N) that acts and is read (K, B, N with an ensemble): the critic's, or with event critics
+        the task critic's plus each event's value times its probability."""
         q = self._values(self.critic(obs, action)[0])
         for event in self.events:
             q = q + event.value * torch.sigmoid(event.logits(obs, action))
         return q
+
+    @contextlib.contextmanager
+    def evaluating(self) -> Iterator[None]:
+        """The critic read as it stands, without dropout (nothing changes for a critic without it), and put back in
+        training mode after: how the critic bench and the episode analyses read Q."""
+        self.critic.eval()
+        try:
+            yield
+        finally:
+            self.critic.train()
+
+    def read(self, q: torch.Tensor) -> torch.Tensor:
+        """The one Q (B, N) the actor follows, from every critic's (K, B, N): the twins' minimum (the paper's), or
+        an ensemble's mean (REDQ)."""
+        return q.mean(dim=0) if self.params.critic_ensemble else q.min(dim=0).values
 
     @torch.no_grad()
     def td_target(
@@ -236,6 +273,8 @@ class SAC:
         if next_action is None:
             next_action, next_log_prob = self.actor.sample(next_obs)
         target_q = self._values(self.target_critic(next_obs, next_action)[0])
+        if p.critic_ensemble:  # REDQ: the minimum over a pair of the K drawn afresh for each update
+            target_q = target_q[torch.randperm(self.members)[:N_TWINS]]
         soft_value = target_q.min(dim=0).values  # (B, N)
         if next_log_prob is not None:
             soft_value = soft_value - self.alpha * next_log_prob
@@ -290,7 +329,9 @@ class SAC:
             self.bound_share = float((floor > y).float().mean())
             y = torch.maximum(y, floor)
         q, weights = self.critic(obs, action, need_weights=True)
-        if self.value_histogram is None:
+        if self.value_histogram is None and self.params.critic_ensemble:  # the mean of the K critics' MSEs
+            loss = F.mse_loss(q, y.expand_as(q))
+        elif self.value_histogram is None:
             loss = 0.5 * (F.mse_loss(q[0], y) + F.mse_loss(q[1], y))
         else:
             loss, q = self.value_histogram.loss(q, y), self._values(q)
@@ -350,8 +391,8 @@ class SAC:
             return F.mse_loss(policy_action, demo_action)
         squared = (policy_action - demo_action).square()
         with torch.no_grad():
-            q_demo = self.q(demo_obs, demo_action).min(dim=0).values  # (B, N)
-            q_policy = self.q(demo_obs, policy_action.detach()).min(dim=0).values
+            q_demo = self.read(self.q(demo_obs, demo_action))  # (B, N)
+            q_policy = self.read(self.q(demo_obs, policy_action.detach()))
             keep = (q_demo > q_policy).to(squared.dtype)
         self.cloned_share = float(keep.mean())
         return (squared * keep[..., None]).mean()
@@ -373,7 +414,7 @@ class SAC:
             if self.params.critic_free_actor:  # the control: nothing of the critic reaches the actor
                 loss = (self.alpha * log_prob).mean()
             else:
-                loss = (self.alpha * log_prob - self.policy_q(obs, action).min(dim=0).values).mean()
+                loss = (self.alpha * log_prob - self.read(self.policy_q(obs, action))).mean()
             if demonstration is not None:
                 weight = self.params.demonstration_bc if bc_weight is None else bc_weight
                 loss = loss + weight * self.cloning_loss(*demonstration)

@@ -93,6 +93,9 @@ UNEXPRESSED = {
             "critic_value_bins",
             "critic_value_min",
             "critic_value_max",
+            "critic_ensemble",
+            "critic_dropout",
+            "critic_hidden_sizes",
         )
     },
     "train.demonstrations": (Schedule, "demonstrations"),
