@@ -210,6 +210,12 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
             f"sac.demonstration_bc_until: got {until!r}, expected an episode <= sac.episodes ({episodes!r}), or the "
             "cloning never stops"
         )
+    return problems + _critic_problems(sac) + _event_critic_problems(env, sac) + _record_problems(cfg)
+
+
+def _critic_problems(sac: Mapping) -> list[str]:
+    """The critic's own widths must split across the attention heads; an ensemble is larger than the twin."""
+    problems = []
     critic_hidden, heads = sac.get("critic_hidden_sizes"), sac.get("attention_heads")
     if critic_hidden and heads and critic_hidden[0] % heads:
         problems.append(
@@ -219,7 +225,7 @@ def _semantic_problems(cfg: Mapping) -> list[str]:
     ensemble = sac.get("critic_ensemble", 0)
     if ensemble in (1, 2):
         problems.append(f"sac.critic_ensemble: got {ensemble!r}, expected 0 (the paper's twin) or at least 3 critics")
-    return problems + _event_critic_problems(env, sac) + _record_problems(cfg)
+    return problems
 
 
 def _record_problems(cfg: Mapping) -> list[str]:
