@@ -69,3 +69,21 @@ def test_aggregate_figure_table_and_claims_run_without_torch(tables, tmp_path):
         assert result.returncode == 0, f"{argv[0]}: {result.stderr}"
     for name in ("f.png", "f.svg", "t.md", "t.csv", "c.md", "c.csv"):
         assert (tmp_path / name).stat().st_size > 0, name
+
+
+@pytest.mark.slow  # a command in its own process
+def test_the_redraw_draws_the_episode_figures_without_torch(tmp_path):
+    """The redraw needs only the source data and matplotlib: it loads every kind's drawing module before it draws,
+    and the episode figures' module, which also rolls policies (importing torch inside those functions), draws its
+    two kinds here byte for byte."""
+    import shutil
+
+    from replication.commands.redraw import _kinds
+
+    for stem in ("fig1_episode", "attention_weights"):
+        (tmp_path / stem).mkdir()
+        for name in (f"{stem}.png", f"{stem}.svg", _kinds()[stem][0]):
+            shutil.copy(ROOT / "figures" / name, tmp_path / stem / name)
+    result = without_torch("redraw", "--check", "--all", str(tmp_path))
+    assert result.returncode == 0, result.stderr + result.stdout
+    assert "checked 2 figure(s): 0 differ" in result.stdout

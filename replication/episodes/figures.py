@@ -19,25 +19,18 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
 from replication import source_data
-from replication.episodes.traces import (
-    NEAR_GAP_PX,
-    EpisodeTrace,
-    LoadedRun,
-    attention_weights,
-    inside_target,
-    load_run,
-    nearest_gaps,
-    trace_episode,
-)
 from replication.errors import ModelError, RecordError
-from replication.learn.train import eval_env_seeds
 from replication.outputs import save_figure
-from replication.world.rendering import OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS
+from replication.world.rendering import NEAR_GAP_PX, OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS
+
+if TYPE_CHECKING:  # the drawing from source data (the redraw) needs no torch; rolling a policy imports it
+    from replication.episodes.traces import EpisodeTrace, LoadedRun
 
 _RC = {  # while drawing; saving uses replication.outputs.save_figure (fixed SVG hash salt, no metadata)
     "font.size": 9,
@@ -52,6 +45,10 @@ def _rgb(color) -> tuple[float, float, float]:
 
 
 def _episode(cfg: Mapping, run_dir, episode: int, variant: str | None, needs_attention: bool = False):
+    """The run (its model loaded) and its deterministic policy's trace on held-out env seed ``episode``."""
+    from replication.episodes.traces import load_run, trace_episode
+    from replication.learn.train import eval_env_seeds
+
     if episode < 0:
         raise RecordError(f"--episode: got {episode}, expected an index >= 0 into the held-out env seeds")
     run = load_run(cfg, run_dir, variant)
@@ -257,6 +254,8 @@ def attention_source(run: LoadedRun, trace: EpisodeTrace) -> pd.DataFrame:
     """What the attention figure plots: UAV i's weight on UAV j per head and step (``weight``), each UAV's nearest
     edge-to-edge gap per step (``gap``: the near-collision shading), the steps a UAV is inside the target
     (``reached``), and the episode's labels (``episode``: env seed in ``value``, outcome in ``text``)."""
+    from replication.episodes.traces import attention_weights, inside_target, nearest_gaps
+
     weights = attention_weights(run.agent, trace)  # (T, heads, N, N)
     n_steps, heads, n, _ = weights.shape
     rows = [{"element": "episode", "value": trace.env_seed, "text": trace.outcome}]

@@ -46,7 +46,6 @@ import numpy as np
 
 from replication.config import config_hash
 from replication.episodes.traces import (
-    NEAR_GAP_PX,
     EpisodeTrace,
     attention_weights,
     edge_gaps,
@@ -59,7 +58,7 @@ from replication.errors import RecordError
 from replication.learn.train import eval_env_seeds
 from replication.outputs import atomic_path
 from replication.world import rewards
-from replication.world.rendering import OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS
+from replication.world.rendering import NEAR_GAP_PX, OBSTACLE_COLOR, TARGET_COLOR, UAV_COLORS
 
 APPLICATION_ID = "replication_multi_uav"
 HEADING_STEPS = 2.0  # heading arrow length = this many steps of travel at the current speed (px)

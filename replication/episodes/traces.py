@@ -24,8 +24,6 @@ from replication.world import rewards
 from replication.world.env import MultiUAVEnv
 from replication.world.params import EnvParams
 
-NEAR_GAP_PX = 20.0  # near collision: edge-to-edge gap to an obstacle or UAV below two UAV radii (default 10 px)
-
 
 @dataclasses.dataclass
 class EpisodeTrace:

@@ -1,5 +1,5 @@
-"""How the world looks: the team's colours (shared by the frames, the recordings and the figures) and one frame
-drawn in the style of the paper's Fig. 1."""
+"""How the world looks: the team's colours and the gap marked as a near collision (shared by the frames, the
+recordings and the figures), and one frame drawn in the style of the paper's Fig. 1."""
 
 from __future__ import annotations
 
@@ -23,6 +23,7 @@ UAV_COLORS = (
 )
 TARGET_COLOR = (60, 170, 70)
 OBSTACLE_COLOR = (140, 140, 140)
+NEAR_GAP_PX = 20.0  # near collision: edge-to-edge gap to an obstacle or UAV below two UAV radii (default 10 px)
 
 
 def draw_frame(params: EnvParams, pos, heading, target, obstacles) -> np.ndarray:
