@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+import torch
 
 from replication import cli, config, source_data
 from replication.analysis import critic_bench as metrics
@@ -43,6 +44,10 @@ def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_
     assert detour[["critic", "design", "dataset"]].values.tolist() == [*fitted, ["behaviour", "exact_q", "mix"]]
     assert (detour["pairs"] > 0).all(), "every critic read on the same crash windows"
     assert detour["pairs"].nunique() == 1
+    slope = source_data.read(quick_bench / "slope.csv", metrics.SLOPE_COLUMNS)  # the fitted critics' only
+    assert slope[["critic", "design", "dataset"]].values.tolist() == fitted
+    assert slope["slope_cos"].between(-1, 1).all() and slope["slope_toward"].between(0, 1).all()
+    assert "| mix | baseline | sac |" in (quick_bench / "slope.md").read_text()
     summary = summary[summary["design"] != "exact_q"]
     assert (summary["episodes"] == critic_bench.QUICK.train_episodes).all()
     assert summary["auc"].dropna().between(0, 1).all() and summary["auc"].notna().any()
@@ -231,7 +236,31 @@ def test_the_detour_measure_counts_where_q_prefers_the_scripted_action_and_a_cri
     others[np.arange(len(rows)), uavs] = False
     assert np.array_equal(instead[others], data.action[rows][others])  # only the crashing UAV's action changes
     agent = critic_bench._agent(cfg, "baseline", "sac", critic_bench.QUICK, data.obs.shape[1:] + (2,), 0)
-    assert critic_bench.critic_detour(agent, cfg, data)["pairs"] == len(rows)
+    read = critic_bench.critic_detour(agent, cfg, data)
+    assert read["pairs"] == len(rows) and -1 <= read["slope_cos"] <= 1
+
+
+def test_the_slope_measure_is_the_cosine_of_q_s_gradient_in_the_own_action_with_the_step_to_the_scripted_one():
+    gradient = np.array([[1.0, 0.0], [0.0, 2.0], [1.0, 1.0], [0.0, 0.0]])
+    step = np.array([[3.0, 0.0], [0.0, -1.0], [1.0, -1.0], [1.0, 0.0]])
+    assert metrics.slope(gradient, step) == {"slope_toward": 0.25, "slope_cos": pytest.approx((1 - 1 + 0 + 0) / 4)}
+    assert math.isnan(metrics.slope(np.zeros((0, 2)), np.zeros((0, 2)))["slope_cos"])
+    # The critic's gradient is taken in the crashing UAV's own action: a Q linear in it gives that UAV's row.
+    cfg = config.scenario_config(config.load(["config.yaml"]), "competent")
+    data = critic_bench.collect(cfg, critic_bench.controller_mix(cfg), "heldout", 16)
+    rows, uavs, _ = critic_bench.detour_pairs(cfg, data)
+
+    class Linear:
+        read = staticmethod(lambda q: q.min(dim=0).values)
+
+        @staticmethod
+        def q(obs, action):  # Q_i = (i + 1) (a_i0 - a_i1), both twins alike
+            per_agent = (action * torch.tensor([1.0, -1.0])).sum(-1) * torch.arange(1.0, 1.0 + action.shape[1])
+            return torch.stack((per_agent, per_agent))
+
+    obs, action = torch.from_numpy(data.obs[rows]), torch.from_numpy(data.action[rows])
+    gradient = critic_bench._own_slope(Linear, obs, action, uavs)
+    assert np.allclose(gradient, (uavs + 1.0)[:, None] * np.array([1.0, -1.0]))
 
 
 def test_the_exact_detour_is_in_the_critic_s_units_the_reward_scaled_as_in_the_td_target():

@@ -43,6 +43,7 @@ SUMMARY_COLUMNS = [
     "seconds",
 ]
 DETOUR_COLUMNS = ["critic", "design", "dataset", "pairs", "detour_preferred", "detour_gain"]
+SLOPE_COLUMNS = ["critic", "design", "dataset", "pairs", "slope_toward", "slope_cos"]
 UPDATES_COLUMNS = ["critic", "design", "dataset", "split", "updates", "auc", "spread_ratio"]
 DATA_COLUMNS = ["critic", "design", "dataset", "episodes", "auc", "spread_ratio"]
 
@@ -71,6 +72,32 @@ def detour(flown: np.ndarray, instead: np.ndarray) -> dict[str, float]:
         return {"pairs": 0, "detour_preferred": math.nan, "detour_gain": math.nan}
     preferred = float(((gain > 0) + 0.5 * (gain == 0)).mean())
     return {"pairs": len(gain), "detour_preferred": preferred, "detour_gain": float(gain.mean())}
+
+
+def slope(gradient: np.ndarray, step: np.ndarray) -> dict[str, float]:
+    """How a critic's slope in the crashing UAV's own action (dQ_i/da_i at the flown action, (P, act_dim)) points
+    along the step from the flown action to the scripted controller's (P, act_dim), at each (step, UAV) of a crash
+    window: the share of pairs where it leads toward the scripted action (cosine > 0) and the mean cosine (0 where
+    either vector is zero). What the actor follows is this slope, not the gap between the two actions' Q."""
+    gradient, step = np.asarray(gradient, dtype=np.float64), np.asarray(step, dtype=np.float64)
+    if not len(gradient):
+        return {"slope_toward": math.nan, "slope_cos": math.nan}
+    norms = np.linalg.norm(gradient, axis=1) * np.linalg.norm(step, axis=1)
+    cosine = np.divide((gradient * step).sum(axis=1), norms, out=np.zeros(len(norms)), where=norms > 0)
+    return {"slope_toward": float((cosine > 0).mean()), "slope_cos": float(cosine.mean())}
+
+
+def slope_markdown(table: pd.DataFrame) -> str:
+    """slope.md: per critic and dataset, how Q's slope in the crashing UAV's action points at the scripted one."""
+    lines = [
+        "| dataset | critic | design | pairs | slope toward the scripted action | mean cosine |",
+        "|---|---|---|---:|---:|---:|",
+    ]
+    for r in table.itertuples():
+        lines.append(
+            f"| {r.dataset} | {r.critic} | {r.design} | {r.pairs} | {r.slope_toward:.3f} | {r.slope_cos:+.3f} |"
+        )
+    return "\n".join(lines) + "\n"
 
 
 def detour_markdown(table: pd.DataFrame) -> str:

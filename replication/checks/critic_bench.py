@@ -51,6 +51,8 @@ DESIGNS: dict[str, dict] = {
     "redq": {"critic_ensemble": 10},  # REDQ's ensemble (Chen et al. 2021): 10 critics, the target's min over 2
 }
 REFERENCES = ("monte_carlo", "classifier")  # fits that are not SAC's: what the critic's inputs allow
+# What ``critic_detour`` reads off a critic in the crash windows: the detour and the slope, one row a critic
+READ_COLUMNS = list(dict.fromkeys(metrics.DETOUR_COLUMNS + metrics.SLOPE_COLUMNS))
 HELDOUT_SEED_COUNT = 205  # the DAG's held-out evaluation seeds, which the bench's layouts must avoid
 
 
@@ -425,16 +427,29 @@ def detour_pairs(cfg: Mapping, data: Episodes) -> tuple[np.ndarray, np.ndarray, 
     return rows, uavs, instead
 
 
-@torch.no_grad()
 def critic_detour(agent: SAC, cfg: Mapping, data: Episodes) -> dict[str, float]:
-    """``metrics.detour`` of a critic's min_k Q_i: the flown action against the scripted one in each crash window."""
+    """``metrics.detour`` of a critic's min_k Q_i (the flown action against the scripted one in each crash window)
+    and ``metrics.slope`` of it (dQ_i/da_i at the flown action against the step to the scripted one)."""
     rows, uavs, instead = detour_pairs(cfg, data)
-    obs = torch.from_numpy(data.obs[rows])
-    with agent.evaluating():
-        flown = agent.read(agent.q(obs, torch.from_numpy(data.action[rows]))).numpy()
-        other = agent.read(agent.q(obs, torch.from_numpy(instead))).numpy()
+    obs, flown_action = torch.from_numpy(data.obs[rows]), torch.from_numpy(data.action[rows])
     pick = np.arange(len(rows))
-    return metrics.detour(flown[pick, uavs], other[pick, uavs])
+    with agent.evaluating():
+        with torch.no_grad():
+            flown = agent.read(agent.q(obs, flown_action)).numpy()
+            other = agent.read(agent.q(obs, torch.from_numpy(instead))).numpy()
+        gradient = _own_slope(agent, obs, flown_action, uavs)
+    step = instead[pick, uavs] - data.action[rows][pick, uavs]
+    return {**metrics.detour(flown[pick, uavs], other[pick, uavs]), **metrics.slope(gradient, step)}
+
+
+def _own_slope(agent: SAC, obs: torch.Tensor, action: torch.Tensor, uavs: np.ndarray) -> np.ndarray:
+    """dQ_i/da_i of the read Q at ``action`` (P, N, act_dim), for UAV ``uavs[p]`` of each row p: (P, act_dim)."""
+    pick = np.arange(len(uavs))
+    if not len(uavs):
+        return np.zeros((0, action.shape[-1]))
+    drawn = action.clone().requires_grad_(True)
+    (gradient,) = torch.autograd.grad(agent.read(agent.q(obs, drawn))[pick, uavs].sum(), drawn)
+    return gradient[pick, uavs].numpy()
 
 
 def exact_detour(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int) -> dict[str, float]:
@@ -471,7 +486,7 @@ def measure_trained(
         key = {"critic": agent.variant, "design": name, "dataset": dataset}
         rows += _rows(key, _q_scores(agent, {"heldout": heldout}), 0, 0, 0.0)
         detours.append({**key, **critic_detour(agent, cfg, heldout)})
-    return pd.DataFrame(rows), pd.DataFrame(detours, columns=metrics.DETOUR_COLUMNS)
+    return pd.DataFrame(rows), pd.DataFrame(detours, columns=READ_COLUMNS)
 
 
 def measure_exact(
@@ -537,5 +552,5 @@ def run(
             }
             key = {"critic": "per_uav", "design": "classifier", "dataset": dataset}
             summary += _rows(key, scores, train.count, sizes.updates, seconds)
-    detour_table = pd.DataFrame(detours, columns=metrics.DETOUR_COLUMNS)
+    detour_table = pd.DataFrame(detours, columns=READ_COLUMNS)
     return pd.DataFrame(summary), pd.DataFrame(by_updates), pd.DataFrame(by_data), detour_table

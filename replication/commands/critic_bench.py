@@ -2,7 +2,8 @@
 (replication.checks.critic_bench). Writes ``summary.csv`` / ``summary.md`` (one row per critic, design, dataset and
 split), ``auc_vs_updates`` and, with ``--data-sizes``, ``auc_vs_data`` (PNG, SVG and source data) into ``--out``;
 and ``detour.csv`` / ``detour.md`` for every critic fitted or measured (does Q prefer the scripted controller's
-action where the flown one crashes?).
+action where the flown one crashes?), ``slope.csv`` / ``slope.md`` for every critic (does Q's slope in the crashing
+UAV's action lead toward the scripted one?).
 
 Rows of an earlier run in ``--out`` with other keys are kept, so designs can be screened one call at a time;
 everything is written at the end, so a failed run leaves the folder as it was.
@@ -173,6 +174,10 @@ def run(args: argparse.Namespace) -> int:
     if detours:  # the trained critics' and the exact reference's preference for the scripted action
         detour = _merged(out / "detour.csv", pd.concat(detours, ignore_index=True), keys, metrics.DETOUR_COLUMNS)
         texts |= {"detour.csv": source_data.text(detour), "detour.md": metrics.detour_markdown(detour)}
+    slopes = [t for t in [fitted_detours, *(table for _, table in trained)] if len(t)]
+    if slopes:  # ... and where each critic's slope in the action leads (the exact reference has no slope)
+        slope = _merged(out / "slope.csv", pd.concat(slopes, ignore_index=True), keys, metrics.SLOPE_COLUMNS)
+        texts |= {"slope.csv": source_data.text(slope), "slope.md": metrics.slope_markdown(slope)}
     figures = {}  # drawn before anything is written: a figure that cannot be drawn leaves the folder as it was
     if len(by_updates):  # nothing was fitted when only trained critics were measured
         by_updates = _merged(out / "auc_vs_updates.source.csv", by_updates, keys, metrics.UPDATES_COLUMNS)
