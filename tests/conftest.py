@@ -74,11 +74,14 @@ def built_once(tmp_path_factory, worker_id: str, name: str, build: Callable[[Pat
 
 # Tests that read a smoke DAG build wait minutes for it: they are slow, so the fast tier (-m "not slow") starts none.
 DAG_FIXTURES = ("smoke_dag", "smoke_replay", "smoke_runs", "runs")
+# ... and a fixture that trains for seconds (the critic bench's quick run fits both critics) marks its tests slow too.
+TRAINING_FIXTURES = ("quick_bench",)
 
 
 @pytest.hookimpl(tryfirst=True)
 def pytest_collection_modifyitems(items):
-    """Mark slow every test that needs a smoke DAG build, before ``-m`` selects: no such test can be left unmarked.
+    """Mark slow every test that needs a smoke DAG build or a training fixture, before ``-m`` selects: no such test
+    can be left unmarked.
 
     And run the tests that need none first, while the DAG builds: in each half of the order (what pytest-xdist's
     worksteal hands each of two workers at the start) they come before those that wait for it, so neither worker
@@ -86,7 +89,7 @@ def pytest_collection_modifyitems(items):
     """
     needs_dag = [any(name in item.fixturenames for name in DAG_FIXTURES) for item in items]
     for item, waits in zip(items, needs_dag, strict=True):
-        if waits:
+        if waits or any(name in item.fixturenames for name in TRAINING_FIXTURES):
             item.add_marker(pytest.mark.slow)
     free = [item for item, waits in zip(items, needs_dag, strict=True) if not waits]
     waiting = [item for item, waits in zip(items, needs_dag, strict=True) if waits]

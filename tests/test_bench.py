@@ -12,6 +12,7 @@ from replication.learn.sac import SAC, SACParams
 SMALL = SACParams(batch_size=8, hidden_sizes=(16, 16), attention_heads=2)
 
 
+@pytest.mark.slow  # seconds of timed updates
 def test_json_has_exactly_the_contract_keys_and_consistent_numbers():
     measured = bench.measure(repeats=2, params=SMALL)
     # The floor runs every FLOP at the best shape's rate, the replay each product at its own shape's rate.
