@@ -44,10 +44,16 @@ def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_
     assert detour[["critic", "design", "dataset"]].values.tolist() == [*fitted, ["behaviour", "exact_q", "mix"]]
     assert (detour["pairs"] > 0).all(), "every critic read on the same crash windows"
     assert detour["pairs"].nunique() == 1
-    slope = source_data.read(quick_bench / "slope.csv", metrics.SLOPE_COLUMNS)  # the fitted critics' only
-    assert slope[["critic", "design", "dataset"]].values.tolist() == fitted
+    slope = source_data.read(quick_bench / "slope.csv", metrics.SLOPE_COLUMNS)  # the exact gradient's slope too
+    assert slope[["critic", "design", "dataset"]].values.tolist() == [*fitted, ["behaviour", "exact_q", "mix"]]
     assert slope["slope_cos"].between(-1, 1).all() and slope["slope_toward"].between(0, 1).all()
     assert "| mix | baseline | sac |" in (quick_bench / "slope.md").read_text()
+    agreement = source_data.read(quick_bench / "slope_exact.csv", metrics.AGREEMENT_COLUMNS)
+    keys = ["critic", "design", "dataset"]
+    assert agreement[keys].values.tolist() == slope[keys].values.tolist()
+    assert agreement["exact_cos"].between(-1, 1).all() and (agreement["pairs"] == detour["pairs"].iloc[0]).all()
+    gradient = pd.read_csv(quick_bench / "exact_slope.csv")
+    assert len(gradient) == detour["pairs"].iloc[0] and (gradient["rollouts"] == 2).all()
     summary = summary[summary["design"] != "exact_q"]
     assert (summary["episodes"] == critic_bench.QUICK.train_episodes).all()
     assert summary["auc"].dropna().between(0, 1).all() and summary["auc"].notna().any()
@@ -60,8 +66,9 @@ def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_
     assert "| mix | baseline | sac |" in (quick_bench / "summary.md").read_text()
 
 
-def test_a_second_call_replaces_its_own_rows_and_keeps_the_others(quick_bench):
+def test_a_second_call_replaces_its_own_rows_and_keeps_the_others(quick_bench, capsys):
     before = pd.read_csv(quick_bench / "summary.csv")
+    agreement_before = pd.read_csv(quick_bench / "slope_exact.csv")
     assert (
         cli.main(
             [
@@ -81,6 +88,13 @@ def test_a_second_call_replaces_its_own_rows_and_keeps_the_others(quick_bench):
     after = pd.read_csv(quick_bench / "summary.csv")
     assert len(after) == len(before)
     key = ["critic", "design", "dataset", "split"]
+    # ... its critic compared again with the exact gradient the first call stored: the same agreement
+    assert "compared with the exact one" in capsys.readouterr().out
+    agreement = pd.read_csv(quick_bench / "slope_exact.csv")
+    pd.testing.assert_frame_equal(
+        agreement.sort_values(key[:3]).reset_index(drop=True),
+        agreement_before.sort_values(key[:3]).reset_index(drop=True),
+    )
     pd.testing.assert_frame_equal(
         after.drop(columns="seconds").sort_values(key).reset_index(drop=True),
         before.drop(columns="seconds").sort_values(key).reset_index(drop=True),
@@ -185,6 +199,7 @@ def test_bad_arguments_are_refused_before_any_work_naming_the_flag(tmp_path, cap
         (["--variants", "mlp"], "--variants: got 'mlp'"),
         (["--trained-critic", "nomodel"], "expected NAME:MODEL"),
         (["--data-sizes", "1,12"], "--data-sizes: got 1"),
+        (["--exact-rollouts", "1"], "--exact-rollouts: got 1, expected 0 (none) or at least 2"),
     ):
         assert cli.main(["critic-bench", "--quick", "--out", str(tmp_path / "out"), *argv]) == 2
         assert message in capsys.readouterr().err
@@ -271,6 +286,21 @@ def test_the_exact_detour_is_in_the_critic_s_units_the_reward_scaled_as_in_the_t
     gain = critic_bench.exact_detour(cfg, behaviour, data, "heldout", 1)["detour_gain"]
     assert gain != 0
     assert critic_bench.exact_detour(doubled, behaviour, data, "heldout", 1)["detour_gain"] == 2 * gain
+
+
+def test_the_exact_slope_is_a_central_difference_in_the_critic_s_units_on_common_noise_with_two_halves():
+    cfg = config.scenario_config(config.load(["config.yaml"]), "competent")
+    behaviour = critic_bench.controller_mix(cfg)
+    data = critic_bench.collect(cfg, behaviour, "heldout", 16)
+    rows, _, _ = critic_bench.detour_pairs(cfg, data)
+    even, odd = critic_bench.exact_slope(cfg, behaviour, data, "heldout", 2)
+    assert even.shape == odd.shape == (len(rows), 2) and np.isfinite(even).all() and (even != odd).any()
+    doubled = {**cfg, "sac": {**cfg["sac"], "reward_scale": 2 * cfg["sac"]["reward_scale"]}}
+    assert np.array_equal(critic_bench.exact_slope(doubled, behaviour, data, "heldout", 2)[0], 2 * even)
+    assert metrics.slope_agreement(np.array([[1.0, 0.0], [0.0, 1.0]]), np.array([[2.0, 0.0], [0.0, -3.0]])) == {
+        "exact_toward": 0.5,
+        "exact_cos": 0.0,
+    }
 
 
 def test_a_policy_s_dataset_is_the_same_whatever_the_global_torch_stream_and_leaves_it_as_it_was():

@@ -44,6 +44,7 @@ SUMMARY_COLUMNS = [
 ]
 DETOUR_COLUMNS = ["critic", "design", "dataset", "pairs", "detour_preferred", "detour_gain"]
 SLOPE_COLUMNS = ["critic", "design", "dataset", "pairs", "slope_toward", "slope_cos"]
+AGREEMENT_COLUMNS = ["critic", "design", "dataset", "pairs", "exact_toward", "exact_cos"]
 UPDATES_COLUMNS = ["critic", "design", "dataset", "split", "updates", "auc", "spread_ratio"]
 DATA_COLUMNS = ["critic", "design", "dataset", "episodes", "auc", "spread_ratio"]
 
@@ -85,6 +86,27 @@ def slope(gradient: np.ndarray, step: np.ndarray) -> dict[str, float]:
     norms = np.linalg.norm(gradient, axis=1) * np.linalg.norm(step, axis=1)
     cosine = np.divide((gradient * step).sum(axis=1), norms, out=np.zeros(len(norms)), where=norms > 0)
     return {"slope_toward": float((cosine > 0).mean()), "slope_cos": float(cosine.mean())}
+
+
+def slope_agreement(gradient: np.ndarray, exact: np.ndarray) -> dict[str, float]:
+    """How a critic's slope in the crashing UAV's action (P, act_dim) points along the behaviour's own Q's gradient
+    there (``exact_slope``, P, act_dim): the share of pairs where ascending one ascends the other, and the mean
+    cosine. The yardstick the scripted step stands in for: a turn the other way may avoid the obstacle too."""
+    toward = slope(gradient, exact)
+    return {"exact_toward": toward["slope_toward"], "exact_cos": toward["slope_cos"]}
+
+
+def agreement_markdown(table: pd.DataFrame) -> str:
+    """slope_exact.md: per critic and dataset, how Q's slope in the crashing UAV's action points along the exact one."""
+    lines = [
+        "| dataset | critic | design | pairs | slope along the exact Q's | mean cosine |",
+        "|---|---|---|---:|---:|---:|",
+    ]
+    for r in table.itertuples():
+        lines.append(
+            f"| {r.dataset} | {r.critic} | {r.design} | {r.pairs} | {r.exact_toward:.3f} | {r.exact_cos:+.3f} |"
+        )
+    return "\n".join(lines) + "\n"
 
 
 def slope_markdown(table: pd.DataFrame) -> str:

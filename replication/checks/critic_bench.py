@@ -51,8 +51,10 @@ DESIGNS: dict[str, dict] = {
     "redq": {"critic_ensemble": 10},  # REDQ's ensemble (Chen et al. 2021): 10 critics, the target's min over 2
 }
 REFERENCES = ("monte_carlo", "classifier")  # fits that are not SAC's: what the critic's inputs allow
-# What ``critic_detour`` reads off a critic in the crash windows: the detour and the slope, one row a critic
-READ_COLUMNS = list(dict.fromkeys(metrics.DETOUR_COLUMNS + metrics.SLOPE_COLUMNS))
+# What ``critic_detour`` reads off a critic in the crash windows: the detour, the slope and its agreement with the
+# exact one, one row a critic
+READ_COLUMNS = list(dict.fromkeys(metrics.DETOUR_COLUMNS + metrics.SLOPE_COLUMNS + metrics.AGREEMENT_COLUMNS))
+SLOPE_STEP = 0.1  # exact_slope's finite difference, in action units (the box is [-1, 1]; a turn of pi/60 rad)
 HELDOUT_SEED_COUNT = 205  # the DAG's held-out evaluation seeds, which the bench's layouts must avoid
 
 
@@ -427,9 +429,12 @@ def detour_pairs(cfg: Mapping, data: Episodes) -> tuple[np.ndarray, np.ndarray, 
     return rows, uavs, instead
 
 
-def critic_detour(agent: SAC, cfg: Mapping, data: Episodes) -> dict[str, float]:
+def critic_detour(
+    agent: SAC, cfg: Mapping, data: Episodes, exact_gradient: np.ndarray | None = None
+) -> dict[str, float]:
     """``metrics.detour`` of a critic's min_k Q_i (the flown action against the scripted one in each crash window)
-    and ``metrics.slope`` of it (dQ_i/da_i at the flown action against the step to the scripted one)."""
+    and ``metrics.slope`` of it (dQ_i/da_i at the flown action against the step to the scripted one); given the
+    behaviour's own gradient there (``exact_slope``), also ``metrics.slope_agreement`` with it."""
     rows, uavs, instead = detour_pairs(cfg, data)
     obs, flown_action = torch.from_numpy(data.obs[rows]), torch.from_numpy(data.action[rows])
     pick = np.arange(len(rows))
@@ -439,7 +444,8 @@ def critic_detour(agent: SAC, cfg: Mapping, data: Episodes) -> dict[str, float]:
             other = agent.read(agent.q(obs, torch.from_numpy(instead))).numpy()
         gradient = _own_slope(agent, obs, flown_action, uavs)
     step = instead[pick, uavs] - data.action[rows][pick, uavs]
-    return {**metrics.detour(flown[pick, uavs], other[pick, uavs]), **metrics.slope(gradient, step)}
+    read = {**metrics.detour(flown[pick, uavs], other[pick, uavs]), **metrics.slope(gradient, step)}
+    return read if exact_gradient is None else {**read, **metrics.slope_agreement(gradient, exact_gradient)}
 
 
 def _own_slope(agent: SAC, obs: torch.Tensor, action: torch.Tensor, uavs: np.ndarray) -> np.ndarray:
@@ -476,30 +482,75 @@ def exact_detour(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str,
     return metrics.detour(flown, other)
 
 
+def exact_slope(
+    cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """dQ^b_i/da_i, the behaviour's own Q's gradient in the crashing UAV's action at the flown one, at each pair of
+    ``detour_pairs`` (P, act_dim), scaled as the critic's Q: central differences of ``rollouts`` continuations at
+    a_i +- ``SLOPE_STEP`` per component (clipped to the action box), all on the same noise (common random numbers).
+    Returned twice, from the even and the odd rollouts each, so that their agreement says how noisy it is."""
+    env = uav_env_factory(cfg)()
+    per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
+    gamma, scale = cfg["sac"]["gamma"], cfg["sac"]["reward_scale"]
+    seeds = layouts(split, data.count)
+    rows, uavs, _ = detour_pairs(cfg, data)
+    act_dim = data.action.shape[-1]
+    halves = np.zeros((2, len(rows), act_dim))
+    with torch.random.fork_rng():
+        for k, (row, uav) in enumerate(zip(rows, uavs, strict=True)):
+            episode = int(data.episode[row])
+            steps = np.flatnonzero(data.episode == episode)
+            t = int(np.flatnonzero(steps == row)[0])
+            start = (env, seeds[episode], data, steps[: t + 1], split, episode, t)
+            for d in range(act_dim):
+                ends = []
+                for sign in (1.0, -1.0):
+                    action = data.action[row].copy()
+                    action[uav, d] = np.clip(action[uav, d] + sign * SLOPE_STEP, -1.0, 1.0)
+                    returns = _rollouts(*start, action, behaviour, "slope", rollouts, gamma, per_agent)
+                    ends.append((float(action[uav, d]), [g[uav] if per_agent else g for g in returns]))
+                (high, up), (low, down) = ends
+                difference = (np.asarray(up) - np.asarray(down)) * scale / max(high - low, 1e-6)
+                halves[:, k, d] = difference[0::2].mean(), difference[1::2].mean()
+    return halves[0], halves[1]
+
+
 def measure_trained(
-    agent: SAC, name: str, cfg: Mapping, datasets: Mapping[str, tuple[Episodes, Episodes]]
+    agent: SAC,
+    name: str,
+    cfg: Mapping,
+    datasets: Mapping[str, tuple[Episodes, Episodes]],
+    exact_gradients: Mapping[str, np.ndarray] = {},
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """A trained SAC critic as it left training (design ``name``), measured on each dataset's held-out episodes:
-    (summary rows, detour rows)."""
+    (summary rows, read rows: detour, slope and, where the dataset's exact gradient is given, agreement with it)."""
     rows, detours = [], []
     for dataset, (_, heldout) in datasets.items():
         key = {"critic": agent.variant, "design": name, "dataset": dataset}
         rows += _rows(key, _q_scores(agent, {"heldout": heldout}), 0, 0, 0.0)
-        detours.append({**key, **critic_detour(agent, cfg, heldout)})
+        detours.append({**key, **critic_detour(agent, cfg, heldout, exact_gradients.get(dataset))})
     return pd.DataFrame(rows), pd.DataFrame(detours, columns=READ_COLUMNS)
 
 
 def measure_exact(
     cfg: Mapping, behaviour: Behaviour, dataset: str, heldout: Episodes, rollouts: int
-) -> tuple[pd.DataFrame, pd.DataFrame, float]:
+) -> tuple[pd.DataFrame, pd.DataFrame, np.ndarray, float]:
     """The reference ``exact_q`` (critic ``behaviour``): the behaviour's own Q by rollouts, measured on a dataset's
-    held-out episodes: (summary rows, detour rows, the seconds it took)."""
+    held-out episodes: (summary rows, read rows, its gradient in the crashing UAV's action, the seconds it took).
+    Its read row's slope is the exact gradient's against the step to the scripted action, and its agreement that of
+    the even rollouts' gradient with the odd ones': how far the estimate's own noise lets a critic agree with it."""
     started = time.perf_counter()
     scores = {"heldout": metrics.measure(exact_q(cfg, behaviour, heldout, "heldout", rollouts), heldout)}
     key = {"critic": "behaviour", "design": "exact_q", "dataset": dataset}
-    detours = pd.DataFrame([{**key, **exact_detour(cfg, behaviour, heldout, "heldout", rollouts)}])
+    even, odd = exact_slope(cfg, behaviour, heldout, "heldout", rollouts)
+    gradient = (even + odd) / 2
+    rows, uavs, instead = detour_pairs(cfg, heldout)
+    step = instead[np.arange(len(rows)), uavs] - heldout.action[rows, uavs]
+    read = exact_detour(cfg, behaviour, heldout, "heldout", rollouts)
+    read |= metrics.slope(gradient, step) | metrics.slope_agreement(even, odd)
     seconds = time.perf_counter() - started
-    return pd.DataFrame(_rows(key, scores, heldout.count, 0, seconds)), detours, seconds
+    summary = pd.DataFrame(_rows(key, scores, heldout.count, 0, seconds))
+    return summary, pd.DataFrame([{**key, **read}], columns=READ_COLUMNS), gradient, seconds
 
 
 def run(
@@ -511,12 +562,14 @@ def run(
     data_sizes: list[int] = (),
     references: bool = True,
     progress: Callable[[str], None] = print,
+    exact_gradients: Mapping[str, np.ndarray] = {},
 ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """Every (critic, design, dataset) fitted and measured, with the references unless told not to; returns
     (summary, AUC against updates, held-out AUC against data, each fitted critic's held-out detour). Each dataset
     is (training episodes, held-out episodes); the first ``sizes.train_episodes`` training episodes are the fitted
     set, and ``data_sizes`` are the training episode counts at which each design is refitted for the data curve (at
-    most the episodes there)."""
+    most the episodes there). Where ``exact_gradients`` holds a dataset's ``exact_slope``, each critic's slope there
+    is also compared with it."""
     summary, by_updates, by_data, detours = [], [], [], []
     once = dataclasses.replace(sizes, curve_every=sizes.updates)
     for dataset, (pool, heldout) in datasets.items():
@@ -529,7 +582,7 @@ def run(
                 agent, curve = fit_td(cfg, variant, design, train, heldout, sizes)
                 seconds = time.perf_counter() - started
                 summary += _rows(key, _at_end(curve), train.count, sizes.updates, seconds)
-                detours.append({**key, **critic_detour(agent, cfg, heldout)})
+                detours.append({**key, **critic_detour(agent, cfg, heldout, exact_gradients.get(dataset))})
                 by_updates += [{**key, **point} for point in curve]
                 progress(f"{dataset} {variant} {design}: held-out {metrics.describe(curve[-1])} ({seconds:.0f} s)")
                 for episodes in data_sizes:

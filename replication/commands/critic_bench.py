@@ -3,7 +3,9 @@
 split), ``auc_vs_updates`` and, with ``--data-sizes``, ``auc_vs_data`` (PNG, SVG and source data) into ``--out``;
 and ``detour.csv`` / ``detour.md`` for every critic fitted or measured (does Q prefer the scripted controller's
 action where the flown one crashes?), ``slope.csv`` / ``slope.md`` for every critic (does Q's slope in the crashing
-UAV's action lead toward the scripted one?).
+UAV's action lead toward the scripted one?). ``--exact-rollouts`` writes the behaviour's own Q's gradient at each
+pair into ``exact_slope.csv``; this call's critics, and those of later calls into the same ``--out``, are then
+compared with it in ``slope_exact.csv`` / ``.md`` (does Q's slope lead where the exact one does?).
 
 Rows of an earlier run in ``--out`` with other keys are kept, so designs can be screened one call at a time;
 everything is written at the end, so a failed run leaves the folder as it was.
@@ -78,8 +80,11 @@ def _check(args: argparse.Namespace) -> None:
     for size in args.data_sizes:
         if not 2 <= size <= MAX_DATA_SIZE:
             raise ConfigError(f"--data-sizes: got {size}, expected episode counts from 2 to {MAX_DATA_SIZE}")
-    if args.exact_rollouts < 0:
-        raise ConfigError(f"--exact-rollouts: got {args.exact_rollouts}, expected a count of rollouts (0: none)")
+    if args.exact_rollouts < 0 or args.exact_rollouts == 1:
+        raise ConfigError(
+            f"--exact-rollouts: got {args.exact_rollouts}, expected 0 (none) or at least 2 rollouts"
+            " (the exact gradient's noise is read from two halves of them)"
+        )
     for flag in ("train_episodes", "updates"):
         value = getattr(args, flag)
         if value is not None and value < 1:
@@ -123,15 +128,51 @@ def _datasets(args: argparse.Namespace, cfg, sizes) -> tuple[dict, dict]:
 
 
 def _exact_rows(cfg, behaviour, name: str, heldout, rollouts: int):
-    """The ``exact_q`` reference's summary and detour rows for one dataset, reported as they are measured."""
+    """The ``exact_q`` reference's summary rows, read rows and gradient for one dataset, reported as measured."""
     from replication.analysis import critic_bench as metrics
     from replication.checks import critic_bench
 
-    rows, detours, seconds = critic_bench.measure_exact(cfg, behaviour, name, heldout, rollouts)
+    rows, read, gradient, seconds = critic_bench.measure_exact(cfg, behaviour, name, heldout, rollouts)
     print(
         f"{name} behaviour exact_q ({rollouts} rollouts): held-out {metrics.describe(rows.iloc[0])} ({seconds:.0f} s)"
     )
-    return rows, detours
+    return rows, read, gradient
+
+
+EXACT_GRADIENT_COLUMNS = ["dataset", "heldout_episodes", "row", "uav", "rollouts", "d_speed_change", "d_turn_rate"]
+
+
+def _gradient_rows(name: str, cfg, heldout, gradient, rollouts: int):
+    """exact_slope.csv's rows of one dataset: the exact gradient at each crash-window pair, keyed by row and UAV."""
+    import pandas as pd
+
+    from replication.checks import critic_bench
+
+    rows, uavs, _ = critic_bench.detour_pairs(cfg, heldout)
+    columns = {"dataset": name, "heldout_episodes": heldout.count, "row": rows, "uav": uavs, "rollouts": rollouts}
+    return pd.DataFrame({**columns, "d_speed_change": gradient[:, 0], "d_turn_rate": gradient[:, 1]})
+
+
+def _stored_gradients(path, cfg, datasets: dict) -> dict:
+    """{dataset: exact gradient} from an earlier ``--exact-rollouts`` run's ``exact_slope.csv`` in ``--out``, for
+    each dataset whose held-out episodes and crash-window pairs it was measured on: a design screened on its own
+    call is compared with the same exact slope."""
+    import numpy as np
+
+    from replication import source_data
+    from replication.checks import critic_bench
+
+    if not path.is_file():
+        return {}
+    stored, found = source_data.read(path, EXACT_GRADIENT_COLUMNS), {}
+    for name, (_, heldout) in datasets.items():
+        mine = stored[(stored["dataset"] == name) & (stored["heldout_episodes"] == heldout.count)]
+        rows, uavs, _ = critic_bench.detour_pairs(cfg, heldout)
+        if len(mine) and np.array_equal(mine["row"], rows) and np.array_equal(mine["uav"], uavs):
+            found[name] = mine[["d_speed_change", "d_turn_rate"]].to_numpy()
+            count = mine["rollouts"].iloc[0]
+            print(f"{name}: critics' slopes compared with the exact one in {path} ({count} rollouts)")
+    return found
 
 
 def run(args: argparse.Namespace) -> int:
@@ -158,16 +199,28 @@ def run(args: argparse.Namespace) -> int:
     )
     torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
     datasets, behaviours = _datasets(args, cfg, sizes)
+    rollouts = args.exact_rollouts  # the exact reference first: every critic's slope is then compared with its own
+    exact = {n: _exact_rows(cfg, behaviours[n], n, held, rollouts) for n, (_, held) in datasets.items() if rollouts}
+    out = Path(args.out)
+    stored = _stored_gradients(out / "exact_slope.csv", cfg, {n: d for n, d in datasets.items() if n not in exact})
+    gradients = stored | {n: gradient for n, (_, _, gradient) in exact.items()}
     summary, by_updates, by_data, fitted_detours = critic_bench.run(
-        cfg, args.variants, args.designs, datasets, sizes, args.data_sizes, references=not args.no_references
+        cfg,
+        args.variants,
+        args.designs,
+        datasets,
+        sizes,
+        args.data_sizes,
+        references=not args.no_references,
+        exact_gradients=gradients,
     )
     named = [token.partition(":") for token in args.trained_critic]
-    trained = [critic_bench.measure_trained(load_model(model), name, cfg, datasets) for name, _, model in named]
-    rollouts = args.exact_rollouts
-    exact = [_exact_rows(cfg, behaviours[n], n, heldout, rollouts) for n, (_, heldout) in datasets.items() if rollouts]
-    summary = pd.concat([summary, *(rows for rows, _ in trained + exact)], ignore_index=True)
-    detours = [table for table in [fitted_detours, *(table for _, table in trained + exact)] if len(table)]
-    out = Path(args.out)
+    trained = [
+        critic_bench.measure_trained(load_model(model), name, cfg, datasets, gradients) for name, _, model in named
+    ]
+    measured = trained + [(rows, read) for rows, read, _ in exact.values()]
+    summary = pd.concat([summary, *(rows for rows, _ in measured)], ignore_index=True)
+    detours = [table for table in [fitted_detours, *(table for _, table in measured)] if len(table)]
     keys = ["critic", "design", "dataset"]
     summary = _merged(out / "summary.csv", summary, [*keys, "split"], metrics.SUMMARY_COLUMNS)
     texts = {"summary.csv": source_data.text(summary), "summary.md": metrics.summary_markdown(summary)}
@@ -175,9 +228,21 @@ def run(args: argparse.Namespace) -> int:
         detour = _merged(out / "detour.csv", pd.concat(detours, ignore_index=True), keys, metrics.DETOUR_COLUMNS)
         texts |= {"detour.csv": source_data.text(detour), "detour.md": metrics.detour_markdown(detour)}
     slopes = [t for t in [fitted_detours, *(table for _, table in trained)] if len(t)]
-    if slopes:  # ... and where each critic's slope in the action leads (the exact reference has no slope)
+    slopes += [read for _, read, _ in exact.values()]
+    if slopes:  # ... and where each critic's slope in the action leads, the exact reference's too
         slope = _merged(out / "slope.csv", pd.concat(slopes, ignore_index=True), keys, metrics.SLOPE_COLUMNS)
         texts |= {"slope.csv": source_data.text(slope), "slope.md": metrics.slope_markdown(slope)}
+    agreements = [t[t["exact_cos"].notna()] for t in slopes]
+    if any(len(t) for t in agreements):  # ... and whether it leads where the exact one does
+        new = pd.concat(agreements, ignore_index=True)
+        agreement = _merged(out / "slope_exact.csv", new, keys, metrics.AGREEMENT_COLUMNS)
+        texts["slope_exact.csv"] = source_data.text(agreement)
+        texts["slope_exact.md"] = metrics.agreement_markdown(agreement)
+    if exact:  # the exact gradients themselves, for later calls' critics
+        fresh = [_gradient_rows(n, cfg, datasets[n][1], gradients[n], rollouts) for n in exact]
+        fresh = pd.concat(fresh, ignore_index=True)
+        gradient_table = _merged(out / "exact_slope.csv", fresh, ["dataset"], EXACT_GRADIENT_COLUMNS)
+        texts["exact_slope.csv"] = source_data.text(gradient_table)
     figures = {}  # drawn before anything is written: a figure that cannot be drawn leaves the folder as it was
     if len(by_updates):  # nothing was fitted when only trained critics were measured
         by_updates = _merged(out / "auc_vs_updates.source.csv", by_updates, keys, metrics.UPDATES_COLUMNS)
