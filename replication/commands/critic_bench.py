@@ -175,8 +175,67 @@ def _stored_gradients(path, cfg, datasets: dict) -> dict:
     return found
 
 
-def run(args: argparse.Namespace) -> int:
+def _slope_texts(out, slopes: list, gradients: list) -> dict[str, str]:
+    """slope.csv/.md (where each critic's slope in the action leads, the exact reference's too), slope_exact.csv/.md
+    (whether it leads where the exact one does) and exact_slope.csv (the exact gradients, for later calls' critics),
+    each merged with what ``out`` holds; only those this call has rows for."""
+    import pandas as pd
+
+    from replication import source_data
+    from replication.analysis import critic_bench as metrics
+
+    keys, texts = ["critic", "design", "dataset"], {}
+    if slopes:
+        slope = _merged(out / "slope.csv", pd.concat(slopes, ignore_index=True), keys, metrics.SLOPE_COLUMNS)
+        texts |= {"slope.csv": source_data.text(slope), "slope.md": metrics.slope_markdown(slope)}
+    agreements = [t[t["exact_cos"].notna()] for t in slopes]
+    if any(len(t) for t in agreements):
+        new = pd.concat(agreements, ignore_index=True)
+        agreement = _merged(out / "slope_exact.csv", new, keys, metrics.AGREEMENT_COLUMNS)
+        texts["slope_exact.csv"] = source_data.text(agreement)
+        texts["slope_exact.md"] = metrics.agreement_markdown(agreement)
+    if gradients:
+        new = pd.concat(gradients, ignore_index=True)
+        texts["exact_slope.csv"] = source_data.text(
+            _merged(out / "exact_slope.csv", new, ["dataset"], EXACT_GRADIENT_COLUMNS)
+        )
+    return texts
+
+
+def _curves(out, by_updates, by_data, texts: dict) -> dict:
+    """{stem: figure} of the AUC curves this call has points for, merged with what ``out`` holds, their source data
+    put in ``texts``: drawn before anything is written, so a figure that cannot be drawn leaves the folder as it was.
+    """
+    from replication import source_data
+    from replication.analysis import critic_bench as metrics
+
+    keys, figures = ["critic", "design", "dataset"], {}
+    if len(by_updates):  # nothing was fitted when only trained critics were measured
+        by_updates = _merged(out / "auc_vs_updates.source.csv", by_updates, keys, metrics.UPDATES_COLUMNS)
+        texts["auc_vs_updates.source.csv"], source = source_data.read_back(by_updates, metrics.UPDATES_COLUMNS)
+        figures["auc_vs_updates"] = metrics.draw_updates(source)
+    if len(by_data):
+        by_data = _merged(out / "auc_vs_data.source.csv", by_data, [*keys, "episodes"], metrics.DATA_COLUMNS)
+        texts["auc_vs_data.source.csv"], source = source_data.read_back(by_data, metrics.DATA_COLUMNS)
+        figures["auc_vs_data"] = metrics.draw_data(source)
+    return figures
+
+
+def _sizes(args: argparse.Namespace):
+    """The bench's size: ``--quick``'s or the full one, with ``--train-episodes`` and ``--updates`` applied."""
     import dataclasses
+
+    from replication.checks import critic_bench
+
+    sizes = critic_bench.QUICK if args.quick else critic_bench.Sizes()
+    return dataclasses.replace(
+        sizes,
+        **({"train_episodes": args.train_episodes} if args.train_episodes else {}),
+        **({"updates": args.updates, "curve_every": max(1, args.updates // 8)} if args.updates else {}),
+    )
+
+
+def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     import pandas as pd
@@ -191,12 +250,7 @@ def run(args: argparse.Namespace) -> int:
     _check(args)
     main = config.load(args.config or ["config.yaml"])
     cfg = config.scenario_config(main, args.scenario)
-    sizes = critic_bench.QUICK if args.quick else critic_bench.Sizes()
-    sizes = dataclasses.replace(
-        sizes,
-        **({"train_episodes": args.train_episodes} if args.train_episodes else {}),
-        **({"updates": args.updates, "curve_every": max(1, args.updates // 8)} if args.updates else {}),
-    )
+    sizes = _sizes(args)
     torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
     datasets, behaviours = _datasets(args, cfg, sizes)
     rollouts = args.exact_rollouts  # the exact reference first: every critic's slope is then compared with its own
@@ -229,29 +283,9 @@ def run(args: argparse.Namespace) -> int:
         texts |= {"detour.csv": source_data.text(detour), "detour.md": metrics.detour_markdown(detour)}
     slopes = [t for t in [fitted_detours, *(table for _, table in trained)] if len(t)]
     slopes += [read for _, read, _ in exact.values()]
-    if slopes:  # ... and where each critic's slope in the action leads, the exact reference's too
-        slope = _merged(out / "slope.csv", pd.concat(slopes, ignore_index=True), keys, metrics.SLOPE_COLUMNS)
-        texts |= {"slope.csv": source_data.text(slope), "slope.md": metrics.slope_markdown(slope)}
-    agreements = [t[t["exact_cos"].notna()] for t in slopes]
-    if any(len(t) for t in agreements):  # ... and whether it leads where the exact one does
-        new = pd.concat(agreements, ignore_index=True)
-        agreement = _merged(out / "slope_exact.csv", new, keys, metrics.AGREEMENT_COLUMNS)
-        texts["slope_exact.csv"] = source_data.text(agreement)
-        texts["slope_exact.md"] = metrics.agreement_markdown(agreement)
-    if exact:  # the exact gradients themselves, for later calls' critics
-        fresh = [_gradient_rows(n, cfg, datasets[n][1], gradients[n], rollouts) for n in exact]
-        fresh = pd.concat(fresh, ignore_index=True)
-        gradient_table = _merged(out / "exact_slope.csv", fresh, ["dataset"], EXACT_GRADIENT_COLUMNS)
-        texts["exact_slope.csv"] = source_data.text(gradient_table)
-    figures = {}  # drawn before anything is written: a figure that cannot be drawn leaves the folder as it was
-    if len(by_updates):  # nothing was fitted when only trained critics were measured
-        by_updates = _merged(out / "auc_vs_updates.source.csv", by_updates, keys, metrics.UPDATES_COLUMNS)
-        texts["auc_vs_updates.source.csv"], source = source_data.read_back(by_updates, metrics.UPDATES_COLUMNS)
-        figures["auc_vs_updates"] = metrics.draw_updates(source)
-    if len(by_data):
-        by_data = _merged(out / "auc_vs_data.source.csv", by_data, [*keys, "episodes"], metrics.DATA_COLUMNS)
-        texts["auc_vs_data.source.csv"], source = source_data.read_back(by_data, metrics.DATA_COLUMNS)
-        figures["auc_vs_data"] = metrics.draw_data(source)
+    fresh = [_gradient_rows(n, cfg, datasets[n][1], gradients[n], rollouts) for n in exact]
+    texts |= _slope_texts(out, slopes, fresh)
+    figures = _curves(out, by_updates, by_data, texts)  # drawn before anything is written
     for name, text in texts.items():
         write_text(out / name, text)
     for stem, fig in figures.items():
