@@ -96,43 +96,31 @@ def slope_agreement(gradient: np.ndarray, exact: np.ndarray) -> dict[str, float]
     return {"exact_toward": toward["slope_toward"], "exact_cos": toward["slope_cos"]}
 
 
-def agreement_markdown(table: pd.DataFrame) -> str:
-    """slope_exact.md: per critic and dataset, how Q's slope in the crashing UAV's action points along the exact one."""
+def _pairs_markdown(table: pd.DataFrame, share: str, mean: str, share_header: str, mean_header: str) -> str:
+    """A table, a row per critic and dataset, of a share over the crash-window pairs and a mean (signed)."""
     lines = [
-        "| dataset | critic | design | pairs | slope along the exact Q's | mean cosine |",
+        f"| dataset | critic | design | pairs | {share_header} | {mean_header} |",
         "|---|---|---|---:|---:|---:|",
     ]
     for r in table.itertuples():
-        lines.append(
-            f"| {r.dataset} | {r.critic} | {r.design} | {r.pairs} | {r.exact_toward:.3f} | {r.exact_cos:+.3f} |"
-        )
+        values = f"{getattr(r, share):.3f} | {getattr(r, mean):+.3f}"
+        lines.append(f"| {r.dataset} | {r.critic} | {r.design} | {r.pairs} | {values} |")
     return "\n".join(lines) + "\n"
+
+
+def agreement_markdown(table: pd.DataFrame) -> str:
+    """slope_exact.md: per critic and dataset, how Q's slope in the crashing UAV's action points along the exact one."""
+    return _pairs_markdown(table, "exact_toward", "exact_cos", "slope along the exact Q's", "mean cosine")
 
 
 def slope_markdown(table: pd.DataFrame) -> str:
     """slope.md: per critic and dataset, how Q's slope in the crashing UAV's action points at the scripted one."""
-    lines = [
-        "| dataset | critic | design | pairs | slope toward the scripted action | mean cosine |",
-        "|---|---|---|---:|---:|---:|",
-    ]
-    for r in table.itertuples():
-        lines.append(
-            f"| {r.dataset} | {r.critic} | {r.design} | {r.pairs} | {r.slope_toward:.3f} | {r.slope_cos:+.3f} |"
-        )
-    return "\n".join(lines) + "\n"
+    return _pairs_markdown(table, "slope_toward", "slope_cos", "slope toward the scripted action", "mean cosine")
 
 
 def detour_markdown(table: pd.DataFrame) -> str:
     """detour.md: per critic and dataset, how often Q prefers the scripted action where the flown one crashes."""
-    lines = [
-        "| dataset | critic | design | pairs | scripted action preferred | mean Q gain |",
-        "|---|---|---|---:|---:|---:|",
-    ]
-    for r in table.itertuples():
-        lines.append(
-            f"| {r.dataset} | {r.critic} | {r.design} | {r.pairs} | {r.detour_preferred:.3f} | {r.detour_gain:+.3f} |"
-        )
-    return "\n".join(lines) + "\n"
+    return _pairs_markdown(table, "detour_preferred", "detour_gain", "scripted action preferred", "mean Q gain")
 
 
 def crash_step(data) -> np.ndarray:
