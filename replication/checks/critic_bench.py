@@ -458,28 +458,37 @@ def _own_slope(agent: SAC, obs: torch.Tensor, action: torch.Tensor, uavs: np.nda
     return gradient[pick, uavs].numpy()
 
 
+def _pair_rollouts(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int, purpose: str):
+    """Each crash-window pair of ``detour_pairs``, in order: (UAV, the joint action flown, the scripted one there,
+    ``returns(action)``: that UAV's unscaled discounted return of each of ``rollouts`` continuations from the pair's
+    step with ``action`` first, on the noise ``purpose`` seeds for the pair, the same for every action)."""
+    env = uav_env_factory(cfg)()
+    per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
+    gamma, seeds = cfg["sac"]["gamma"], layouts(split, data.count)
+    rows, uavs, instead = detour_pairs(cfg, data)
+    for k, (row, uav) in enumerate(zip(rows, uavs, strict=True)):
+        episode = int(data.episode[row])
+        steps = np.flatnonzero(data.episode == episode)
+        t = int(np.flatnonzero(steps == row)[0])
+        start = (env, seeds[episode], data, steps[: t + 1], split, episode, t)
+
+        def returns(action: np.ndarray, start=start, uav=uav) -> np.ndarray:
+            flown = _rollouts(*start, action, behaviour, purpose, rollouts, gamma, per_agent)
+            return np.asarray([g[uav] if per_agent else g for g in flown])
+
+        yield uav, data.action[row], instead[k], returns
+
+
 def exact_detour(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int) -> dict[str, float]:
     """``metrics.detour`` of the behaviour's own Q by rollouts, scaled as the critic's Q: from each crash window's
     step, the flown action and the scripted one for that UAV each continued ``rollouts`` times on the same noise
     (common random numbers)."""
-    env = uav_env_factory(cfg)()
-    per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
-    gamma, scale = cfg["sac"]["gamma"], cfg["sac"]["reward_scale"]
-    seeds = layouts(split, data.count)
-    rows, uavs, instead = detour_pairs(cfg, data)
-    flown, other = np.empty(len(rows)), np.empty(len(rows))
+    scale, flown, other = cfg["sac"]["reward_scale"], [], []
     with torch.random.fork_rng():
-        for k, (row, uav) in enumerate(zip(rows, uavs, strict=True)):
-            episode = int(data.episode[row])
-            steps = np.flatnonzero(data.episode == episode)
-            t = int(np.flatnonzero(steps == row)[0])
-            totals = {}
-            start = (env, seeds[episode], data, steps[: t + 1], split, episode, t)
-            for name, action in (("flown", data.action[row]), ("instead", instead[k])):
-                returns = _rollouts(*start, action, behaviour, "detour", rollouts, gamma, per_agent)
-                totals[name] = float(np.mean([g[uav] if per_agent else g for g in returns])) * scale
-            flown[k], other[k] = totals["flown"], totals["instead"]
-    return metrics.detour(flown, other)
+        for _, action, instead, returns in _pair_rollouts(cfg, behaviour, data, split, rollouts, "detour"):
+            flown.append(float(np.mean(returns(action))) * scale)
+            other.append(float(np.mean(returns(instead))) * scale)
+    return metrics.detour(np.asarray(flown), np.asarray(other))
 
 
 def exact_slope(
@@ -489,30 +498,20 @@ def exact_slope(
     ``detour_pairs`` (P, act_dim), scaled as the critic's Q: central differences of ``rollouts`` continuations at
     a_i +- ``SLOPE_STEP`` per component (clipped to the action box), all on the same noise (common random numbers).
     Returned twice, from the even and the odd rollouts each, so that their agreement says how noisy it is."""
-    env = uav_env_factory(cfg)()
-    per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
-    gamma, scale = cfg["sac"]["gamma"], cfg["sac"]["reward_scale"]
-    seeds = layouts(split, data.count)
-    rows, uavs, _ = detour_pairs(cfg, data)
-    act_dim = data.action.shape[-1]
-    halves = np.zeros((2, len(rows), act_dim))
+    scale, act_dim, halves = cfg["sac"]["reward_scale"], data.action.shape[-1], []
     with torch.random.fork_rng():
-        for k, (row, uav) in enumerate(zip(rows, uavs, strict=True)):
-            episode = int(data.episode[row])
-            steps = np.flatnonzero(data.episode == episode)
-            t = int(np.flatnonzero(steps == row)[0])
-            start = (env, seeds[episode], data, steps[: t + 1], split, episode, t)
+        for uav, flown, _, returns in _pair_rollouts(cfg, behaviour, data, split, rollouts, "slope"):
+            pair = np.zeros((2, act_dim))
             for d in range(act_dim):
-                ends = []
-                for sign in (1.0, -1.0):
-                    action = data.action[row].copy()
-                    action[uav, d] = np.clip(action[uav, d] + sign * SLOPE_STEP, -1.0, 1.0)
-                    returns = _rollouts(*start, action, behaviour, "slope", rollouts, gamma, per_agent)
-                    ends.append((float(action[uav, d]), [g[uav] if per_agent else g for g in returns]))
-                (high, up), (low, down) = ends
-                difference = (np.asarray(up) - np.asarray(down)) * scale / max(high - low, 1e-6)
-                halves[:, k, d] = difference[0::2].mean(), difference[1::2].mean()
-    return halves[0], halves[1]
+                high, low = flown.copy(), flown.copy()
+                high[uav, d] = np.clip(flown[uav, d] + SLOPE_STEP, -1.0, 1.0)
+                low[uav, d] = np.clip(flown[uav, d] - SLOPE_STEP, -1.0, 1.0)
+                width = max(float(high[uav, d]) - float(low[uav, d]), 1e-6)
+                difference = (returns(high) - returns(low)) * scale / width
+                pair[:, d] = difference[0::2].mean(), difference[1::2].mean()
+            halves.append(pair)
+    halves = np.asarray(halves).reshape(-1, 2, act_dim)
+    return halves[:, 0], halves[:, 1]
 
 
 def measure_trained(
