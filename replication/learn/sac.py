@@ -47,6 +47,7 @@ from __future__ import annotations
 import contextlib
 import copy
 import dataclasses
+import functools
 import math
 from collections.abc import Iterator, Mapping
 
@@ -205,8 +206,6 @@ class SAC:
         if params.critic_mirror and not mirrors:
             raise ConfigError("sac.critic_mirror: got true, but this env declares no mirror symmetries")
         self.mirror_maps = _stacked_mirrors(mirrors) if params.critic_mirror else None
-        self.actor_optimizer = _adam(self.actor.parameters(), params.actor_lr)
-        self.critic_optimizer = _adam(trained, params.critic_lr, params.critic_weight_decay)
         self.cloned_share = math.nan  # share of demonstrated rows the Q filter kept in the last actor step
         self.bound_share = math.nan  # share of target entries the realised return raised in the last critic step
         self.demonstration_gap = math.nan  # mean Q(o_d, a_d) - Q(o_d, pi(o_d)) in the last critic step
@@ -217,9 +216,22 @@ class SAC:
         if self.learns_alpha:
             self.target_entropy = -float(act_dim)
             self.log_alpha = torch.tensor(math.log(INITIAL_ALPHA), requires_grad=True)
-            self.alpha_optimizer = torch.optim.Adam([self.log_alpha], lr=params.actor_lr)
         if params.actor_gradient == "own":
             self._own_slot = torch.eye(n_agents, dtype=torch.bool)[None, :, :, None]  # (1, copy i, agent j, 1)
+
+    # The optimisers are built on first use: an agent loaded to act or to be read never builds one, and building
+    # one imports torch._dynamo (about 2 CPU s a process). Building one touches no parameter and no random state.
+    @functools.cached_property
+    def actor_optimizer(self) -> torch.optim.Optimizer:
+        return _adam(self.actor.parameters(), self.params.actor_lr)
+
+    @functools.cached_property
+    def critic_optimizer(self) -> torch.optim.Optimizer:
+        return _adam(self._critic_params, self.params.critic_lr, self.params.critic_weight_decay)
+
+    @functools.cached_property
+    def alpha_optimizer(self) -> torch.optim.Optimizer:
+        return torch.optim.Adam([self.log_alpha], lr=self.params.actor_lr)
 
     @property
     def alpha(self) -> float:
