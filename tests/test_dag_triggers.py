@@ -7,7 +7,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
-from conftest import built_once, snakemake, why_bytes_cannot_match
+from conftest import snakemake, why_bytes_cannot_match
 
 from replication import config
 from replication.analysis import forest
@@ -74,28 +74,6 @@ SCREENING = (
 )
 SUMMARY = [f"results/smoke/figures/summary{name}" for name in (".csv", ".md", "_success.png", "_success.svg")]
 VERDICTS = [f"results/smoke/figures/verdicts.{ext}" for ext in ("md", "csv", "png", "svg")]
-FIRST_BUILD = "first"  # in the screened copy: the outputs as the first invocation wrote them, before they were forced
-
-
-@pytest.fixture(scope="session")
-def screened(smoke_dag, tmp_path_factory, worker_id):
-    """A copy of the finished smoke DAG that screened SCREENED in one invocation (the summary and the verdicts, whose
-    log is screening.log), then had both rules forced again (FIRST_BUILD keeps what the first run wrote); built once
-    for every xdist worker, since the summary's and the verdicts' tests need the same scenario jobs. Read-only."""
-
-    def build(repo: Path) -> None:
-        shutil.copytree(smoke_dag, repo, symlinks=True)
-        write_scenarios(repo, **SCREENED)
-        listing = overlay(repo, "screening.yaml", SCREENING)
-        # targets first: --configfile takes the rest
-        result = snakemake(repo, "-j2", *SUMMARY, *VERDICTS, *SMOKE, listing)
-        (repo / "screening.log").write_text(result.stdout + result.stderr)
-        for name in [*SUMMARY, *VERDICTS]:
-            (repo / FIRST_BUILD / name).parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy2(repo / name, repo / FIRST_BUILD / name)
-        snakemake(repo, "-j2", *SUMMARY, *VERDICTS, *SMOKE, listing, "--forcerun", "summary", "verdicts")
-
-    return built_once(tmp_path_factory, worker_id, "screened", build)
 
 
 @pytest.mark.slow
@@ -231,16 +209,49 @@ def test_scenarios_run_beside_the_main_config_and_share_its_runs(done_dag):
     assert "results/smoke/figures/summary.csv" in out, "the screening summary of the named scenarios"
 
 
-def test_the_screening_summary_has_a_row_per_scenario_and_critic_and_redraws_its_chart_byte_for_byte(screened):
-    assert "rule train:" not in (screened / "screening.log").read_text(), "both scenarios share the smoke runs"
-    summary = pd.read_csv(screened / "results/smoke/figures/summary.csv")
-    smoke = config.load([screened / "config.yaml", screened / "tests/smoke.yaml"])
+def test_a_screening_writes_a_summary_row_per_scenario_and_critic_and_two_regimes_verdicts_to_the_byte(done_dag):
+    """SCREENED in one invocation (the summary and the verdicts), then both rules forced again: the same bytes. One
+    test, since both read the same scenario jobs (two tests on two xdist workers would leave one waiting idle)."""
+    write_scenarios(done_dag, **SCREENED)
+    listing = overlay(done_dag, "screening.yaml", SCREENING)
+    # targets first: --configfile takes the rest
+    log = snakemake(done_dag, "-j2", *SUMMARY, *VERDICTS, *SMOKE, listing)
+    assert "rule train:" not in log.stdout + log.stderr, "both scenarios share the smoke runs"
+    first = {name: (done_dag / name).read_bytes() for name in [*SUMMARY, *VERDICTS]}
+    figures = done_dag / "results/smoke/figures"
+
+    summary = pd.read_csv(figures / "summary.csv")
+    smoke = config.load([done_dag / "config.yaml", done_dag / "tests/smoke.yaml"])
     rows = sorted(zip(summary["scenario"], summary["variant"], strict=True))
     assert rows == sorted((s, v) for s in SCREENED for v in smoke["variants"])
     assert (summary["n_seeds"] == len(smoke["seeds"])).all() and summary["eval_success_rate"].between(0, 1).all()
-    assert (screened / "results/smoke/figures/summary_success.png").stat().st_size > 10_000
-    forced = {name: (screened / name).read_bytes() for name in SUMMARY}
-    assert forced == {name: (screened / FIRST_BUILD / name).read_bytes() for name in SUMMARY}, "the chart's bytes too"
+    assert (figures / "summary_success.png").stat().st_size > 10_000
+
+    # tight_stats' claims stand in for a replicate of the smoke regime and for a second regime beside it.
+    long = pd.read_csv(figures / "verdicts.csv")
+    claims = pd.read_csv(figures / "claims.csv")
+    assert list(dict.fromkeys(long["regime"])) == ["smoke", "tight_stats"]
+    assert len(long) == 2 * (len(claims) + 1) and long["claim"].iloc[0] == "heldout_success"
+    main = long[long["regime"] == "smoke"].set_index("claim")
+    assert (main.loc[claims["id"], "verdict"].to_numpy() == claims["verdict"].to_numpy()).all()
+    markdown = (figures / "verdicts.md").read_text()
+    assert "| claim | smoke | tight_stats |" in markdown
+    replicated = long[long["regime"] == "smoke"].iloc[1:]
+    assert set(replicated["held"]) <= {"yes", "no"} and (replicated["replicates"] == 1).all()
+    assert long[long["regime"] == "tight_stats"]["held"].isna().all()
+    held, moved = verdicts_module.held_counts(long)
+    assert f"**{held} held** in every replicate and **{moved} moved**" in markdown
+    # The forest plot's data: one row per claim, one interval per regime, every claim in one of the kinds.
+    plotted = forest.rows(long)
+    assert sorted(plotted["claim"].unique()) == sorted(claims["id"])
+    assert all(list(g) == ["smoke", "tight_stats"] for _, g in plotted.groupby("claim", sort=False)["regime"])
+    assert plotted[["prob_claimed", "prob_low", "prob_high"]].stack().between(0, 1).all()
+    assert set(plotted["kind"]) <= set(forest.KINDS)
+    assert (figures / "verdicts.png").stat().st_size > 10_000
+
+    snakemake(done_dag, "-j2", *SUMMARY, *VERDICTS, *SMOKE, listing, "--forcerun", "summary", "verdicts")
+    forced = {name: (done_dag / name).read_bytes() for name in [*SUMMARY, *VERDICTS]}
+    assert forced == first, "a forced rerun writes the summary's chart and the forest plot to the byte"
 
 
 def test_the_soft_return_of_every_screened_policy_is_written_on_request_only(done_dag):
@@ -310,32 +321,6 @@ def test_every_command_declares_the_sections_it_reads():
         sliced = yaml.safe_load(config.config_slice(cfg, sections))
         assert sliced == {k: cfg[k] for k in sections}, f"{command}: the slice must round-trip exactly"
         assert config.config_hash(sliced, sections) == config.config_hash(cfg, sections)
-
-
-def test_verdicts_put_two_smoke_regimes_side_by_side(screened):
-    assert "rule train:" not in (screened / "screening.log").read_text(), "tight_stats shares the smoke runs"
-    long = pd.read_csv(screened / "results/smoke/figures/verdicts.csv")
-    claims = pd.read_csv(screened / "results/smoke/figures/claims.csv")
-    assert list(dict.fromkeys(long["regime"])) == ["smoke", "tight_stats"]
-    assert len(long) == 2 * (len(claims) + 1) and long["claim"].iloc[0] == "heldout_success"
-    main = long[long["regime"] == "smoke"].set_index("claim")
-    assert (main.loc[claims["id"], "verdict"].to_numpy() == claims["verdict"].to_numpy()).all()
-    markdown = (screened / "results/smoke/figures/verdicts.md").read_text()
-    assert "| claim | smoke | tight_stats |" in markdown
-    replicated = long[long["regime"] == "smoke"].iloc[1:]
-    assert set(replicated["held"]) <= {"yes", "no"} and (replicated["replicates"] == 1).all()
-    assert long[long["regime"] == "tight_stats"]["held"].isna().all()
-    held, moved = verdicts_module.held_counts(long)
-    assert f"**{held} held** in every replicate and **{moved} moved**" in markdown
-    # The forest plot's data: one row per claim, one interval per regime, every claim in one of the kinds.
-    plotted = forest.rows(long)
-    assert sorted(plotted["claim"].unique()) == sorted(claims["id"])
-    assert all(list(g) == ["smoke", "tight_stats"] for _, g in plotted.groupby("claim", sort=False)["regime"])
-    assert plotted[["prob_claimed", "prob_low", "prob_high"]].stack().between(0, 1).all()
-    assert set(plotted["kind"]) <= set(forest.KINDS)
-    assert (screened / "results/smoke/figures/verdicts.png").stat().st_size > 10_000
-    forced = {name: (screened / name).read_bytes() for name in VERDICTS}
-    assert forced == {name: (screened / FIRST_BUILD / name).read_bytes() for name in VERDICTS}, "the forest plot's too"
 
 
 @pytest.mark.slow
