@@ -200,6 +200,7 @@ def test_bad_arguments_are_refused_before_any_work_naming_the_flag(tmp_path, cap
         (["--trained-critic", "nomodel"], "expected NAME:MODEL"),
         (["--data-sizes", "1,12"], "--data-sizes: got 1"),
         (["--exact-rollouts", "1"], "--exact-rollouts: got 1, expected 0 (none) or at least 2"),
+        (["--window-offset", "-1"], "--window-offset: got -1, expected 0 or more steps"),
     ):
         assert cli.main(["critic-bench", "--quick", "--out", str(tmp_path / "out"), *argv]) == 2
         assert message in capsys.readouterr().err
@@ -253,6 +254,43 @@ def test_the_detour_measure_counts_where_q_prefers_the_scripted_action_and_a_cri
     agent = critic_bench._agent(cfg, "baseline", "sac", critic_bench.QUICK, data.obs.shape[1:] + (2,), 0)
     read = critic_bench.critic_detour(agent, cfg, data)
     assert read["pairs"] == len(rows) and -1 <= read["slope_cos"] <= 1
+
+
+def test_a_crash_window_offset_k_steps_reads_the_steps_k_to_k_plus_2_before_the_crash_of_crashing_uavs_only():
+    steps_to_end = np.array([7, 6, 5, 4, 3, 2, 1, 0])
+    ending = np.array([[metrics.CRASH, metrics.OTHER]] * len(steps_to_end), dtype=object)
+    data = type("Data", (), {"steps_to_end": steps_to_end, "ending": ending})
+    for offset, steps in ((0, [2, 1, 0]), (3, [5, 4, 3]), (6, [7, 6])):
+        window = metrics.crash_window(data, offset)
+        assert steps_to_end[window[:, 0]].tolist() == steps and not window[:, 1].any()
+
+
+def test_the_bench_reads_an_earlier_window_into_its_own_files_and_compares_with_that_window_s_exact_slope(
+    tmp_path, capsys
+):
+    argv = ["critic-bench", "--quick", "--variants", "baseline", "--designs", "sac", "--no-references"]
+    out = str(tmp_path / "bench")
+    assert cli.main([*argv, "--exact-rollouts", "2", "--window-offset", "3", "--out", out]) == 0
+    names = {p.name for p in (tmp_path / "bench").iterdir()}
+    windowed = {f"{stem}_offset3.{ext}" for stem in ("detour", "slope", "slope_exact") for ext in ("csv", "md")}
+    assert windowed | {"exact_slope_offset3.csv", "summary.csv"} <= names
+    assert not {"detour.csv", "slope.csv", "slope_exact.csv", "exact_slope.csv"} & names, "the last steps' untouched"
+    cfg = config.scenario_config(config.load(["config.yaml"]), "competent")
+    heldout = critic_bench.collect(
+        cfg, critic_bench.controller_mix(cfg), "heldout", critic_bench.QUICK.heldout_episodes
+    )
+    rows = critic_bench.detour_pairs(cfg, heldout, 3)[0]
+    early = len(rows)
+    assert early and not set(rows) & set(critic_bench.detour_pairs(cfg, heldout)[0]), "other steps of each episode"
+    detour = source_data.read(tmp_path / "bench" / "detour_offset3.csv", metrics.DETOUR_COLUMNS)
+    assert (detour["pairs"] == early).all()
+    gradient = pd.read_csv(tmp_path / "bench" / "exact_slope_offset3.csv")
+    assert len(gradient) == early
+    capsys.readouterr()
+    assert cli.main([*argv, "--window-offset", "3", "--out", out]) == 0  # a later call: the stored early gradient
+    assert "compared with the exact one" in capsys.readouterr().out
+    agreement = source_data.read(tmp_path / "bench" / "slope_exact_offset3.csv", metrics.AGREEMENT_COLUMNS)
+    assert sorted(agreement[["critic", "design"]].values.tolist()) == [["baseline", "sac"], ["behaviour", "exact_q"]]
 
 
 def test_the_slope_measure_is_the_cosine_of_q_s_gradient_in_the_own_action_with_the_step_to_the_scripted_one():

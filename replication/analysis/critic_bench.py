@@ -60,9 +60,12 @@ def endings(outcome: str, reached: np.ndarray, collided: np.ndarray) -> np.ndarr
     return ending
 
 
-def crash_window(data) -> np.ndarray:
-    """(T, N) bool: UAV i hits an obstacle within the last ``LAST_STEPS`` steps of this transition's episode."""
-    return (data.steps_to_end < LAST_STEPS)[:, None] & (data.ending == CRASH)
+def crash_window(data, offset: int = 0) -> np.ndarray:
+    """(T, N) bool: UAV i hits an obstacle ``offset`` to ``offset + LAST_STEPS - 1`` steps after this transition
+    (0: within the episode's last ``LAST_STEPS`` steps, the crash's own step included). A later offset reads a
+    critic where a small turn still avoids the obstacle, not only where only a large one does."""
+    before = (data.steps_to_end >= offset) & (data.steps_to_end < offset + LAST_STEPS)
+    return before[:, None] & (data.ending == CRASH)
 
 
 def detour(flown: np.ndarray, instead: np.ndarray) -> dict[str, float]:

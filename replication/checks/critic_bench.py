@@ -418,10 +418,11 @@ def _q_scores(agent: SAC, splits: Mapping[str, Episodes]) -> dict[str, dict]:
     return {split: metrics.measure(predict(agent, data), data) for split, data in splits.items()}
 
 
-def detour_pairs(cfg: Mapping, data: Episodes) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(rows, UAVs, joint actions) of every (step, UAV) in a crash window (``metrics.crash_window``): the flown joint
-    action with that UAV's replaced by the scripted controller's there, the others' as flown."""
-    rows, uavs = np.nonzero(metrics.crash_window(data))
+def detour_pairs(cfg: Mapping, data: Episodes, offset: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(rows, UAVs, joint actions) of every (step, UAV) in a crash window (``metrics.crash_window``, ``offset`` steps
+    before the last ones): the flown joint action with that UAV's replaced by the scripted controller's there, the
+    others' as flown."""
+    rows, uavs = np.nonzero(metrics.crash_window(data, offset))
     scripted = controllers.scripted(uav_env_factory(cfg)().params)
     instead = data.action[rows].copy()
     for k, (row, uav) in enumerate(zip(rows, uavs, strict=True)):
@@ -430,12 +431,13 @@ def detour_pairs(cfg: Mapping, data: Episodes) -> tuple[np.ndarray, np.ndarray, 
 
 
 def critic_detour(
-    agent: SAC, cfg: Mapping, data: Episodes, exact_gradient: np.ndarray | None = None
+    agent: SAC, cfg: Mapping, data: Episodes, exact_gradient: np.ndarray | None = None, offset: int = 0
 ) -> dict[str, float]:
     """``metrics.detour`` of a critic's min_k Q_i (the flown action against the scripted one in each crash window)
     and ``metrics.slope`` of it (dQ_i/da_i at the flown action against the step to the scripted one); given the
-    behaviour's own gradient there (``exact_slope``), also ``metrics.slope_agreement`` with it."""
-    rows, uavs, instead = detour_pairs(cfg, data)
+    behaviour's own gradient there (``exact_slope``), also ``metrics.slope_agreement`` with it. ``offset``: the
+    crash window's (``detour_pairs``)."""
+    rows, uavs, instead = detour_pairs(cfg, data, offset)
     obs, flown_action = torch.from_numpy(data.obs[rows]), torch.from_numpy(data.action[rows])
     pick = np.arange(len(rows))
     with agent.evaluating():
@@ -458,14 +460,16 @@ def _own_slope(agent: SAC, obs: torch.Tensor, action: torch.Tensor, uavs: np.nda
     return gradient[pick, uavs].numpy()
 
 
-def _pair_rollouts(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int, purpose: str):
+def _pair_rollouts(
+    cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int, purpose: str, offset: int
+):
     """Each crash-window pair of ``detour_pairs``, in order: (UAV, the joint action flown, the scripted one there,
     ``returns(action)``: that UAV's unscaled discounted return of each of ``rollouts`` continuations from the pair's
     step with ``action`` first, on the noise ``purpose`` seeds for the pair, the same for every action)."""
     env = uav_env_factory(cfg)()
     per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
     gamma, seeds = cfg["sac"]["gamma"], layouts(split, data.count)
-    rows, uavs, instead = detour_pairs(cfg, data)
+    rows, uavs, instead = detour_pairs(cfg, data, offset)
     for k, (row, uav) in enumerate(zip(rows, uavs, strict=True)):
         episode = int(data.episode[row])
         steps = np.flatnonzero(data.episode == episode)
@@ -479,28 +483,31 @@ def _pair_rollouts(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: st
         yield uav, data.action[row], instead[k], returns
 
 
-def exact_detour(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int) -> dict[str, float]:
+def exact_detour(
+    cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int, offset: int = 0
+) -> dict[str, float]:
     """``metrics.detour`` of the behaviour's own Q by rollouts, scaled as the critic's Q: from each crash window's
     step, the flown action and the scripted one for that UAV each continued ``rollouts`` times on the same noise
-    (common random numbers)."""
+    (common random numbers); ``offset``: the crash window's (``detour_pairs``)."""
     scale, flown, other = cfg["sac"]["reward_scale"], [], []
     with torch.random.fork_rng():
-        for _, action, instead, returns in _pair_rollouts(cfg, behaviour, data, split, rollouts, "detour"):
+        for _, action, instead, returns in _pair_rollouts(cfg, behaviour, data, split, rollouts, "detour", offset):
             flown.append(float(np.mean(returns(action))) * scale)
             other.append(float(np.mean(returns(instead))) * scale)
     return metrics.detour(np.asarray(flown), np.asarray(other))
 
 
 def exact_slope(
-    cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int
+    cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int, offset: int = 0
 ) -> tuple[np.ndarray, np.ndarray]:
     """dQ^b_i/da_i, the behaviour's own Q's gradient in the crashing UAV's action at the flown one, at each pair of
     ``detour_pairs`` (P, act_dim), scaled as the critic's Q: central differences of ``rollouts`` continuations at
     a_i +- ``SLOPE_STEP`` per component (clipped to the action box), all on the same noise (common random numbers).
-    Returned twice, from the even and the odd rollouts each, so that their agreement says how noisy it is."""
+    Returned twice, from the even and the odd rollouts each, so that their agreement says how noisy it is.
+    ``offset``: the crash window's (``detour_pairs``)."""
     scale, act_dim, halves = cfg["sac"]["reward_scale"], data.action.shape[-1], []
     with torch.random.fork_rng():
-        for uav, flown, _, returns in _pair_rollouts(cfg, behaviour, data, split, rollouts, "slope"):
+        for uav, flown, _, returns in _pair_rollouts(cfg, behaviour, data, split, rollouts, "slope", offset):
             pair = np.zeros((2, act_dim))
             for d in range(act_dim):
                 high, low = flown.copy(), flown.copy()
@@ -520,32 +527,35 @@ def measure_trained(
     cfg: Mapping,
     datasets: Mapping[str, tuple[Episodes, Episodes]],
     exact_gradients: Mapping[str, np.ndarray] = {},
+    offset: int = 0,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """A trained SAC critic as it left training (design ``name``), measured on each dataset's held-out episodes:
-    (summary rows, read rows: detour, slope and, where the dataset's exact gradient is given, agreement with it)."""
+    (summary rows, read rows: detour, slope and, where the dataset's exact gradient is given, agreement with it, in
+    the crash window ``offset`` steps early)."""
     rows, detours = [], []
     for dataset, (_, heldout) in datasets.items():
         key = {"critic": agent.variant, "design": name, "dataset": dataset}
         rows += _rows(key, _q_scores(agent, {"heldout": heldout}), 0, 0, 0.0)
-        detours.append({**key, **critic_detour(agent, cfg, heldout, exact_gradients.get(dataset))})
+        detours.append({**key, **critic_detour(agent, cfg, heldout, exact_gradients.get(dataset), offset)})
     return pd.DataFrame(rows), pd.DataFrame(detours, columns=READ_COLUMNS)
 
 
 def measure_exact(
-    cfg: Mapping, behaviour: Behaviour, dataset: str, heldout: Episodes, rollouts: int
+    cfg: Mapping, behaviour: Behaviour, dataset: str, heldout: Episodes, rollouts: int, offset: int = 0
 ) -> tuple[pd.DataFrame, pd.DataFrame, np.ndarray, float]:
     """The reference ``exact_q`` (critic ``behaviour``): the behaviour's own Q by rollouts, measured on a dataset's
     held-out episodes: (summary rows, read rows, its gradient in the crashing UAV's action, the seconds it took).
     Its read row's slope is the exact gradient's against the step to the scripted action, and its agreement that of
-    the even rollouts' gradient with the odd ones': how far the estimate's own noise lets a critic agree with it."""
+    the even rollouts' gradient with the odd ones': how far the estimate's own noise lets a critic agree with it.
+    The read rows and the gradient are the crash window's ``offset`` steps early (``detour_pairs``)."""
     started = time.perf_counter()
     scores = {"heldout": metrics.measure(exact_q(cfg, behaviour, heldout, "heldout", rollouts), heldout)}
     key = {"critic": "behaviour", "design": "exact_q", "dataset": dataset}
-    even, odd = exact_slope(cfg, behaviour, heldout, "heldout", rollouts)
+    even, odd = exact_slope(cfg, behaviour, heldout, "heldout", rollouts, offset)
     gradient = (even + odd) / 2
-    rows, uavs, instead = detour_pairs(cfg, heldout)
+    rows, uavs, instead = detour_pairs(cfg, heldout, offset)
     step = instead[np.arange(len(rows)), uavs] - heldout.action[rows, uavs]
-    read = exact_detour(cfg, behaviour, heldout, "heldout", rollouts)
+    read = exact_detour(cfg, behaviour, heldout, "heldout", rollouts, offset)
     read |= metrics.slope(gradient, step) | metrics.slope_agreement(even, odd)
     seconds = time.perf_counter() - started
     summary = pd.DataFrame(_rows(key, scores, heldout.count, 0, seconds))
@@ -562,13 +572,14 @@ def run(
     references: bool = True,
     progress: Callable[[str], None] = print,
     exact_gradients: Mapping[str, np.ndarray] = {},
+    window_offset: int = 0,
 ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """Every (critic, design, dataset) fitted and measured, with the references unless told not to; returns
     (summary, AUC against updates, held-out AUC against data, each fitted critic's held-out detour). Each dataset
     is (training episodes, held-out episodes); the first ``sizes.train_episodes`` training episodes are the fitted
     set, and ``data_sizes`` are the training episode counts at which each design is refitted for the data curve (at
     most the episodes there). Where ``exact_gradients`` holds a dataset's ``exact_slope``, each critic's slope there
-    is also compared with it."""
+    is also compared with it; the detour and the slopes are read in the crash window ``window_offset`` steps early."""
     summary, by_updates, by_data, detours = [], [], [], []
     once = dataclasses.replace(sizes, curve_every=sizes.updates)
     for dataset, (pool, heldout) in datasets.items():
@@ -581,7 +592,8 @@ def run(
                 agent, curve = fit_td(cfg, variant, design, train, heldout, sizes)
                 seconds = time.perf_counter() - started
                 summary += _rows(key, _at_end(curve), train.count, sizes.updates, seconds)
-                detours.append({**key, **critic_detour(agent, cfg, heldout, exact_gradients.get(dataset))})
+                read = critic_detour(agent, cfg, heldout, exact_gradients.get(dataset), window_offset)
+                detours.append({**key, **read})
                 by_updates += [{**key, **point} for point in curve]
                 progress(f"{dataset} {variant} {design}: held-out {metrics.describe(curve[-1])} ({seconds:.0f} s)")
                 for episodes in data_sizes:

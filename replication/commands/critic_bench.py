@@ -5,7 +5,9 @@ and ``detour.csv`` / ``detour.md`` for every critic fitted or measured (does Q p
 action where the flown one crashes?), ``slope.csv`` / ``slope.md`` for every critic (does Q's slope in the crashing
 UAV's action lead toward the scripted one?). ``--exact-rollouts`` writes the behaviour's own Q's gradient at each
 pair into ``exact_slope.csv``; this call's critics, and those of later calls into the same ``--out``, are then
-compared with it in ``slope_exact.csv`` / ``.md`` (does Q's slope lead where the exact one does?).
+compared with it in ``slope_exact.csv`` / ``.md`` (does Q's slope lead where the exact one does?). These four
+read the crash window, the last 3 steps before a crash; ``--window-offset K`` reads the window K steps earlier
+instead, into ``detour_offsetK.*``, ``slope_offsetK.*``, ``slope_exact_offsetK.*`` and ``exact_slope_offsetK.csv``.
 
 Rows of an earlier run in ``--out`` with other keys are kept, so designs can be screened one call at a time;
 everything is written at the end, so a failed run leaves the folder as it was.
@@ -53,6 +55,13 @@ def add_parser(subparsers) -> None:
         metavar="K",
         help="also measure the behaviour's own Q, by K rollouts from each of the last steps (default 0: not)",
     )
+    p.add_argument(
+        "--window-offset",
+        type=int,
+        default=0,
+        metavar="K",
+        help="read the detour and the slopes K steps before the crash window's last steps (default 0: the last 3)",
+    )
     p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR")
     p.set_defaults(func=run)
 
@@ -85,6 +94,8 @@ def _check(args: argparse.Namespace) -> None:
             f"--exact-rollouts: got {args.exact_rollouts}, expected 0 (none) or at least 2 rollouts"
             " (the exact gradient's noise is read from two halves of them)"
         )
+    if args.window_offset < 0:
+        raise ConfigError(f"--window-offset: got {args.window_offset}, expected 0 or more steps before the crash")
     for flag in ("train_episodes", "updates"):
         value = getattr(args, flag)
         if value is not None and value < 1:
@@ -92,6 +103,11 @@ def _check(args: argparse.Namespace) -> None:
 
 
 MAX_DATA_SIZE = 6400  # episodes: the issue's data curve runs from 100 to 6 400
+
+
+def windowed(stem: str, offset: int) -> str:
+    """The file stem of an output read in the crash window: ``stem`` for the last steps, ``stem_offsetK`` K earlier."""
+    return f"{stem}_offset{offset}" if offset else stem
 
 
 def _merged(path, new, keys: list[str], columns: list[str]):
@@ -127,33 +143,45 @@ def _datasets(args: argparse.Namespace, cfg, sizes) -> tuple[dict, dict]:
     return datasets, behaviours
 
 
-def _exact_rows(cfg, behaviour, name: str, heldout, rollouts: int):
+def _exact_rows(cfg, behaviour, name: str, heldout, rollouts: int, offset: int):
     """The ``exact_q`` reference's summary rows, read rows and gradient for one dataset, reported as measured."""
     from replication.analysis import critic_bench as metrics
     from replication.checks import critic_bench
 
-    rows, read, gradient, seconds = critic_bench.measure_exact(cfg, behaviour, name, heldout, rollouts)
+    rows, read, gradient, seconds = critic_bench.measure_exact(cfg, behaviour, name, heldout, rollouts, offset)
     print(
         f"{name} behaviour exact_q ({rollouts} rollouts): held-out {metrics.describe(rows.iloc[0])} ({seconds:.0f} s)"
     )
     return rows, read, gradient
 
 
+def _exact_references(cfg, datasets: dict, behaviours: dict, rollouts: int, offset: int, out) -> tuple[dict, dict]:
+    """({dataset: the exact reference's rows and gradient} measured now, with ``rollouts``; {dataset: exact gradient}
+    of those and of the datasets an earlier call into ``out`` measured it for): first, so that every critic's slope
+    is compared with its own dataset's."""
+    exact = {
+        n: _exact_rows(cfg, behaviours[n], n, held, rollouts, offset) for n, (_, held) in datasets.items() if rollouts
+    }
+    unmeasured = {n: d for n, d in datasets.items() if n not in exact}
+    stored = _stored_gradients(out / f"{windowed('exact_slope', offset)}.csv", cfg, unmeasured, offset)
+    return exact, stored | {n: gradient for n, (_, _, gradient) in exact.items()}
+
+
 EXACT_GRADIENT_COLUMNS = ["dataset", "heldout_episodes", "row", "uav", "rollouts", "d_speed_change", "d_turn_rate"]
 
 
-def _gradient_rows(name: str, cfg, heldout, gradient, rollouts: int):
+def _gradient_rows(name: str, cfg, heldout, gradient, rollouts: int, offset: int):
     """exact_slope.csv's rows of one dataset: the exact gradient at each crash-window pair, keyed by row and UAV."""
     import pandas as pd
 
     from replication.checks import critic_bench
 
-    rows, uavs, _ = critic_bench.detour_pairs(cfg, heldout)
+    rows, uavs, _ = critic_bench.detour_pairs(cfg, heldout, offset)
     columns = {"dataset": name, "heldout_episodes": heldout.count, "row": rows, "uav": uavs, "rollouts": rollouts}
     return pd.DataFrame({**columns, "d_speed_change": gradient[:, 0], "d_turn_rate": gradient[:, 1]})
 
 
-def _stored_gradients(path, cfg, datasets: dict) -> dict:
+def _stored_gradients(path, cfg, datasets: dict, offset: int) -> dict:
     """{dataset: exact gradient} from an earlier ``--exact-rollouts`` run's ``exact_slope.csv`` in ``--out``, for
     each dataset whose held-out episodes and crash-window pairs it was measured on: a design screened on its own
     call is compared with the same exact slope."""
@@ -167,7 +195,7 @@ def _stored_gradients(path, cfg, datasets: dict) -> dict:
     stored, found = source_data.read(path, EXACT_GRADIENT_COLUMNS), {}
     for name, (_, heldout) in datasets.items():
         mine = stored[(stored["dataset"] == name) & (stored["heldout_episodes"] == heldout.count)]
-        rows, uavs, _ = critic_bench.detour_pairs(cfg, heldout)
+        rows, uavs, _ = critic_bench.detour_pairs(cfg, heldout, offset)
         if len(mine) and np.array_equal(mine["row"], rows) and np.array_equal(mine["uav"], uavs):
             found[name] = mine[["d_speed_change", "d_turn_rate"]].to_numpy()
             count = mine["rollouts"].iloc[0]
@@ -175,29 +203,30 @@ def _stored_gradients(path, cfg, datasets: dict) -> dict:
     return found
 
 
-def _slope_texts(out, slopes: list, gradients: list) -> dict[str, str]:
+def _slope_texts(out, slopes: list, gradients: list, offset: int) -> dict[str, str]:
     """slope.csv/.md (where each critic's slope in the action leads, the exact reference's too), slope_exact.csv/.md
     (whether it leads where the exact one does) and exact_slope.csv (the exact gradients, for later calls' critics),
-    each merged with what ``out`` holds; only those this call has rows for."""
+    each merged with what ``out`` holds; only those this call has rows for; named for the window (``windowed``)."""
     import pandas as pd
 
     from replication import source_data
     from replication.analysis import critic_bench as metrics
 
     keys, texts = ["critic", "design", "dataset"], {}
+    slope, agreement, gradient = (windowed(stem, offset) for stem in ("slope", "slope_exact", "exact_slope"))
     if slopes:
-        slope = _merged(out / "slope.csv", pd.concat(slopes, ignore_index=True), keys, metrics.SLOPE_COLUMNS)
-        texts |= {"slope.csv": source_data.text(slope), "slope.md": metrics.slope_markdown(slope)}
+        table = _merged(out / f"{slope}.csv", pd.concat(slopes, ignore_index=True), keys, metrics.SLOPE_COLUMNS)
+        texts |= {f"{slope}.csv": source_data.text(table), f"{slope}.md": metrics.slope_markdown(table)}
     agreements = [t[t["exact_cos"].notna()] for t in slopes]
     if any(len(t) for t in agreements):
         new = pd.concat(agreements, ignore_index=True)
-        agreement = _merged(out / "slope_exact.csv", new, keys, metrics.AGREEMENT_COLUMNS)
-        texts["slope_exact.csv"] = source_data.text(agreement)
-        texts["slope_exact.md"] = metrics.agreement_markdown(agreement)
+        table = _merged(out / f"{agreement}.csv", new, keys, metrics.AGREEMENT_COLUMNS)
+        texts[f"{agreement}.csv"] = source_data.text(table)
+        texts[f"{agreement}.md"] = metrics.agreement_markdown(table)
     if gradients:
         new = pd.concat(gradients, ignore_index=True)
-        texts["exact_slope.csv"] = source_data.text(
-            _merged(out / "exact_slope.csv", new, ["dataset"], EXACT_GRADIENT_COLUMNS)
+        texts[f"{gradient}.csv"] = source_data.text(
+            _merged(out / f"{gradient}.csv", new, ["dataset"], EXACT_GRADIENT_COLUMNS)
         )
     return texts
 
@@ -253,11 +282,8 @@ def run(args: argparse.Namespace) -> int:
     sizes = _sizes(args)
     torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
     datasets, behaviours = _datasets(args, cfg, sizes)
-    rollouts = args.exact_rollouts  # the exact reference first: every critic's slope is then compared with its own
-    exact = {n: _exact_rows(cfg, behaviours[n], n, held, rollouts) for n, (_, held) in datasets.items() if rollouts}
-    out = Path(args.out)
-    stored = _stored_gradients(out / "exact_slope.csv", cfg, {n: d for n, d in datasets.items() if n not in exact})
-    gradients = stored | {n: gradient for n, (_, _, gradient) in exact.items()}
+    rollouts, offset, out = args.exact_rollouts, args.window_offset, Path(args.out)
+    exact, gradients = _exact_references(cfg, datasets, behaviours, rollouts, offset, out)
     summary, by_updates, by_data, fitted_detours = critic_bench.run(
         cfg,
         args.variants,
@@ -267,10 +293,12 @@ def run(args: argparse.Namespace) -> int:
         args.data_sizes,
         references=not args.no_references,
         exact_gradients=gradients,
+        window_offset=offset,
     )
     named = [token.partition(":") for token in args.trained_critic]
     trained = [
-        critic_bench.measure_trained(load_model(model), name, cfg, datasets, gradients) for name, _, model in named
+        critic_bench.measure_trained(load_model(model), name, cfg, datasets, gradients, offset)
+        for name, _, model in named
     ]
     measured = trained + [(rows, read) for rows, read, _ in exact.values()]
     summary = pd.concat([summary, *(rows for rows, _ in measured)], ignore_index=True)
@@ -279,12 +307,13 @@ def run(args: argparse.Namespace) -> int:
     summary = _merged(out / "summary.csv", summary, [*keys, "split"], metrics.SUMMARY_COLUMNS)
     texts = {"summary.csv": source_data.text(summary), "summary.md": metrics.summary_markdown(summary)}
     if detours:  # the trained critics' and the exact reference's preference for the scripted action
-        detour = _merged(out / "detour.csv", pd.concat(detours, ignore_index=True), keys, metrics.DETOUR_COLUMNS)
-        texts |= {"detour.csv": source_data.text(detour), "detour.md": metrics.detour_markdown(detour)}
+        stem = windowed("detour", offset)
+        detour = _merged(out / f"{stem}.csv", pd.concat(detours, ignore_index=True), keys, metrics.DETOUR_COLUMNS)
+        texts |= {f"{stem}.csv": source_data.text(detour), f"{stem}.md": metrics.detour_markdown(detour)}
     slopes = [t for t in [fitted_detours, *(table for _, table in trained)] if len(t)]
     slopes += [read for _, read, _ in exact.values()]
-    fresh = [_gradient_rows(n, cfg, datasets[n][1], gradients[n], rollouts) for n in exact]
-    texts |= _slope_texts(out, slopes, fresh)
+    fresh = [_gradient_rows(n, cfg, datasets[n][1], gradients[n], rollouts, offset) for n in exact]
+    texts |= _slope_texts(out, slopes, fresh, offset)
     figures = _curves(out, by_updates, by_data, texts)  # drawn before anything is written
     for name, text in texts.items():
         write_text(out / name, text)
