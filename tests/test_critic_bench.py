@@ -207,6 +207,39 @@ def test_bad_arguments_are_refused_before_any_work_naming_the_flag(tmp_path, cap
     assert not (tmp_path / "out").exists()
 
 
+def test_a_call_whose_designs_would_overfill_the_curve_figure_is_refused_before_any_work(tmp_path, capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    held = [f"design{k}" for k in range(len(metrics.palette()) - 1)] + ["sac"]  # the figure full
+    rows = pd.DataFrame(
+        [
+            {
+                "critic": "baseline",
+                "design": d,
+                "dataset": "mix",
+                "split": "heldout",
+                "updates": 1,
+                "auc": 0.5,
+                "spread_ratio": 0.0,
+            }
+            for d in held
+        ]
+    )
+    (out / "auc_vs_updates.source.csv").write_text(source_data.text(rows[metrics.UPDATES_COLUMNS]))
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    argv = ["critic-bench", "--quick", "--variants", "baseline", "--no-references", "--out", str(out)]
+    assert cli.main([*argv, "--designs", "sac,terminal25"]) == 2
+    assert f"--designs: {len(held) + 1} designs in" in capsys.readouterr().err
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    # a design the figure already holds takes no new colour: not refused (the check alone; nothing is fitted)
+    import argparse
+
+    from replication.commands import critic_bench as command
+
+    args = argparse.Namespace(designs=["sac"], variants=["baseline"], out=str(out), data_sizes=[])
+    command._check_curve_room(args)
+
+
 def test_a_trained_critic_is_measured_on_the_episodes_its_own_policy_flies(tmp_path):
     from replication.learn.model import save_model
     from replication.learn.sac import SAC, SACParams

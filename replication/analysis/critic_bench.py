@@ -231,7 +231,7 @@ def _legend(fig: Figure, colours: Mapping[str, tuple]) -> None:
     fig.tight_layout(rect=(0, 0.05 + 0.045 * rows, 1, 1))
 
 
-def _palette() -> list[tuple]:
+def palette() -> list[tuple]:
     """A colour per design: tab10's ten, then tab20's ten lighter ones (the first ten keep tab10's order)."""
     return [*matplotlib.colormaps["tab10"].colors, *matplotlib.colormaps["tab20"].colors[1::2]]
 
@@ -240,10 +240,10 @@ def _draw(source: pd.DataFrame, title: str, plot: Callable, xlabel: str, ylabel:
     """One panel per (dataset, critic), ``plot(ax, rows of one design, colour)`` per design, one legend below."""
     keys = sorted({(d, c) for d, c in zip(source["dataset"], source["critic"], strict=True)})
     designs = sorted(source["design"].unique())
-    palette = _palette()
-    if len(designs) > len(palette):
-        raise ValueError(f"{len(designs)} designs in one figure, expected at most {len(palette)} (one colour each)")
-    colours = dict(zip(designs, palette, strict=False))
+    colours = palette()
+    if len(designs) > len(colours):
+        raise ValueError(f"{len(designs)} designs in one figure, expected at most {len(colours)} (one colour each)")
+    colours = dict(zip(designs, colours, strict=False))
     with matplotlib.rc_context(FIGURE_RC):
         fig, axes = _panels([f"{d}/{c}" for d, c in keys], title)
         for ax, (dataset, critic) in zip(axes, keys, strict=True):

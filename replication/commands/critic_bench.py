@@ -96,10 +96,33 @@ def _check(args: argparse.Namespace) -> None:
         )
     if args.window_offset < 0:
         raise ConfigError(f"--window-offset: got {args.window_offset}, expected 0 or more steps before the crash")
+    _check_curve_room(args)
     for flag in ("train_episodes", "updates"):
         value = getattr(args, flag)
         if value is not None and value < 1:
             raise ConfigError(f"--{flag.replace('_', '-')}: got {value}, expected at least 1")
+
+
+def _check_curve_room(args: argparse.Namespace) -> None:
+    """The AUC curves give each design a colour of ``metrics.palette()``: a call whose designs, with those the curves
+    in ``--out`` already hold, need more is refused before any work (not at the end, after the fits)."""
+    from pathlib import Path
+
+    from replication import source_data
+    from replication.analysis import critic_bench as metrics
+    from replication.errors import ConfigError
+
+    new = set(args.designs) if args.variants else set()
+    for stem, columns in (("auc_vs_updates", metrics.UPDATES_COLUMNS), ("auc_vs_data", metrics.DATA_COLUMNS)):
+        path = Path(args.out) / f"{stem}.source.csv"
+        if stem == "auc_vs_data" and not args.data_sizes or not new or not path.is_file():
+            continue
+        designs = new | set(source_data.read(path, columns)["design"])
+        if len(designs) > len(metrics.palette()):
+            raise ConfigError(
+                f"--designs: {len(designs)} designs in {path} with this call's, expected at most "
+                f"{len(metrics.palette())} (a colour each): screen them into another --out"
+            )
 
 
 MAX_DATA_SIZE = 6400  # episodes: the issue's data curve runs from 100 to 6 400
