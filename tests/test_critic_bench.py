@@ -3,6 +3,7 @@ layouts, and that it fits the critic with training's own critic step."""
 
 import dataclasses
 import math
+import types
 
 import numpy as np
 import pandas as pd
@@ -292,7 +293,7 @@ def test_the_detour_measure_counts_where_q_prefers_the_scripted_action_and_a_cri
 def test_a_crash_window_offset_k_steps_reads_the_steps_k_to_k_plus_2_before_the_crash_of_crashing_uavs_only():
     steps_to_end = np.array([7, 6, 5, 4, 3, 2, 1, 0])
     ending = np.array([[metrics.CRASH, metrics.OTHER]] * len(steps_to_end), dtype=object)
-    data = type("Data", (), {"steps_to_end": steps_to_end, "ending": ending})
+    data = types.SimpleNamespace(steps_to_end=steps_to_end, ending=ending)
     for offset, steps in ((0, [2, 1, 0]), (3, [5, 4, 3]), (6, [7, 6])):
         window = metrics.crash_window(data, offset)
         assert steps_to_end[window[:, 0]].tolist() == steps and not window[:, 1].any()

@@ -112,23 +112,24 @@ def _check_curve_room(args: argparse.Namespace) -> None:
     from replication.analysis import critic_bench as metrics
     from replication.errors import ConfigError
 
-    new = set(args.designs) if args.variants else set()
-    for stem, columns in (("auc_vs_updates", metrics.UPDATES_COLUMNS), ("auc_vs_data", metrics.DATA_COLUMNS)):
+    new, room = set(args.designs) if args.variants else set(), len(metrics.palette())
+    curves = {"auc_vs_updates": metrics.UPDATES_COLUMNS}
+    if args.data_sizes:
+        curves["auc_vs_data"] = metrics.DATA_COLUMNS
+    for stem, columns in curves.items() if new else ():
         path = Path(args.out) / f"{stem}.source.csv"
-        if stem == "auc_vs_data" and not args.data_sizes or not new or not path.is_file():
-            continue
-        designs = new | set(source_data.read(path, columns)["design"])
-        if len(designs) > len(metrics.palette()):
+        designs = new | (set(source_data.read(path, columns)["design"]) if path.is_file() else set())
+        if len(designs) > room:
             raise ConfigError(
-                f"--designs: {len(designs)} designs in {path} with this call's, expected at most "
-                f"{len(metrics.palette())} (a colour each): screen them into another --out"
+                f"--designs: {len(designs)} designs in {path} with this call's, expected at most {room} (a colour "
+                "each): screen them into another --out"
             )
 
 
 MAX_DATA_SIZE = 6400  # episodes: the issue's data curve runs from 100 to 6 400
 
 
-def windowed(stem: str, offset: int) -> str:
+def _windowed(stem: str, offset: int) -> str:
     """The file stem of an output read in the crash window: ``stem`` for the last steps, ``stem_offsetK`` K earlier."""
     return f"{stem}_offset{offset}" if offset else stem
 
@@ -186,7 +187,7 @@ def _exact_references(cfg, datasets: dict, behaviours: dict, rollouts: int, offs
         n: _exact_rows(cfg, behaviours[n], n, held, rollouts, offset) for n, (_, held) in datasets.items() if rollouts
     }
     unmeasured = {n: d for n, d in datasets.items() if n not in exact}
-    stored = _stored_gradients(out / f"{windowed('exact_slope', offset)}.csv", cfg, unmeasured, offset)
+    stored = _stored_gradients(out / f"{_windowed('exact_slope', offset)}.csv", cfg, unmeasured, offset)
     return exact, stored | {n: gradient for n, (_, _, gradient) in exact.items()}
 
 
@@ -229,14 +230,14 @@ def _stored_gradients(path, cfg, datasets: dict, offset: int) -> dict:
 def _slope_texts(out, slopes: list, gradients: list, offset: int) -> dict[str, str]:
     """slope.csv/.md (where each critic's slope in the action leads, the exact reference's too), slope_exact.csv/.md
     (whether it leads where the exact one does) and exact_slope.csv (the exact gradients, for later calls' critics),
-    each merged with what ``out`` holds; only those this call has rows for; named for the window (``windowed``)."""
+    each merged with what ``out`` holds; only those this call has rows for; named for the window (``_windowed``)."""
     import pandas as pd
 
     from replication import source_data
     from replication.analysis import critic_bench as metrics
 
     keys, texts = ["critic", "design", "dataset"], {}
-    slope, agreement, gradient = (windowed(stem, offset) for stem in ("slope", "slope_exact", "exact_slope"))
+    slope, agreement, gradient = (_windowed(stem, offset) for stem in ("slope", "slope_exact", "exact_slope"))
     if slopes:
         table = _merged(out / f"{slope}.csv", pd.concat(slopes, ignore_index=True), keys, metrics.SLOPE_COLUMNS)
         texts |= {f"{slope}.csv": source_data.text(table), f"{slope}.md": metrics.slope_markdown(table)}
@@ -330,7 +331,7 @@ def run(args: argparse.Namespace) -> int:
     summary = _merged(out / "summary.csv", summary, [*keys, "split"], metrics.SUMMARY_COLUMNS)
     texts = {"summary.csv": source_data.text(summary), "summary.md": metrics.summary_markdown(summary)}
     if detours:  # the trained critics' and the exact reference's preference for the scripted action
-        stem = windowed("detour", offset)
+        stem = _windowed("detour", offset)
         detour = _merged(out / f"{stem}.csv", pd.concat(detours, ignore_index=True), keys, metrics.DETOUR_COLUMNS)
         texts |= {f"{stem}.csv": source_data.text(detour), f"{stem}.md": metrics.detour_markdown(detour)}
     slopes = [t for t in [fitted_detours, *(table for _, table in trained)] if len(t)]
