@@ -22,7 +22,7 @@ def quick_bench(tmp_path_factory):
     """``critic-bench --quick`` of two designs and the data curve, both critics, into a fresh folder."""
     out = tmp_path_factory.mktemp("critic_bench")
     argv = ["critic-bench", "--quick", "--designs", "sac,collision+terminal25", "--data-sizes", "6,24"]
-    argv += ["--exact-rollouts", "2", "--out"]
+    argv += ["--exact-rollouts", "2", "--argmax-grid", "3", "--out"]
     assert cli.main([*argv, str(out)]) == 0
     return out
 
@@ -55,6 +55,16 @@ def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_
     assert agreement["exact_cos"].between(-1, 1).all() and (agreement["pairs"] == detour["pairs"].iloc[0]).all()
     gradient = pd.read_csv(quick_bench / "exact_slope.csv")
     assert len(gradient) == detour["pairs"].iloc[0] and (gradient["rollouts"] == 2).all()
+    argmax = source_data.read(quick_bench / "argmax.csv", metrics.ARGMAX_COLUMNS)  # every critic's best of 3 x 3
+    assert argmax[keys].values.tolist() == [*fitted, ["behaviour", "exact_q", "mix"]]
+    assert (argmax["candidates"] == 10).all() and (argmax["pairs"] == detour["pairs"].iloc[0]).all()
+    assert argmax[["argmax_moves", "argmax_turn_agrees", "argmax_exact_better"]].stack().between(0, 1).all()
+    exact = argmax[argmax["design"] == "exact_q"].iloc[0]
+    assert exact["argmax_gain"] == exact["argmax_exact_gain"] > 0, "the exact Q's own best: the most a search gains"
+    assert (argmax["argmax_exact_gain"] <= exact["argmax_exact_gain"]).all()
+    values = pd.read_csv(quick_bench / "exact_argmax.csv")
+    assert len(values) == 10 * detour["pairs"].iloc[0] and (values["grid"] == 3).all()
+    assert "| mix | behaviour | exact_q |" in (quick_bench / "argmax.md").read_text()
     summary = summary[summary["design"] != "exact_q"]
     assert (summary["episodes"] == critic_bench.QUICK.train_episodes).all()
     assert summary["auc"].dropna().between(0, 1).all() and summary["auc"].notna().any()
@@ -70,6 +80,7 @@ def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_
 def test_a_second_call_replaces_its_own_rows_and_keeps_the_others(quick_bench, capsys):
     before = pd.read_csv(quick_bench / "summary.csv")
     agreement_before = pd.read_csv(quick_bench / "slope_exact.csv")
+    argmax_before = pd.read_csv(quick_bench / "argmax.csv")
     assert (
         cli.main(
             [
@@ -80,6 +91,8 @@ def test_a_second_call_replaces_its_own_rows_and_keeps_the_others(quick_bench, c
                 "--designs",
                 "sac",
                 "--no-references",
+                "--argmax-grid",
+                "3",
                 "--out",
                 str(quick_bench),
             ]
@@ -89,8 +102,14 @@ def test_a_second_call_replaces_its_own_rows_and_keeps_the_others(quick_bench, c
     after = pd.read_csv(quick_bench / "summary.csv")
     assert len(after) == len(before)
     key = ["critic", "design", "dataset", "split"]
-    # ... its critic compared again with the exact gradient the first call stored: the same agreement
-    assert "compared with the exact one" in capsys.readouterr().out
+    # ... its critic compared again with the exact gradient and candidate values the first call stored: the same
+    printed = capsys.readouterr().out
+    assert "compared with the exact one" in printed and "scored by the exact values" in printed
+    argmax = pd.read_csv(quick_bench / "argmax.csv")
+    pd.testing.assert_frame_equal(
+        argmax.sort_values(key[:3]).reset_index(drop=True),
+        argmax_before.sort_values(key[:3]).reset_index(drop=True),
+    )
     agreement = pd.read_csv(quick_bench / "slope_exact.csv")
     pd.testing.assert_frame_equal(
         agreement.sort_values(key[:3]).reset_index(drop=True),
@@ -202,6 +221,7 @@ def test_bad_arguments_are_refused_before_any_work_naming_the_flag(tmp_path, cap
         (["--data-sizes", "1,12"], "--data-sizes: got 1"),
         (["--exact-rollouts", "1"], "--exact-rollouts: got 1, expected 0 (none) or at least 2"),
         (["--window-offset", "-1"], "--window-offset: got -1, expected 0 or more steps"),
+        (["--argmax-grid", "1"], "--argmax-grid: got 1, expected 0 (none) or at least 2"),
     ):
         assert cli.main(["critic-bench", "--quick", "--out", str(tmp_path / "out"), *argv]) == 2
         assert message in capsys.readouterr().err
@@ -348,6 +368,30 @@ def test_the_slope_measure_is_the_cosine_of_q_s_gradient_in_the_own_action_with_
     obs, action = torch.from_numpy(data.obs[rows]), torch.from_numpy(data.action[rows])
     gradient = critic_bench._own_slope(Linear, obs, action, uavs)
     assert np.allclose(gradient, (uavs + 1.0)[:, None] * np.array([1.0, -1.0]))
+
+
+def test_the_argmax_read_takes_each_pair_s_best_candidate_keeps_the_flown_one_on_ties_and_scores_it_exactly():
+    grid = critic_bench.action_grid(3)
+    assert grid.shape == (9, 2) and {tuple(a) for a in grid} == {(x, y) for x in (-1, 0, 1) for y in (-1, 0, 1)}
+    flown = np.array([[0.5, 0.25], [0.1, 0.2], [0.3, 0.4]], dtype=np.float32)
+    joint = critic_bench.candidate_actions(flown, 1, 3)
+    assert joint.shape == (10, 3, 2) and np.array_equal(joint[0], flown)
+    assert np.array_equal(joint[1:, 1], grid) and (joint[:, [0, 2]] == flown[[0, 2]]).all(), "the others as flown"
+    values = np.array([[0.0, 1.0, 0.5], [2.0, 2.0, 1.0], [0.0, -1.0, 3.0]])  # candidate 0 the flown action
+    turns = np.array([[0.0, -1.0, 1.0], [0.0, -1.0, 1.0], [0.5, -1.0, 1.0]])
+    scripted = np.array([-0.5, 1.0, -1.0])  # pair 0 turns as the scripted action, pair 1 stays, pair 2 turns away
+    exact = np.array([[0.0, 2.0, -1.0], [1.0, 5.0, 5.0], [0.0, 0.0, -4.0]])
+    assert metrics.argmax_read(values, turns, scripted, exact) == {
+        "pairs": 3,
+        "candidates": 3,
+        "argmax_moves": pytest.approx(2 / 3),
+        "argmax_turn_agrees": pytest.approx(1 / 3),
+        "argmax_gain": pytest.approx((1 + 0 + 3) / 3),
+        "argmax_exact_gain": pytest.approx((2 + 0 - 4) / 3),
+        "argmax_exact_better": pytest.approx(1 / 3),
+    }
+    unscored = metrics.argmax_read(values, turns, scripted)
+    assert math.isnan(unscored["argmax_exact_gain"]) and math.isnan(unscored["argmax_exact_better"])
 
 
 def test_the_exact_detour_is_in_the_critic_s_units_the_reward_scaled_as_in_the_td_target():

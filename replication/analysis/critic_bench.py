@@ -45,6 +45,18 @@ SUMMARY_COLUMNS = [
 DETOUR_COLUMNS = ["critic", "design", "dataset", "pairs", "detour_preferred", "detour_gain"]
 SLOPE_COLUMNS = ["critic", "design", "dataset", "pairs", "slope_toward", "slope_cos"]
 AGREEMENT_COLUMNS = ["critic", "design", "dataset", "pairs", "exact_toward", "exact_cos"]
+ARGMAX_COLUMNS = [
+    "critic",
+    "design",
+    "dataset",
+    "pairs",
+    "candidates",
+    "argmax_moves",
+    "argmax_turn_agrees",
+    "argmax_gain",
+    "argmax_exact_gain",
+    "argmax_exact_better",
+]
 UPDATES_COLUMNS = ["critic", "design", "dataset", "split", "updates", "auc", "spread_ratio"]
 DATA_COLUMNS = ["critic", "design", "dataset", "episodes", "auc", "spread_ratio"]
 
@@ -97,6 +109,55 @@ def slope_agreement(gradient: np.ndarray, exact: np.ndarray) -> dict[str, float]
     cosine. The yardstick the scripted step stands in for: a turn the other way may avoid the obstacle too."""
     toward = slope(gradient, exact)
     return {"exact_toward": toward["slope_toward"], "exact_cos": toward["slope_cos"]}
+
+
+def argmax_read(
+    values: np.ndarray, turns: np.ndarray, scripted_turn: np.ndarray, exact: np.ndarray | None = None
+) -> dict[str, float]:
+    """Where a score's (Q's) best candidate for the crashing UAV leads, at each (step, UAV) of a crash window:
+    ``values`` (P, C) scores candidate actions whose turn components are ``turns`` (P, C), candidate 0 the flown one
+    (ties keep it). The share of pairs whose best leaves the flown action; the share whose best turns from it the way
+    the scripted controller's action does (``scripted_turn``, P); the mean gain the score itself sees; and, given the
+    behaviour's own Q of every candidate (``exact``, P x C), the mean gain the best truly has and the share of pairs
+    it truly improves. What an actor taught by a search over drawn actions would learn, which no slope shows."""
+    values, turns = np.asarray(values, dtype=np.float64), np.asarray(turns, dtype=np.float64)
+    pairs, candidates = values.shape
+    read = {"pairs": pairs, "candidates": candidates}
+    if not pairs:
+        names = ("argmax_moves", "argmax_turn_agrees", "argmax_gain", "argmax_exact_gain", "argmax_exact_better")
+        return read | dict.fromkeys(names, math.nan)
+    pick = np.arange(pairs)
+    best = values.argmax(axis=1)
+    turned = np.sign(turns[pick, best] - turns[:, 0])
+    wanted = np.sign(np.asarray(scripted_turn, dtype=np.float64) - turns[:, 0])
+    read |= {
+        "argmax_moves": float((best != 0).mean()),
+        "argmax_turn_agrees": float(((turned == wanted) & (wanted != 0)).mean()),
+        "argmax_gain": float((values[pick, best] - values[:, 0]).mean()),
+        "argmax_exact_gain": math.nan,
+        "argmax_exact_better": math.nan,
+    }
+    if exact is not None:
+        gain = np.asarray(exact, dtype=np.float64)[pick, best] - exact[:, 0]
+        read |= {"argmax_exact_gain": float(gain.mean()), "argmax_exact_better": float((gain > 0).mean())}
+    return read
+
+
+def argmax_markdown(table: pd.DataFrame) -> str:
+    """argmax.md: per critic and dataset, where its best candidate action for the crashing UAV leads and what that
+    truly gains (the behaviour's own Q's row: the most a search over the same candidates gains)."""
+    lines = [
+        "| dataset | critic | design | pairs | candidates | leaves the flown action | turns as the scripted one"
+        " | gain by its own Q | true gain | truly better |",
+        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in table.itertuples():
+        values = f"{r.argmax_moves:.3f} | {r.argmax_turn_agrees:.3f} | {r.argmax_gain:+.3f}"
+        truth = "– | –"  # no exact values of the candidates for this dataset
+        if np.isfinite(r.argmax_exact_gain):
+            truth = f"{r.argmax_exact_gain:+.3f} | {r.argmax_exact_better:.3f}"
+        lines.append(f"| {r.dataset} | {r.critic} | {r.design} | {r.pairs} | {r.candidates} | {values} | {truth} |")
+    return "\n".join(lines) + "\n"
 
 
 def _pairs_markdown(table: pd.DataFrame, share: str, mean: str, share_header: str, mean_header: str) -> str:

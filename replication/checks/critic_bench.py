@@ -53,7 +53,10 @@ DESIGNS: dict[str, dict] = {
 REFERENCES = ("monte_carlo", "classifier")  # fits that are not SAC's: what the critic's inputs allow
 # What ``critic_detour`` reads off a critic in the crash windows: the detour, the slope and its agreement with the
 # exact one, one row a critic
-READ_COLUMNS = list(dict.fromkeys(metrics.DETOUR_COLUMNS + metrics.SLOPE_COLUMNS + metrics.AGREEMENT_COLUMNS))
+READ_COLUMNS = list(
+    dict.fromkeys(metrics.DETOUR_COLUMNS + metrics.SLOPE_COLUMNS + metrics.AGREEMENT_COLUMNS + metrics.ARGMAX_COLUMNS)
+)
+TURN = 1  # the turn rate's index in a UAV's action [speed change, turn rate]
 SLOPE_STEP = 0.1  # exact_slope's finite difference, in action units (the box is [-1, 1]; a turn of pi/60 rad)
 HELDOUT_SEED_COUNT = 205  # the DAG's held-out evaluation seeds, which the bench's layouts must avoid
 
@@ -431,12 +434,19 @@ def detour_pairs(cfg: Mapping, data: Episodes, offset: int = 0) -> tuple[np.ndar
 
 
 def critic_detour(
-    agent: SAC, cfg: Mapping, data: Episodes, exact_gradient: np.ndarray | None = None, offset: int = 0
+    agent: SAC,
+    cfg: Mapping,
+    data: Episodes,
+    exact_gradient: np.ndarray | None = None,
+    offset: int = 0,
+    grid: int = 0,
+    exact_values: np.ndarray | None = None,
 ) -> dict[str, float]:
     """``metrics.detour`` of a critic's min_k Q_i (the flown action against the scripted one in each crash window)
     and ``metrics.slope`` of it (dQ_i/da_i at the flown action against the step to the scripted one); given the
-    behaviour's own gradient there (``exact_slope``), also ``metrics.slope_agreement`` with it. ``offset``: the
-    crash window's (``detour_pairs``)."""
+    behaviour's own gradient there (``exact_slope``), also ``metrics.slope_agreement`` with it; given a ``grid``
+    side, ``metrics.argmax_read`` of Q_i over ``candidate_actions`` (with the behaviour's own Q of each candidate,
+    ``exact_candidates``, where given). ``offset``: the crash window's (``detour_pairs``)."""
     rows, uavs, instead = detour_pairs(cfg, data, offset)
     obs, flown_action = torch.from_numpy(data.obs[rows]), torch.from_numpy(data.action[rows])
     pick = np.arange(len(rows))
@@ -447,7 +457,50 @@ def critic_detour(
         gradient = _own_slope(agent, obs, flown_action, uavs)
     step = instead[pick, uavs] - data.action[rows][pick, uavs]
     read = {**metrics.detour(flown[pick, uavs], other[pick, uavs]), **metrics.slope(gradient, step)}
-    return read if exact_gradient is None else {**read, **metrics.slope_agreement(gradient, exact_gradient)}
+    if exact_gradient is not None:
+        read |= metrics.slope_agreement(gradient, exact_gradient)
+    if grid:
+        read |= _critic_argmax(agent, data, rows, uavs, instead, grid, exact_values)
+    return read
+
+
+def action_grid(side: int) -> np.ndarray:
+    """``side`` x ``side`` actions spread evenly over a UAV's action box [-1, 1]^2, (side^2, act_dim)."""
+    ticks = np.linspace(-1.0, 1.0, side, dtype=np.float32)
+    return np.stack(np.meshgrid(ticks, ticks, indexing="ij"), axis=-1).reshape(-1, 2)
+
+
+def candidate_actions(flown: np.ndarray, uav: int, side: int) -> np.ndarray:
+    """The argmax read's candidate joint actions at one crash-window pair, (1 + side^2, N, act_dim): the flown one
+    first, then it with UAV ``uav``'s action replaced by each of ``action_grid(side)``, the others' as flown."""
+    grid = action_grid(side)
+    joint = np.repeat(flown[None], len(grid) + 1, axis=0)
+    joint[1:, uav] = grid
+    return joint
+
+
+def _critic_argmax(
+    agent: SAC,
+    data: Episodes,
+    rows: np.ndarray,
+    uavs: np.ndarray,
+    instead: np.ndarray,
+    side: int,
+    exact_values: np.ndarray | None,
+) -> dict[str, float]:
+    """``metrics.argmax_read`` of the read Q_i over each pair's ``candidate_actions``, one batch for all pairs."""
+    joint, pick = _pair_candidates(data, rows, uavs, side), np.arange(len(rows))
+    obs = torch.from_numpy(np.repeat(data.obs[rows], joint.shape[1], axis=0))
+    with agent.evaluating(), torch.no_grad():
+        q = agent.read(agent.q(obs, torch.from_numpy(joint.reshape(-1, *joint.shape[2:])))).numpy()
+    values = q.reshape(*joint.shape[:2], -1)[pick, :, uavs]
+    return metrics.argmax_read(values, joint[pick, :, uavs, TURN], instead[pick, uavs, TURN], exact_values)
+
+
+def _pair_candidates(data: Episodes, rows: np.ndarray, uavs: np.ndarray, side: int) -> np.ndarray:
+    """``candidate_actions`` of every pair (row, UAV), stacked: (P, 1 + side^2, N, act_dim)."""
+    joint = [candidate_actions(data.action[r], u, side) for r, u in zip(rows, uavs, strict=True)]
+    return np.asarray(joint, dtype=np.float32).reshape(len(rows), len(action_grid(side)) + 1, *data.action.shape[1:])
 
 
 def _own_slope(agent: SAC, obs: torch.Tensor, action: torch.Tensor, uavs: np.ndarray) -> np.ndarray:
@@ -481,6 +534,19 @@ def _pair_rollouts(
             return np.asarray([g[uav] if per_agent else g for g in flown])
 
         yield uav, data.action[row], instead[k], returns
+
+
+def exact_candidates(
+    cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int, side: int, offset: int = 0
+) -> np.ndarray:
+    """The behaviour's own Q of every ``candidate_actions`` at each crash-window pair (P, 1 + side^2), scaled as the
+    critic's Q: ``rollouts`` continuations of each, all on the pair's same noise (common random numbers), so that
+    the argmax read of any critic over the same candidates can be scored by what its choice truly gains."""
+    scale, values = cfg["sac"]["reward_scale"], []
+    with torch.random.fork_rng():
+        for uav, flown, _, returns in _pair_rollouts(cfg, behaviour, data, split, rollouts, "argmax", offset):
+            values.append([float(np.mean(returns(a))) * scale for a in candidate_actions(flown, uav, side)])
+    return np.asarray(values, dtype=np.float64).reshape(-1, len(action_grid(side)) + 1)
 
 
 def exact_detour(
@@ -528,26 +594,32 @@ def measure_trained(
     datasets: Mapping[str, tuple[Episodes, Episodes]],
     exact_gradients: Mapping[str, np.ndarray] = {},
     offset: int = 0,
+    grid: int = 0,
+    exact_values: Mapping[str, np.ndarray] = {},
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """A trained SAC critic as it left training (design ``name``), measured on each dataset's held-out episodes:
-    (summary rows, read rows: detour, slope and, where the dataset's exact gradient is given, agreement with it, in
-    the crash window ``offset`` steps early)."""
+    (summary rows, read rows: detour, slope and, where the dataset's exact gradient is given, agreement with it,
+    and with a ``grid`` side the argmax read, scored by the exact candidates' values where given; in the crash
+    window ``offset`` steps early)."""
     rows, detours = [], []
     for dataset, (_, heldout) in datasets.items():
         key = {"critic": agent.variant, "design": name, "dataset": dataset}
         rows += _rows(key, _q_scores(agent, {"heldout": heldout}), 0, 0, 0.0)
-        detours.append({**key, **critic_detour(agent, cfg, heldout, exact_gradients.get(dataset), offset)})
+        exact = exact_gradients.get(dataset), offset, grid, exact_values.get(dataset)
+        detours.append({**key, **critic_detour(agent, cfg, heldout, *exact)})
     return pd.DataFrame(rows), pd.DataFrame(detours, columns=READ_COLUMNS)
 
 
 def measure_exact(
-    cfg: Mapping, behaviour: Behaviour, dataset: str, heldout: Episodes, rollouts: int, offset: int = 0
-) -> tuple[pd.DataFrame, pd.DataFrame, np.ndarray, float]:
+    cfg: Mapping, behaviour: Behaviour, dataset: str, heldout: Episodes, rollouts: int, offset: int = 0, grid: int = 0
+) -> tuple[pd.DataFrame, pd.DataFrame, np.ndarray, np.ndarray | None, float]:
     """The reference ``exact_q`` (critic ``behaviour``): the behaviour's own Q by rollouts, measured on a dataset's
-    held-out episodes: (summary rows, read rows, its gradient in the crashing UAV's action, the seconds it took).
-    Its read row's slope is the exact gradient's against the step to the scripted action, and its agreement that of
-    the even rollouts' gradient with the odd ones': how far the estimate's own noise lets a critic agree with it.
-    The read rows and the gradient are the crash window's ``offset`` steps early (``detour_pairs``)."""
+    held-out episodes: (summary rows, read rows, its gradient in the crashing UAV's action, with a ``grid`` side its
+    value of every argmax candidate (``exact_candidates``; else None), the seconds it took). Its read row's slope is
+    the exact gradient's against the step to the scripted action, its agreement that of the even rollouts' gradient
+    with the odd ones' (how far the estimate's own noise lets a critic agree with it), its argmax read that of its
+    own candidate values (the most a search over them gains). The read rows, the gradient and the candidates are
+    the crash window's ``offset`` steps early (``detour_pairs``)."""
     started = time.perf_counter()
     scores = {"heldout": metrics.measure(exact_q(cfg, behaviour, heldout, "heldout", rollouts), heldout)}
     key = {"critic": "behaviour", "design": "exact_q", "dataset": dataset}
@@ -557,9 +629,14 @@ def measure_exact(
     step = instead[np.arange(len(rows)), uavs] - heldout.action[rows, uavs]
     read = exact_detour(cfg, behaviour, heldout, "heldout", rollouts, offset)
     read |= metrics.slope(gradient, step) | metrics.slope_agreement(even, odd)
+    values = exact_candidates(cfg, behaviour, heldout, "heldout", rollouts, grid, offset) if grid else None
+    if grid:
+        pick = np.arange(len(rows))
+        turns = _pair_candidates(heldout, rows, uavs, grid)[pick, :, uavs, TURN]
+        read |= metrics.argmax_read(values, turns, instead[pick, uavs, TURN], values)
     seconds = time.perf_counter() - started
     summary = pd.DataFrame(_rows(key, scores, heldout.count, 0, seconds))
-    return summary, pd.DataFrame([{**key, **read}], columns=READ_COLUMNS), gradient, seconds
+    return summary, pd.DataFrame([{**key, **read}], columns=READ_COLUMNS), gradient, values, seconds
 
 
 def run(
@@ -573,13 +650,17 @@ def run(
     progress: Callable[[str], None] = print,
     exact_gradients: Mapping[str, np.ndarray] = {},
     window_offset: int = 0,
+    grid: int = 0,
+    exact_values: Mapping[str, np.ndarray] = {},
 ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """Every (critic, design, dataset) fitted and measured, with the references unless told not to; returns
     (summary, AUC against updates, held-out AUC against data, each fitted critic's held-out detour). Each dataset
     is (training episodes, held-out episodes); the first ``sizes.train_episodes`` training episodes are the fitted
     set, and ``data_sizes`` are the training episode counts at which each design is refitted for the data curve (at
     most the episodes there). Where ``exact_gradients`` holds a dataset's ``exact_slope``, each critic's slope there
-    is also compared with it; the detour and the slopes are read in the crash window ``window_offset`` steps early."""
+    is also compared with it; the detour and the slopes are read in the crash window ``window_offset`` steps early,
+    and with a ``grid`` side each critic's argmax over ``candidate_actions`` too, scored by ``exact_values`` (a
+    dataset's ``exact_candidates``) where given."""
     summary, by_updates, by_data, detours = [], [], [], []
     once = dataclasses.replace(sizes, curve_every=sizes.updates)
     for dataset, (pool, heldout) in datasets.items():
@@ -592,7 +673,8 @@ def run(
                 agent, curve = fit_td(cfg, variant, design, train, heldout, sizes)
                 seconds = time.perf_counter() - started
                 summary += _rows(key, _at_end(curve), train.count, sizes.updates, seconds)
-                read = critic_detour(agent, cfg, heldout, exact_gradients.get(dataset), window_offset)
+                exact = exact_gradients.get(dataset), window_offset, grid, exact_values.get(dataset)
+                read = critic_detour(agent, cfg, heldout, *exact)
                 detours.append({**key, **read})
                 by_updates += [{**key, **point} for point in curve]
                 progress(f"{dataset} {variant} {design}: held-out {metrics.describe(curve[-1])} ({seconds:.0f} s)")

@@ -8,6 +8,10 @@ pair into ``exact_slope.csv``; this call's critics, and those of later calls int
 compared with it in ``slope_exact.csv`` / ``.md`` (does Q's slope lead where the exact one does?). These four
 read the crash window, the last 3 steps before a crash; ``--window-offset K`` reads the window K steps earlier
 instead, into ``detour_offsetK.*``, ``slope_offsetK.*``, ``slope_exact_offsetK.*`` and ``exact_slope_offsetK.csv``.
+``--argmax-grid G`` also reads each critic's best of G x G actions for the crashing UAV into ``argmax.csv`` / ``.md``
+(does a search over its Q turn the way the scripted controller does?); with ``--exact-rollouts`` the behaviour's own
+Q of every candidate goes into ``exact_argmax.csv``, and each critic's choice, of this call or a later one, is scored
+by what it truly gains (windowed as the others).
 
 Rows of an earlier run in ``--out`` with other keys are kept, so designs can be screened one call at a time;
 everything is written at the end, so a failed run leaves the folder as it was.
@@ -62,6 +66,13 @@ def add_parser(subparsers) -> None:
         metavar="K",
         help="read the detour and the slopes K steps before the crash window's last steps (default 0: the last 3)",
     )
+    p.add_argument(
+        "--argmax-grid",
+        type=int,
+        default=0,
+        metavar="G",
+        help="also read each critic's best of G x G own actions for the crashing UAV (default 0: not)",
+    )
     p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR")
     p.set_defaults(func=run)
 
@@ -93,6 +104,10 @@ def _check(args: argparse.Namespace) -> None:
         raise ConfigError(
             f"--exact-rollouts: got {args.exact_rollouts}, expected 0 (none) or at least 2 rollouts"
             " (the exact gradient's noise is read from two halves of them)"
+        )
+    if args.argmax_grid < 0 or args.argmax_grid == 1:
+        raise ConfigError(
+            f"--argmax-grid: got {args.argmax_grid}, expected 0 (none) or at least 2 (a G x G grid over [-1, 1]^2)"
         )
     if args.window_offset < 0:
         raise ConfigError(f"--window-offset: got {args.window_offset}, expected 0 or more steps before the crash")
@@ -167,28 +182,81 @@ def _datasets(args: argparse.Namespace, cfg, sizes) -> tuple[dict, dict]:
     return datasets, behaviours
 
 
-def _exact_rows(cfg, behaviour, name: str, heldout, rollouts: int, offset: int):
-    """The ``exact_q`` reference's summary rows, read rows and gradient for one dataset, reported as measured."""
+def _exact_rows(cfg, behaviour, name: str, heldout, rollouts: int, offset: int, grid: int):
+    """The ``exact_q`` reference's summary rows, read rows, gradient and candidate values for one dataset, reported
+    as measured."""
     from replication.analysis import critic_bench as metrics
     from replication.checks import critic_bench
 
-    rows, read, gradient, seconds = critic_bench.measure_exact(cfg, behaviour, name, heldout, rollouts, offset)
+    measured = critic_bench.measure_exact(cfg, behaviour, name, heldout, rollouts, offset, grid)
+    rows, seconds = measured[0], measured[-1]
     print(
         f"{name} behaviour exact_q ({rollouts} rollouts): held-out {metrics.describe(rows.iloc[0])} ({seconds:.0f} s)"
     )
-    return rows, read, gradient
+    return measured[:-1]
 
 
-def _exact_references(cfg, datasets: dict, behaviours: dict, rollouts: int, offset: int, out) -> tuple[dict, dict]:
-    """({dataset: the exact reference's rows and gradient} measured now, with ``rollouts``; {dataset: exact gradient}
-    of those and of the datasets an earlier call into ``out`` measured it for): first, so that every critic's slope
-    is compared with its own dataset's."""
+def _exact_references(
+    cfg, datasets: dict, behaviours: dict, rollouts: int, offset: int, grid: int, out
+) -> tuple[dict, dict, dict]:
+    """({dataset: the exact reference's rows, gradient and candidate values} measured now, with ``rollouts``;
+    {dataset: exact gradient} and {dataset: exact candidate values} of those and of the datasets an earlier call into
+    ``out`` measured them for): first, so that every critic is compared with its own dataset's."""
     exact = {
-        n: _exact_rows(cfg, behaviours[n], n, held, rollouts, offset) for n, (_, held) in datasets.items() if rollouts
+        n: _exact_rows(cfg, behaviours[n], n, held, rollouts, offset, grid)
+        for n, (_, held) in datasets.items()
+        if rollouts
     }
     unmeasured = {n: d for n, d in datasets.items() if n not in exact}
     stored = _stored_gradients(out / f"{_windowed('exact_slope', offset)}.csv", cfg, unmeasured, offset)
-    return exact, stored | {n: gradient for n, (_, _, gradient) in exact.items()}
+    gradients = stored | {n: gradient for n, (_, _, gradient, _) in exact.items()}
+    values = {n: v for n, (_, _, _, v) in exact.items() if v is not None}
+    if grid:
+        path = out / f"{_windowed('exact_argmax', offset)}.csv"
+        values = _stored_candidates(path, cfg, unmeasured, offset, grid) | values
+    return exact, gradients, values
+
+
+EXACT_ARGMAX_COLUMNS = ["dataset", "heldout_episodes", "row", "uav", "rollouts", "grid", "candidate", "q"]
+
+
+def _candidate_rows(name: str, cfg, heldout, values, rollouts: int, offset: int, grid: int):
+    """exact_argmax.csv's rows of one dataset: the behaviour's own Q of each candidate at each crash-window pair,
+    keyed by row, UAV and candidate (0 the flown action, then ``action_grid``'s order)."""
+    import numpy as np
+    import pandas as pd
+
+    from replication.checks import critic_bench
+
+    rows, uavs, _ = critic_bench.detour_pairs(cfg, heldout, offset)
+    count = values.shape[1]
+    columns = {"dataset": name, "heldout_episodes": heldout.count, "row": np.repeat(rows, count)}
+    columns |= {"uav": np.repeat(uavs, count), "rollouts": rollouts, "grid": grid}
+    return pd.DataFrame({**columns, "candidate": np.tile(np.arange(count), len(rows)), "q": values.reshape(-1)})
+
+
+def _stored_candidates(path, cfg, datasets: dict, offset: int, grid: int) -> dict:
+    """{dataset: exact candidate values (P, 1 + grid^2)} from an earlier call's ``exact_argmax.csv`` in ``--out``, for
+    each dataset whose held-out episodes, crash-window pairs and grid it was measured on."""
+    import numpy as np
+
+    from replication import source_data
+    from replication.checks import critic_bench
+
+    if not path.is_file():
+        return {}
+    stored, found = source_data.read(path, EXACT_ARGMAX_COLUMNS), {}
+    for name, (_, heldout) in datasets.items():
+        mine = stored[(stored["dataset"] == name) & (stored["heldout_episodes"] == heldout.count)]
+        mine = mine[mine["grid"] == grid]
+        rows, uavs, _ = critic_bench.detour_pairs(cfg, heldout, offset)
+        count = grid * grid + 1
+        if len(mine) == len(rows) * count and len(rows):
+            first = mine[mine["candidate"] == 0]
+            if np.array_equal(first["row"], rows) and np.array_equal(first["uav"], uavs):
+                found[name] = mine["q"].to_numpy().reshape(len(rows), count)
+                print(f"{name}: critics' argmax scored by the exact values in {path}")
+    return found
 
 
 EXACT_GRADIENT_COLUMNS = ["dataset", "heldout_episodes", "row", "uav", "rollouts", "d_speed_change", "d_turn_rate"]
@@ -255,6 +323,26 @@ def _slope_texts(out, slopes: list, gradients: list, offset: int) -> dict[str, s
     return texts
 
 
+def _argmax_texts(out, reads: list, candidates: list, offset: int) -> dict[str, str]:
+    """argmax.csv/.md (where each critic's best candidate leads and what it truly gains) and exact_argmax.csv (the
+    behaviour's own Q of each candidate, for later calls' critics), merged with what ``out`` holds; windowed."""
+    import pandas as pd
+
+    from replication import source_data
+    from replication.analysis import critic_bench as metrics
+
+    argmax, exact = _windowed("argmax", offset), _windowed("exact_argmax", offset)
+    keys, texts = ["critic", "design", "dataset"], {}
+    new = [t[t["argmax_moves"].notna()] for t in reads]
+    if any(len(t) for t in new):
+        table = _merged(out / f"{argmax}.csv", pd.concat(new, ignore_index=True), keys, metrics.ARGMAX_COLUMNS)
+        texts |= {f"{argmax}.csv": source_data.text(table), f"{argmax}.md": metrics.argmax_markdown(table)}
+    if candidates:
+        new = pd.concat(candidates, ignore_index=True)
+        texts[f"{exact}.csv"] = source_data.text(_merged(out / f"{exact}.csv", new, ["dataset"], EXACT_ARGMAX_COLUMNS))
+    return texts
+
+
 def _curves(out, by_updates, by_data, texts: dict) -> dict:
     """{stem: figure} of the AUC curves this call has points for, merged with what ``out`` holds, their source data
     put in ``texts``: drawn before anything is written, so a figure that cannot be drawn leaves the folder as it was.
@@ -306,8 +394,8 @@ def run(args: argparse.Namespace) -> int:
     sizes = _sizes(args)
     torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
     datasets, behaviours = _datasets(args, cfg, sizes)
-    rollouts, offset, out = args.exact_rollouts, args.window_offset, Path(args.out)
-    exact, gradients = _exact_references(cfg, datasets, behaviours, rollouts, offset, out)
+    rollouts, offset, grid, out = args.exact_rollouts, args.window_offset, args.argmax_grid, Path(args.out)
+    exact, gradients, values = _exact_references(cfg, datasets, behaviours, rollouts, offset, grid, out)
     summary, by_updates, by_data, fitted_detours = critic_bench.run(
         cfg,
         args.variants,
@@ -318,13 +406,15 @@ def run(args: argparse.Namespace) -> int:
         references=not args.no_references,
         exact_gradients=gradients,
         window_offset=offset,
+        grid=grid,
+        exact_values=values,
     )
     named = [token.partition(":") for token in args.trained_critic]
     trained = [
-        critic_bench.measure_trained(load_model(model), name, cfg, datasets, gradients, offset)
+        critic_bench.measure_trained(load_model(model), name, cfg, datasets, gradients, offset, grid, values)
         for name, _, model in named
     ]
-    measured = trained + [(rows, read) for rows, read, _ in exact.values()]
+    measured = trained + [(rows, read) for rows, read, _, _ in exact.values()]
     summary = pd.concat([summary, *(rows for rows, _ in measured)], ignore_index=True)
     detours = [table for table in [fitted_detours, *(table for _, table in measured)] if len(table)]
     keys = ["critic", "design", "dataset"]
@@ -335,9 +425,12 @@ def run(args: argparse.Namespace) -> int:
         detour = _merged(out / f"{stem}.csv", pd.concat(detours, ignore_index=True), keys, metrics.DETOUR_COLUMNS)
         texts |= {f"{stem}.csv": source_data.text(detour), f"{stem}.md": metrics.detour_markdown(detour)}
     slopes = [t for t in [fitted_detours, *(table for _, table in trained)] if len(t)]
-    slopes += [read for _, read, _ in exact.values()]
+    slopes += [read for _, read, _, _ in exact.values()]
     fresh = [_gradient_rows(n, cfg, datasets[n][1], gradients[n], rollouts, offset) for n in exact]
     texts |= _slope_texts(out, slopes, fresh, offset)
+    if grid:
+        fresh = [_candidate_rows(n, cfg, datasets[n][1], values[n], rollouts, offset, grid) for n in exact]
+        texts |= _argmax_texts(out, slopes, fresh, offset)
     figures = _curves(out, by_updates, by_data, texts)  # drawn before anything is written
     for name, text in texts.items():
         write_text(out / name, text)
