@@ -639,6 +639,27 @@ def measure_exact(
     return summary, pd.DataFrame([{**key, **read}], columns=READ_COLUMNS), gradient, values, seconds
 
 
+def _monte_carlo_rows(cfg: Mapping, variant: str, dataset: str, splits: Mapping[str, Episodes], sizes: Sizes):
+    """The summary rows of the Monte Carlo reference: ``variant``'s critic regressed on G of the training split."""
+    started = time.perf_counter()
+    mc = fit_monte_carlo(cfg, variant, splits["train"], sizes)
+    seconds = time.perf_counter() - started
+    key = {"critic": variant, "design": "monte_carlo", "dataset": dataset}
+    return _rows(key, _q_scores(mc, splits), splits["train"].count, sizes.updates, seconds)
+
+
+def _classifier_rows(cfg: Mapping, dataset: str, splits: Mapping[str, Episodes], sizes: Sizes):
+    """The summary rows of the per-UAV crash classifier reference, fitted on the training split (ranks only)."""
+    started = time.perf_counter()
+    classifier = fit_classifier(cfg, splits["train"], sizes)
+    seconds = time.perf_counter() - started
+    scores = {
+        split: metrics.measure(safety_score(classifier, data), data, ranks_only=True) for split, data in splits.items()
+    }
+    key = {"critic": "per_uav", "design": "classifier", "dataset": dataset}
+    return _rows(key, scores, splits["train"].count, sizes.updates, seconds)
+
+
 def run(
     cfg: Mapping,
     variants: list[str],
@@ -683,20 +704,8 @@ def run(
                     _, points = fit_td(cfg, variant, design, subset, heldout, once)
                     by_data.append({**key, "episodes": subset.count, **_at_end(points)["heldout"]})
             if references:
-                started = time.perf_counter()
-                mc = fit_monte_carlo(cfg, variant, train, sizes)
-                seconds = time.perf_counter() - started
-                key = {"critic": variant, "design": "monte_carlo", "dataset": dataset}
-                summary += _rows(key, _q_scores(mc, splits), train.count, sizes.updates, seconds)
+                summary += _monte_carlo_rows(cfg, variant, dataset, splits, sizes)
         if references:
-            started = time.perf_counter()
-            classifier = fit_classifier(cfg, train, sizes)
-            seconds = time.perf_counter() - started
-            scores = {
-                split: metrics.measure(safety_score(classifier, data), data, ranks_only=True)
-                for split, data in splits.items()
-            }
-            key = {"critic": "per_uav", "design": "classifier", "dataset": dataset}
-            summary += _rows(key, scores, train.count, sizes.updates, seconds)
+            summary += _classifier_rows(cfg, dataset, splits, sizes)
     detour_table = pd.DataFrame(detours, columns=READ_COLUMNS)
     return pd.DataFrame(summary), pd.DataFrame(by_updates), pd.DataFrame(by_data), detour_table

@@ -323,6 +323,24 @@ def _slope_texts(out, slopes: list, gradients: list, offset: int) -> dict[str, s
     return texts
 
 
+def _summary_texts(out, summary, detours: list, offset: int):
+    """(the summary merged with what ``out`` holds, {summary.csv/.md and, where any critic was read, detour.csv/.md
+    (windowed): the preference for the scripted action}) of this call's rows."""
+    import pandas as pd
+
+    from replication import source_data
+    from replication.analysis import critic_bench as metrics
+
+    keys = ["critic", "design", "dataset"]
+    summary = _merged(out / "summary.csv", summary, [*keys, "split"], metrics.SUMMARY_COLUMNS)
+    texts = {"summary.csv": source_data.text(summary), "summary.md": metrics.summary_markdown(summary)}
+    if detours:
+        stem = _windowed("detour", offset)
+        detour = _merged(out / f"{stem}.csv", pd.concat(detours, ignore_index=True), keys, metrics.DETOUR_COLUMNS)
+        texts |= {f"{stem}.csv": source_data.text(detour), f"{stem}.md": metrics.detour_markdown(detour)}
+    return summary, texts
+
+
 def _argmax_texts(out, reads: list, candidates: list, offset: int) -> dict[str, str]:
     """argmax.csv/.md (where each critic's best candidate leads and what it truly gains) and exact_argmax.csv (the
     behaviour's own Q of each candidate, for later calls' critics), merged with what ``out`` holds; windowed."""
@@ -382,8 +400,7 @@ def run(args: argparse.Namespace) -> int:
     import pandas as pd
     import torch
 
-    from replication import config, source_data
-    from replication.analysis import critic_bench as metrics
+    from replication import config
     from replication.checks import critic_bench
     from replication.learn.model import load_model
     from replication.outputs import save_figure, write_text
@@ -417,13 +434,7 @@ def run(args: argparse.Namespace) -> int:
     measured = trained + [(rows, read) for rows, read, _, _ in exact.values()]
     summary = pd.concat([summary, *(rows for rows, _ in measured)], ignore_index=True)
     detours = [table for table in [fitted_detours, *(table for _, table in measured)] if len(table)]
-    keys = ["critic", "design", "dataset"]
-    summary = _merged(out / "summary.csv", summary, [*keys, "split"], metrics.SUMMARY_COLUMNS)
-    texts = {"summary.csv": source_data.text(summary), "summary.md": metrics.summary_markdown(summary)}
-    if detours:  # the trained critics' and the exact reference's preference for the scripted action
-        stem = _windowed("detour", offset)
-        detour = _merged(out / f"{stem}.csv", pd.concat(detours, ignore_index=True), keys, metrics.DETOUR_COLUMNS)
-        texts |= {f"{stem}.csv": source_data.text(detour), f"{stem}.md": metrics.detour_markdown(detour)}
+    summary, texts = _summary_texts(out, summary, detours, offset)
     slopes = [t for t in [fitted_detours, *(table for _, table in trained)] if len(t)]
     slopes += [read for _, read, _, _ in exact.values()]
     fresh = [_gradient_rows(n, cfg, datasets[n][1], gradients[n], rollouts, offset) for n in exact]
