@@ -62,6 +62,8 @@ def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_
     exact = argmax[argmax["design"] == "exact_q"].iloc[0]
     assert exact["argmax_gain"] == exact["argmax_exact_gain"] > 0, "the exact Q's own best: the most a search gains"
     assert (argmax["argmax_exact_gain"] <= exact["argmax_exact_gain"]).all()
+    assert exact["rank_corr"] == 1 and argmax["rank_corr"].between(-1, 1).all()
+    assert argmax["drawn_exact_gain"].nunique() == 1 and argmax["fixed_exact_gain"].nunique() == 1, "the data's own"
     values = pd.read_csv(quick_bench / "exact_argmax.csv")
     assert len(values) == 10 * detour["pairs"].iloc[0] and (values["grid"] == 3).all()
     assert "| mix | behaviour | exact_q |" in (quick_bench / "argmax.md").read_text()
@@ -389,9 +391,12 @@ def test_the_argmax_read_takes_each_pair_s_best_candidate_keeps_the_flown_one_on
         "argmax_gain": pytest.approx((1 + 0 + 3) / 3),
         "argmax_exact_gain": pytest.approx((2 + 0 - 4) / 3),
         "argmax_exact_better": pytest.approx(1 / 3),
+        "rank_corr": pytest.approx((0.5 - 0.5 - 1.5 / math.sqrt(3)) / 3),  # Spearman's rho per pair, ties averaged
+        "drawn_exact_gain": pytest.approx(5 / 6),  # candidates 1 and 2 against the flown one, every pair
+        "fixed_exact_gain": pytest.approx(2.0),  # candidate 1 on average: (2 + 4 + 0) / 3
     }
     unscored = metrics.argmax_read(values, turns, scripted)
-    assert math.isnan(unscored["argmax_exact_gain"]) and math.isnan(unscored["argmax_exact_better"])
+    assert all(math.isnan(unscored[name]) for name in metrics.ARGMAX_EXACT)
 
 
 def test_the_exact_detour_is_in_the_critic_s_units_the_reward_scaled_as_in_the_td_target():

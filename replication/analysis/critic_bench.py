@@ -56,7 +56,11 @@ ARGMAX_COLUMNS = [
     "argmax_gain",
     "argmax_exact_gain",
     "argmax_exact_better",
+    "rank_corr",
+    "drawn_exact_gain",
+    "fixed_exact_gain",
 ]
+ARGMAX_EXACT = ("argmax_exact_gain", "argmax_exact_better", "rank_corr", "drawn_exact_gain", "fixed_exact_gain")
 UPDATES_COLUMNS = ["critic", "design", "dataset", "split", "updates", "auc", "spread_ratio"]
 DATA_COLUMNS = ["critic", "design", "dataset", "episodes", "auc", "spread_ratio"]
 
@@ -118,13 +122,16 @@ def argmax_read(
     ``values`` (P, C) scores candidate actions whose turn components are ``turns`` (P, C), candidate 0 the flown one
     (ties keep it). The share of pairs whose best leaves the flown action; the share whose best turns from it the way
     the scripted controller's action does (``scripted_turn``, P); the mean gain the score itself sees; and, given the
-    behaviour's own Q of every candidate (``exact``, P x C), the mean gain the best truly has and the share of pairs
-    it truly improves. What an actor taught by a search over drawn actions would learn, which no slope shows."""
+    behaviour's own Q of every candidate (``exact``, P x C), the mean gain the best truly has, the share of pairs it
+    truly improves, and the mean Spearman correlation of the score with the exact Q over each pair's candidates (does
+    it order distant actions at all?). Beside them two controls from ``exact`` alone: the true gain of a candidate
+    drawn uniformly and that of the one candidate best on average (always turning the same way, known only after the
+    fact). What an actor taught by a search over drawn actions would learn, which no slope shows."""
     values, turns = np.asarray(values, dtype=np.float64), np.asarray(turns, dtype=np.float64)
     pairs, candidates = values.shape
     read = {"pairs": pairs, "candidates": candidates}
     if not pairs:
-        names = ("argmax_moves", "argmax_turn_agrees", "argmax_gain", "argmax_exact_gain", "argmax_exact_better")
+        names = ("argmax_moves", "argmax_turn_agrees", "argmax_gain", *ARGMAX_EXACT)
         return read | dict.fromkeys(names, math.nan)
     pick = np.arange(pairs)
     best = values.argmax(axis=1)
@@ -134,12 +141,18 @@ def argmax_read(
         "argmax_moves": float((best != 0).mean()),
         "argmax_turn_agrees": float(((turned == wanted) & (wanted != 0)).mean()),
         "argmax_gain": float((values[pick, best] - values[:, 0]).mean()),
-        "argmax_exact_gain": math.nan,
-        "argmax_exact_better": math.nan,
-    }
+    } | dict.fromkeys(ARGMAX_EXACT, math.nan)
     if exact is not None:
-        gain = np.asarray(exact, dtype=np.float64)[pick, best] - exact[:, 0]
-        read |= {"argmax_exact_gain": float(gain.mean()), "argmax_exact_better": float((gain > 0).mean())}
+        exact = np.asarray(exact, dtype=np.float64)
+        gain, drawn = exact[pick, best] - exact[:, 0], exact[:, 1:] - exact[:, :1]
+        ranked = [scipy_stats.spearmanr(v, e).statistic for v, e in zip(values, exact, strict=True) if _varies(v, e)]
+        read |= {
+            "argmax_exact_gain": float(gain.mean()),
+            "argmax_exact_better": float((gain > 0).mean()),
+            "rank_corr": float(np.mean(ranked)) if ranked else math.nan,
+            "drawn_exact_gain": float(drawn.mean()),
+            "fixed_exact_gain": float(drawn.mean(axis=0).max()),
+        }
     return read
 
 
@@ -148,14 +161,16 @@ def argmax_markdown(table: pd.DataFrame) -> str:
     truly gains (the behaviour's own Q's row: the most a search over the same candidates gains)."""
     lines = [
         "| dataset | critic | design | pairs | candidates | leaves the flown action | turns as the scripted one"
-        " | gain by its own Q | true gain | truly better |",
-        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|",
+        " | gain by its own Q | true gain | truly better | rank corr. with the exact Q | a drawn candidate's true gain"
+        " | the best fixed candidate's |",
+        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in table.itertuples():
         values = f"{r.argmax_moves:.3f} | {r.argmax_turn_agrees:.3f} | {r.argmax_gain:+.3f}"
-        truth = "– | –"  # no exact values of the candidates for this dataset
+        truth = "– | – | – | – | –"  # no exact values of the candidates for this dataset
         if np.isfinite(r.argmax_exact_gain):
-            truth = f"{r.argmax_exact_gain:+.3f} | {r.argmax_exact_better:.3f}"
+            truth = f"{r.argmax_exact_gain:+.3f} | {r.argmax_exact_better:.3f} | {r.rank_corr:+.3f}"
+            truth += f" | {r.drawn_exact_gain:+.3f} | {r.fixed_exact_gain:+.3f}"
         lines.append(f"| {r.dataset} | {r.critic} | {r.design} | {r.pairs} | {r.candidates} | {values} | {truth} |")
     return "\n".join(lines) + "\n"
 
