@@ -42,6 +42,7 @@ def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_
     assert (exact["episodes"] == critic_bench.QUICK.heldout_episodes).all()
     detour = source_data.read(quick_bench / "detour.csv", metrics.DETOUR_COLUMNS)
     fitted = [[c, d, "mix"] for c in ("attention", "baseline") for d in ("sac", "collision+terminal25")]
+    fitted.append(["per_uav", "classifier", "mix"])  # the reference read as a critic is: what the inputs allow
     assert detour[["critic", "design", "dataset"]].values.tolist() == [*fitted, ["behaviour", "exact_q", "mix"]]
     assert (detour["pairs"] > 0).all(), "every critic read on the same crash windows"
     assert detour["pairs"].nunique() == 1
@@ -368,7 +369,7 @@ def test_the_slope_measure_is_the_cosine_of_q_s_gradient_in_the_own_action_with_
             return torch.stack((per_agent, per_agent))
 
     obs, action = torch.from_numpy(data.obs[rows]), torch.from_numpy(data.action[rows])
-    gradient = critic_bench._own_slope(Linear, obs, action, uavs)
+    gradient = critic_bench._own_slope(lambda o, a: Linear.read(Linear.q(o, a)), obs, action, uavs)
     assert np.allclose(gradient, (uavs + 1.0)[:, None] * np.array([1.0, -1.0]))
 
 

@@ -447,20 +447,37 @@ def critic_detour(
     behaviour's own gradient there (``exact_slope``), also ``metrics.slope_agreement`` with it; given a ``grid``
     side, ``metrics.argmax_read`` of Q_i over ``candidate_actions`` (with the behaviour's own Q of each candidate,
     ``exact_candidates``, where given). ``offset``: the crash window's (``detour_pairs``)."""
+    with agent.evaluating():
+        return read_pairs(lambda o, a: agent.read(agent.q(o, a)), cfg, data, exact_gradient, offset, grid, exact_values)
+
+
+# (observations (B, N, obs_dim), joint actions (B, N, act_dim)) -> a differentiable score per UAV (B, N), higher better
+Score = Callable[[torch.Tensor, torch.Tensor], torch.Tensor]
+
+
+def read_pairs(
+    score: Score,
+    cfg: Mapping,
+    data: Episodes,
+    exact_gradient: np.ndarray | None = None,
+    offset: int = 0,
+    grid: int = 0,
+    exact_values: np.ndarray | None = None,
+) -> dict[str, float]:
+    """``critic_detour``'s reads of any score of (o, a) per UAV: a critic's Q_i, or the crash classifier's safety."""
     rows, uavs, instead = detour_pairs(cfg, data, offset)
     obs, flown_action = torch.from_numpy(data.obs[rows]), torch.from_numpy(data.action[rows])
     pick = np.arange(len(rows))
-    with agent.evaluating():
-        with torch.no_grad():
-            flown = agent.read(agent.q(obs, flown_action)).numpy()
-            other = agent.read(agent.q(obs, torch.from_numpy(instead))).numpy()
-        gradient = _own_slope(agent, obs, flown_action, uavs)
+    with torch.no_grad():
+        flown = score(obs, flown_action).numpy()
+        other = score(obs, torch.from_numpy(instead)).numpy()
+    gradient = _own_slope(score, obs, flown_action, uavs)
     step = instead[pick, uavs] - data.action[rows][pick, uavs]
     read = {**metrics.detour(flown[pick, uavs], other[pick, uavs]), **metrics.slope(gradient, step)}
     if exact_gradient is not None:
         read |= metrics.slope_agreement(gradient, exact_gradient)
     if grid:
-        read |= _critic_argmax(agent, data, rows, uavs, instead, grid, exact_values)
+        read |= _argmax(score, data, rows, uavs, instead, grid, exact_values)
     return read
 
 
@@ -479,8 +496,8 @@ def candidate_actions(flown: np.ndarray, uav: int, side: int) -> np.ndarray:
     return joint
 
 
-def _critic_argmax(
-    agent: SAC,
+def _argmax(
+    score: Score,
     data: Episodes,
     rows: np.ndarray,
     uavs: np.ndarray,
@@ -488,11 +505,11 @@ def _critic_argmax(
     side: int,
     exact_values: np.ndarray | None,
 ) -> dict[str, float]:
-    """``metrics.argmax_read`` of the read Q_i over each pair's ``candidate_actions``, one batch for all pairs."""
+    """``metrics.argmax_read`` of ``score`` over each pair's ``candidate_actions``, one batch for all pairs."""
     joint, pick = _pair_candidates(data, rows, uavs, side), np.arange(len(rows))
     obs = torch.from_numpy(np.repeat(data.obs[rows], joint.shape[1], axis=0))
-    with agent.evaluating(), torch.no_grad():
-        q = agent.read(agent.q(obs, torch.from_numpy(joint.reshape(-1, *joint.shape[2:])))).numpy()
+    with torch.no_grad():
+        q = score(obs, torch.from_numpy(joint.reshape(-1, *joint.shape[2:]))).numpy()
     values = q.reshape(*joint.shape[:2], -1)[pick, :, uavs]
     return metrics.argmax_read(values, joint[pick, :, uavs, TURN], instead[pick, uavs, TURN], exact_values)
 
@@ -503,13 +520,13 @@ def _pair_candidates(data: Episodes, rows: np.ndarray, uavs: np.ndarray, side: i
     return np.asarray(joint, dtype=np.float32).reshape(len(rows), len(action_grid(side)) + 1, *data.action.shape[1:])
 
 
-def _own_slope(agent: SAC, obs: torch.Tensor, action: torch.Tensor, uavs: np.ndarray) -> np.ndarray:
-    """dQ_i/da_i of the read Q at ``action`` (P, N, act_dim), for UAV ``uavs[p]`` of each row p: (P, act_dim)."""
+def _own_slope(score: Score, obs: torch.Tensor, action: torch.Tensor, uavs: np.ndarray) -> np.ndarray:
+    """d score_i/da_i at ``action`` (P, N, act_dim), for UAV ``uavs[p]`` of each row p: (P, act_dim)."""
     pick = np.arange(len(uavs))
     if not len(uavs):
         return np.zeros((0, action.shape[-1]))
     drawn = action.clone().requires_grad_(True)
-    (gradient,) = torch.autograd.grad(agent.read(agent.q(obs, drawn))[pick, uavs].sum(), drawn)
+    (gradient,) = torch.autograd.grad(score(obs, drawn)[pick, uavs].sum(), drawn)
     return gradient[pick, uavs].numpy()
 
 
@@ -648,8 +665,12 @@ def _monte_carlo_rows(cfg: Mapping, variant: str, dataset: str, splits: Mapping[
     return _rows(key, _q_scores(mc, splits), splits["train"].count, sizes.updates, seconds)
 
 
-def _classifier_rows(cfg: Mapping, dataset: str, splits: Mapping[str, Episodes], sizes: Sizes):
-    """The summary rows of the per-UAV crash classifier reference, fitted on the training split (ranks only)."""
+def _classifier_rows(
+    cfg: Mapping, dataset: str, splits: Mapping[str, Episodes], sizes: Sizes, *exact
+) -> tuple[list[dict], dict]:
+    """The per-UAV crash classifier reference, fitted on the training split: (its summary rows, ranks only; its read
+    row on the held-out split, its safety -p(crash) read as a critic's Q is by ``read_pairs`` with ``exact``'s
+    gradient, window, grid and candidate values): what the same inputs and data allow a score to see."""
     started = time.perf_counter()
     classifier = fit_classifier(cfg, splits["train"], sizes)
     seconds = time.perf_counter() - started
@@ -657,7 +678,8 @@ def _classifier_rows(cfg: Mapping, dataset: str, splits: Mapping[str, Episodes],
         split: metrics.measure(safety_score(classifier, data), data, ranks_only=True) for split, data in splits.items()
     }
     key = {"critic": "per_uav", "design": "classifier", "dataset": dataset}
-    return _rows(key, scores, splits["train"].count, sizes.updates, seconds)
+    read = read_pairs(lambda o, a: -torch.sigmoid(classifier(o, a)), cfg, splits["heldout"], *exact)
+    return _rows(key, scores, splits["train"].count, sizes.updates, seconds), key | read
 
 
 def run(
@@ -675,7 +697,8 @@ def run(
     exact_values: Mapping[str, np.ndarray] = {},
 ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """Every (critic, design, dataset) fitted and measured, with the references unless told not to; returns
-    (summary, AUC against updates, held-out AUC against data, each fitted critic's held-out detour). Each dataset
+    (summary, AUC against updates, held-out AUC against data, the held-out reads of each fitted critic and of the
+    classifier reference: detour, slopes, argmax). Each dataset
     is (training episodes, held-out episodes); the first ``sizes.train_episodes`` training episodes are the fitted
     set, and ``data_sizes`` are the training episode counts at which each design is refitted for the data curve (at
     most the episodes there). Where ``exact_gradients`` holds a dataset's ``exact_slope``, each critic's slope there
@@ -706,6 +729,8 @@ def run(
             if references:
                 summary += _monte_carlo_rows(cfg, variant, dataset, splits, sizes)
         if references:
-            summary += _classifier_rows(cfg, dataset, splits, sizes)
+            exact = exact_gradients.get(dataset), window_offset, grid, exact_values.get(dataset)
+            rows, read = _classifier_rows(cfg, dataset, splits, sizes, *exact)
+            summary, detours = summary + rows, [*detours, read]
     detour_table = pd.DataFrame(detours, columns=READ_COLUMNS)
     return pd.DataFrame(summary), pd.DataFrame(by_updates), pd.DataFrame(by_data), detour_table
