@@ -61,9 +61,8 @@ def test_the_quick_bench_writes_the_summary_contract_and_its_figures_with_their_
     assert (argmax["candidates"] == 10).all() and (argmax["pairs"] == detour["pairs"].iloc[0]).all()
     assert argmax[["argmax_moves", "argmax_turn_agrees", "argmax_exact_better"]].stack().between(0, 1).all()
     exact = argmax[argmax["design"] == "exact_q"].iloc[0]
-    assert exact["argmax_gain"] == exact["argmax_exact_gain"] > 0, "the exact Q's own best: the most a search gains"
-    assert (argmax["argmax_exact_gain"] <= exact["argmax_exact_gain"]).all()
-    assert exact["rank_corr"] == 1 and argmax["rank_corr"].between(-1, 1).all()
+    assert exact["argmax_gain"] > 0 and np.isfinite(exact["argmax_exact_gain"]), "chosen on half, scored on the other"
+    assert argmax["rank_corr"].between(-1, 1).all()
     assert argmax["drawn_exact_gain"].nunique() == 1 and argmax["fixed_exact_gain"].nunique() == 1, "the data's own"
     values = pd.read_csv(quick_bench / "exact_argmax.csv")
     assert len(values) == 10 * detour["pairs"].iloc[0] and (values["grid"] == 3).all()
@@ -398,6 +397,12 @@ def test_the_argmax_read_takes_each_pair_s_best_candidate_keeps_the_flown_one_on
     }
     unscored = metrics.argmax_read(values, turns, scripted)
     assert all(math.isnan(unscored[name]) for name in metrics.ARGMAX_EXACT)
+    # The exact Q's own search: chosen on one half of the rollouts, scored on the other, both ways.
+    even, odd = np.array([[0.0, 2.0, 1.0]]), np.array([[0.0, 1.0, 3.0]])
+    read = metrics.exact_argmax_read(even, odd, np.zeros((1, 3)), np.zeros(1))
+    assert read["argmax_gain"] == 2.0, "on all rollouts: candidate 2, (1 + 3) / 2"
+    assert read["argmax_exact_gain"] == 1.0 and read["argmax_exact_better"] == 1.0, "1 on odd, 1 on even"
+    assert read["rank_corr"] == pytest.approx(0.5), "the halves' Spearman: how far the noise lets a critic agree"
 
 
 def test_the_exact_detour_is_in_the_critic_s_units_the_reward_scaled_as_in_the_td_target():

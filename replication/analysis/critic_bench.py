@@ -156,6 +156,22 @@ def argmax_read(
     return read
 
 
+def exact_argmax_read(
+    even: np.ndarray, odd: np.ndarray, turns: np.ndarray, scripted_turn: np.ndarray
+) -> dict[str, float]:
+    """``argmax_read`` of the behaviour's own Q from two halves of its rollouts (P, C each): the best candidate chosen
+    on one half and its gain scored on the other, both ways, averaged (a choice scored on the noise it was chosen
+    on gains more than the best truly does); ``argmax_gain`` keeps the choice on all rollouts scored on them, and
+    ``rank_corr`` is the halves' agreement on each pair's order: the most a critic's correlation can reach."""
+    values = (even + odd) / 2
+    read = argmax_read(values, turns, scripted_turn, values)
+    crossed = [argmax_read(chosen, turns, scripted_turn, scored) for chosen, scored in ((even, odd), (odd, even))]
+    for name in ("argmax_exact_gain", "argmax_exact_better"):
+        read[name] = float(np.mean([r[name] for r in crossed]))
+    halves = [scipy_stats.spearmanr(e, o).statistic for e, o in zip(even, odd, strict=True) if _varies(e, o)]
+    return read | {"rank_corr": float(np.mean(halves)) if halves else math.nan}
+
+
 def argmax_markdown(table: pd.DataFrame) -> str:
     """argmax.md: per critic and dataset, where its best candidate action for the crashing UAV leads and what that
     truly gains (the behaviour's own Q's row: the most a search over the same candidates gains)."""

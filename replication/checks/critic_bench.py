@@ -555,15 +555,19 @@ def _pair_rollouts(
 
 def exact_candidates(
     cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, rollouts: int, side: int, offset: int = 0
-) -> np.ndarray:
+) -> tuple[np.ndarray, np.ndarray]:
     """The behaviour's own Q of every ``candidate_actions`` at each crash-window pair (P, 1 + side^2), scaled as the
     critic's Q: ``rollouts`` continuations of each, all on the pair's same noise (common random numbers), so that
-    the argmax read of any critic over the same candidates can be scored by what its choice truly gains."""
-    scale, values = cfg["sac"]["reward_scale"], []
+    the argmax read of any critic over the same candidates can be scored by what its choice truly gains. Returned
+    twice, from the even and the odd rollouts each (their mean is the value): a choice made on one half and scored
+    on the other is not flattered by the noise it was chosen on."""
+    scale, halves = cfg["sac"]["reward_scale"], []
     with torch.random.fork_rng():
         for uav, flown, _, returns in _pair_rollouts(cfg, behaviour, data, split, rollouts, "argmax", offset):
-            values.append([float(np.mean(returns(a))) * scale for a in candidate_actions(flown, uav, side)])
-    return np.asarray(values, dtype=np.float64).reshape(-1, len(action_grid(side)) + 1)
+            flown_returns = [returns(a) * scale for a in candidate_actions(flown, uav, side)]
+            halves.append([[g[0::2].mean(), g[1::2].mean()] for g in flown_returns])
+    halves = np.asarray(halves, dtype=np.float64).reshape(-1, len(action_grid(side)) + 1, 2)
+    return halves[..., 0], halves[..., 1]
 
 
 def exact_detour(
@@ -632,11 +636,12 @@ def measure_exact(
 ) -> tuple[pd.DataFrame, pd.DataFrame, np.ndarray, np.ndarray | None, float]:
     """The reference ``exact_q`` (critic ``behaviour``): the behaviour's own Q by rollouts, measured on a dataset's
     held-out episodes: (summary rows, read rows, its gradient in the crashing UAV's action, with a ``grid`` side its
-    value of every argmax candidate (``exact_candidates``; else None), the seconds it took). Its read row's slope is
-    the exact gradient's against the step to the scripted action, its agreement that of the even rollouts' gradient
-    with the odd ones' (how far the estimate's own noise lets a critic agree with it), its argmax read that of its
-    own candidate values (the most a search over them gains). The read rows, the gradient and the candidates are
-    the crash window's ``offset`` steps early (``detour_pairs``)."""
+    value of every argmax candidate (``exact_candidates``, the halves' mean; else None), the seconds it took). Its
+    read row's slope is the exact gradient's against the step to the scripted action, its agreement that of the even
+    rollouts' gradient with the odd ones' (how far the estimate's own noise lets a critic agree with it), its argmax
+    read ``metrics.exact_argmax_read`` (what a search over the candidates gains, chosen on one half of the rollouts
+    and scored on the other, and how far the halves agree on their order). The read rows, the gradient and the
+    candidates are the crash window's ``offset`` steps early (``detour_pairs``)."""
     started = time.perf_counter()
     scores = {"heldout": metrics.measure(exact_q(cfg, behaviour, heldout, "heldout", rollouts), heldout)}
     key = {"critic": "behaviour", "design": "exact_q", "dataset": dataset}
@@ -646,11 +651,12 @@ def measure_exact(
     step = instead[np.arange(len(rows)), uavs] - heldout.action[rows, uavs]
     read = exact_detour(cfg, behaviour, heldout, "heldout", rollouts, offset)
     read |= metrics.slope(gradient, step) | metrics.slope_agreement(even, odd)
-    values = exact_candidates(cfg, behaviour, heldout, "heldout", rollouts, grid, offset) if grid else None
+    values = None
     if grid:
-        pick = np.arange(len(rows))
+        even, odd = exact_candidates(cfg, behaviour, heldout, "heldout", rollouts, grid, offset)
+        pick, values = np.arange(len(rows)), (even + odd) / 2
         turns = _pair_candidates(heldout, rows, uavs, grid)[pick, :, uavs, TURN]
-        read |= metrics.argmax_read(values, turns, instead[pick, uavs, TURN], values)
+        read |= metrics.exact_argmax_read(even, odd, turns, instead[pick, uavs, TURN])
     seconds = time.perf_counter() - started
     summary = pd.DataFrame(_rows(key, scores, heldout.count, 0, seconds))
     return summary, pd.DataFrame([{**key, **read}], columns=READ_COLUMNS), gradient, values, seconds

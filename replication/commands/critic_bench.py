@@ -218,6 +218,7 @@ def _exact_references(
 
 
 EXACT_ARGMAX_COLUMNS = ["dataset", "heldout_episodes", "row", "uav", "rollouts", "grid", "candidate", "q"]
+# q: the candidate's exact value, the mean of the even and the odd rollouts' halves (``exact_candidates``)
 
 
 def _candidate_rows(name: str, cfg, heldout, values, rollouts: int, offset: int, grid: int):
