@@ -433,22 +433,11 @@ def detour_pairs(cfg: Mapping, data: Episodes, offset: int = 0) -> tuple[np.ndar
     return rows, uavs, instead
 
 
-def critic_detour(
-    agent: SAC,
-    cfg: Mapping,
-    data: Episodes,
-    exact_gradient: np.ndarray | None = None,
-    offset: int = 0,
-    grid: int = 0,
-    exact_values: np.ndarray | None = None,
-) -> dict[str, float]:
-    """``metrics.detour`` of a critic's min_k Q_i (the flown action against the scripted one in each crash window)
-    and ``metrics.slope`` of it (dQ_i/da_i at the flown action against the step to the scripted one); given the
-    behaviour's own gradient there (``exact_slope``), also ``metrics.slope_agreement`` with it; given a ``grid``
-    side, ``metrics.argmax_read`` of Q_i over ``candidate_actions`` (with the behaviour's own Q of each candidate,
-    ``exact_candidates``, where given). ``offset``: the crash window's (``detour_pairs``)."""
+def critic_detour(agent: SAC, cfg: Mapping, data: Episodes, *reads, **named) -> dict[str, float]:
+    """``read_pairs`` of a critic's read Q_i (min_k, or the ensemble's mean), in evaluation mode; ``reads`` and
+    ``named`` are read_pairs' (the exact gradient, the window offset, the grid side, the exact candidate values)."""
     with agent.evaluating():
-        return read_pairs(lambda o, a: agent.read(agent.q(o, a)), cfg, data, exact_gradient, offset, grid, exact_values)
+        return read_pairs(lambda o, a: agent.read(agent.q(o, a)), cfg, data, *reads, **named)
 
 
 # (observations (B, N, obs_dim), joint actions (B, N, act_dim)) -> a differentiable score per UAV (B, N), higher better
@@ -464,7 +453,12 @@ def read_pairs(
     grid: int = 0,
     exact_values: np.ndarray | None = None,
 ) -> dict[str, float]:
-    """``critic_detour``'s reads of any score of (o, a) per UAV: a critic's Q_i, or the crash classifier's safety."""
+    """Reads of a score of (o, a) per UAV (a critic's Q_i, or the crash classifier's safety) in each crash window:
+    ``metrics.detour`` (the flown action against the scripted one) and ``metrics.slope`` (d score_i/da_i at the flown
+    action against the step to the scripted one); given the behaviour's own gradient there (``exact_slope``), also
+    ``metrics.slope_agreement`` with it; given a ``grid`` side, ``metrics.argmax_read`` over ``candidate_actions``
+    (scored by the behaviour's own Q of each candidate, ``exact_candidates``, where given). ``offset``: the crash
+    window's (``detour_pairs``)."""
     rows, uavs, instead = detour_pairs(cfg, data, offset)
     obs, flown_action = torch.from_numpy(data.obs[rows]), torch.from_numpy(data.action[rows])
     pick = np.arange(len(rows))
