@@ -51,8 +51,8 @@ DESIGNS: dict[str, dict] = {
     "redq": {"critic_ensemble": 10},  # REDQ's ensemble (Chen et al. 2021): 10 critics, the target's min over 2
 }
 REFERENCES = ("monte_carlo", "classifier")  # fits that are not SAC's: what the critic's inputs allow
-# What ``critic_detour`` reads off a critic in the crash windows: the detour, the slope and its agreement with the
-# exact one, one row a critic
+# What ``read_pairs`` reads off a critic (or the classifier) in the crash windows: the detour, the slope and its
+# agreement with the exact one, the argmax over candidate actions; one row a critic
 READ_COLUMNS = list(
     dict.fromkeys(metrics.DETOUR_COLUMNS + metrics.SLOPE_COLUMNS + metrics.AGREEMENT_COLUMNS + metrics.ARGMAX_COLUMNS)
 )
@@ -481,11 +481,16 @@ def action_grid(side: int) -> np.ndarray:
     return np.stack(np.meshgrid(ticks, ticks, indexing="ij"), axis=-1).reshape(-1, 2)
 
 
+def candidate_count(side: int) -> int:
+    """How many candidates the argmax read scores at a pair: the flown action and the ``side`` x ``side`` grid."""
+    return side * side + 1
+
+
 def candidate_actions(flown: np.ndarray, uav: int, side: int) -> np.ndarray:
     """The argmax read's candidate joint actions at one crash-window pair, (1 + side^2, N, act_dim): the flown one
     first, then it with UAV ``uav``'s action replaced by each of ``action_grid(side)``, the others' as flown."""
     grid = action_grid(side)
-    joint = np.repeat(flown[None], len(grid) + 1, axis=0)
+    joint = np.repeat(flown[None], candidate_count(side), axis=0)
     joint[1:, uav] = grid
     return joint
 
@@ -511,7 +516,7 @@ def _argmax(
 def _pair_candidates(data: Episodes, rows: np.ndarray, uavs: np.ndarray, side: int) -> np.ndarray:
     """``candidate_actions`` of every pair (row, UAV), stacked: (P, 1 + side^2, N, act_dim)."""
     joint = [candidate_actions(data.action[r], u, side) for r, u in zip(rows, uavs, strict=True)]
-    return np.asarray(joint, dtype=np.float32).reshape(len(rows), len(action_grid(side)) + 1, *data.action.shape[1:])
+    return np.asarray(joint, dtype=np.float32).reshape(len(rows), candidate_count(side), *data.action.shape[1:])
 
 
 def _own_slope(score: Score, obs: torch.Tensor, action: torch.Tensor, uavs: np.ndarray) -> np.ndarray:
@@ -560,7 +565,7 @@ def exact_candidates(
         for uav, flown, _, returns in _pair_rollouts(cfg, behaviour, data, split, rollouts, "argmax", offset):
             flown_returns = [returns(a) * scale for a in candidate_actions(flown, uav, side)]
             halves.append([[g[0::2].mean(), g[1::2].mean()] for g in flown_returns])
-    halves = np.asarray(halves, dtype=np.float64).reshape(-1, len(action_grid(side)) + 1, 2)
+    halves = np.asarray(halves, dtype=np.float64).reshape(-1, candidate_count(side), 2)
     return halves[..., 0], halves[..., 1]
 
 
@@ -602,6 +607,12 @@ def exact_slope(
     return halves[:, 0], halves[:, 1]
 
 
+def _read_args(dataset: str, gradients: Mapping, offset: int, grid: int, values: Mapping) -> tuple:
+    """``read_pairs``' arguments after the data for one dataset: its exact gradient, the window, the grid, its exact
+    candidate values (None where not measured)."""
+    return gradients.get(dataset), offset, grid, values.get(dataset)
+
+
 def measure_trained(
     agent: SAC,
     name: str,
@@ -620,8 +631,8 @@ def measure_trained(
     for dataset, (_, heldout) in datasets.items():
         key = {"critic": agent.variant, "design": name, "dataset": dataset}
         rows += _rows(key, _q_scores(agent, {"heldout": heldout}), 0, 0, 0.0)
-        exact = exact_gradients.get(dataset), offset, grid, exact_values.get(dataset)
-        detours.append({**key, **critic_detour(agent, cfg, heldout, *exact)})
+        reads = _read_args(dataset, exact_gradients, offset, grid, exact_values)
+        detours.append({**key, **critic_detour(agent, cfg, heldout, *reads)})
     return pd.DataFrame(rows), pd.DataFrame(detours, columns=READ_COLUMNS)
 
 
@@ -666,11 +677,11 @@ def _monte_carlo_rows(cfg: Mapping, variant: str, dataset: str, splits: Mapping[
 
 
 def _classifier_rows(
-    cfg: Mapping, dataset: str, splits: Mapping[str, Episodes], sizes: Sizes, *exact
+    cfg: Mapping, dataset: str, splits: Mapping[str, Episodes], sizes: Sizes, *reads
 ) -> tuple[list[dict], dict]:
     """The per-UAV crash classifier reference, fitted on the training split: (its summary rows, ranks only; its read
-    row on the held-out split, its safety -p(crash) read as a critic's Q is by ``read_pairs`` with ``exact``'s
-    gradient, window, grid and candidate values): what the same inputs and data allow a score to see."""
+    row on the held-out split, its safety -p(crash) read as a critic's Q is by ``read_pairs`` with ``reads``
+    (``_read_args``)): what the same inputs and data allow a score to see."""
     started = time.perf_counter()
     classifier = fit_classifier(cfg, splits["train"], sizes)
     seconds = time.perf_counter() - started
@@ -678,7 +689,7 @@ def _classifier_rows(
         split: metrics.measure(safety_score(classifier, data), data, ranks_only=True) for split, data in splits.items()
     }
     key = {"critic": "per_uav", "design": "classifier", "dataset": dataset}
-    read = read_pairs(lambda o, a: -torch.sigmoid(classifier(o, a)), cfg, splits["heldout"], *exact)
+    read = read_pairs(lambda o, a: -torch.sigmoid(classifier(o, a)), cfg, splits["heldout"], *reads)
     return _rows(key, scores, splits["train"].count, sizes.updates, seconds), key | read
 
 
@@ -717,8 +728,8 @@ def run(
                 agent, curve = fit_td(cfg, variant, design, train, heldout, sizes)
                 seconds = time.perf_counter() - started
                 summary += _rows(key, _at_end(curve), train.count, sizes.updates, seconds)
-                exact = exact_gradients.get(dataset), window_offset, grid, exact_values.get(dataset)
-                read = critic_detour(agent, cfg, heldout, *exact)
+                reads = _read_args(dataset, exact_gradients, window_offset, grid, exact_values)
+                read = critic_detour(agent, cfg, heldout, *reads)
                 detours.append({**key, **read})
                 by_updates += [{**key, **point} for point in curve]
                 progress(f"{dataset} {variant} {design}: held-out {metrics.describe(curve[-1])} ({seconds:.0f} s)")
@@ -729,8 +740,8 @@ def run(
             if references:
                 summary += _monte_carlo_rows(cfg, variant, dataset, splits, sizes)
         if references:
-            exact = exact_gradients.get(dataset), window_offset, grid, exact_values.get(dataset)
-            rows, read = _classifier_rows(cfg, dataset, splits, sizes, *exact)
+            reads = _read_args(dataset, exact_gradients, window_offset, grid, exact_values)
+            rows, read = _classifier_rows(cfg, dataset, splits, sizes, *reads)
             summary, detours = summary + rows, [*detours, read]
     detour_table = pd.DataFrame(detours, columns=READ_COLUMNS)
     return pd.DataFrame(summary), pd.DataFrame(by_updates), pd.DataFrame(by_data), detour_table

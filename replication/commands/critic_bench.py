@@ -239,6 +239,19 @@ def _candidate_rows(name: str, cfg, heldout, values, rollouts: int, offset: int,
 def _stored_candidates(path, cfg, datasets: dict, offset: int, grid: int) -> dict:
     """{dataset: exact candidate values (P, 1 + grid^2)} from an earlier call's ``exact_argmax.csv`` in ``--out``, for
     each dataset whose held-out episodes, crash-window pairs and grid it was measured on."""
+    from replication.checks import critic_bench
+
+    count = critic_bench.candidate_count(grid)
+    found = _stored_per_pair(path, EXACT_ARGMAX_COLUMNS, cfg, datasets, offset, count, lambda t: t["grid"] == grid)
+    for name in found:
+        print(f"{name}: critics' argmax scored by the exact values in {path}")
+    return {name: mine["q"].to_numpy().reshape(-1, count) for name, mine in found.items()}
+
+
+def _stored_per_pair(path, columns: list[str], cfg, datasets: dict, offset: int, per_pair: int = 1, where=None):
+    """{dataset: its rows of the table at ``path``} for each dataset whose held-out episodes and crash-window pairs
+    (``detour_pairs``, in order, ``per_pair`` rows each) it was measured on; ``where``: a row filter applied first.
+    How a later call reuses an exact reference stored by an earlier one."""
     import numpy as np
 
     from replication import source_data
@@ -246,17 +259,14 @@ def _stored_candidates(path, cfg, datasets: dict, offset: int, grid: int) -> dic
 
     if not path.is_file():
         return {}
-    stored, found = source_data.read(path, EXACT_ARGMAX_COLUMNS), {}
+    stored, found = source_data.read(path, columns), {}
+    stored = stored if where is None else stored[where(stored)]
     for name, (_, heldout) in datasets.items():
         mine = stored[(stored["dataset"] == name) & (stored["heldout_episodes"] == heldout.count)]
-        mine = mine[mine["grid"] == grid]
         rows, uavs, _ = critic_bench.detour_pairs(cfg, heldout, offset)
-        count = grid * grid + 1
-        if len(mine) == len(rows) * count and len(rows):
-            first = mine[mine["candidate"] == 0]
-            if np.array_equal(first["row"], rows) and np.array_equal(first["uav"], uavs):
-                found[name] = mine["q"].to_numpy().reshape(len(rows), count)
-                print(f"{name}: critics' argmax scored by the exact values in {path}")
+        first, sized = mine.iloc[::per_pair], len(rows) and len(mine) == len(rows) * per_pair
+        if sized and np.array_equal(first["row"], rows) and np.array_equal(first["uav"], uavs):
+            found[name] = mine
     return found
 
 
@@ -278,22 +288,11 @@ def _stored_gradients(path, cfg, datasets: dict, offset: int) -> dict:
     """{dataset: exact gradient} from an earlier ``--exact-rollouts`` run's ``exact_slope.csv`` in ``--out``, for
     each dataset whose held-out episodes and crash-window pairs it was measured on: a design screened on its own
     call is compared with the same exact slope."""
-    import numpy as np
-
-    from replication import source_data
-    from replication.checks import critic_bench
-
-    if not path.is_file():
-        return {}
-    stored, found = source_data.read(path, EXACT_GRADIENT_COLUMNS), {}
-    for name, (_, heldout) in datasets.items():
-        mine = stored[(stored["dataset"] == name) & (stored["heldout_episodes"] == heldout.count)]
-        rows, uavs, _ = critic_bench.detour_pairs(cfg, heldout, offset)
-        if len(mine) and np.array_equal(mine["row"], rows) and np.array_equal(mine["uav"], uavs):
-            found[name] = mine[["d_speed_change", "d_turn_rate"]].to_numpy()
-            count = mine["rollouts"].iloc[0]
-            print(f"{name}: critics' slopes compared with the exact one in {path} ({count} rollouts)")
-    return found
+    found = _stored_per_pair(path, EXACT_GRADIENT_COLUMNS, cfg, datasets, offset)
+    for name, mine in found.items():
+        count = mine["rollouts"].iloc[0]
+        print(f"{name}: critics' slopes compared with the exact one in {path} ({count} rollouts)")
+    return {name: mine[["d_speed_change", "d_turn_rate"]].to_numpy() for name, mine in found.items()}
 
 
 def _slope_texts(out, slopes: list, gradients: list, offset: int) -> dict[str, str]:
