@@ -93,7 +93,8 @@ sac:
   # designs of the critic bench (departures): critic_input: joint, critic_terminal_share: 0,
   # collision_critic: none, completion_critic: none, critic_mirror: false, critic_weight_decay: 0,
   # critic_value_bins: 0 (with critic_value_min: -10, critic_value_max: 30, read only with bins),
-  # critic_ensemble: 0, critic_dropout: 0, critic_hidden_sizes: null (the critics sized by hidden_sizes).
+  # critic_ensemble: 0, critic_dropout: 0, critic_hidden_sizes: null (the critics sized by hidden_sizes); an actor
+  # design (a departure): actor_candidates: 0 (with actor_candidate_weight: 1, read only with candidates).
 
 exploration:
   pulse_prob: 0.2                 # paper §4.1 (pulse exploration probability)
@@ -105,7 +106,8 @@ train:
   eval_every: 20                  # paper §4.2 (evaluated every 20 episodes)
   eval_episodes: 5                # assumed: held-out env seeds per evaluation
   checkpoint_every: 10            # assumed: episodes between resumable checkpoints
-  # Optional, left out = the paper's empty replay: demonstrations: 0 (a departure: scripted episodes seeded first)
+  # Optional, left out = the paper's empty replay: demonstrations: 0 (a departure: scripted episodes seeded first),
+  # flown with demonstration_pulse_prob: null (the training's exploration.pulse_prob; a number departs).
 
 record:
   seeds: [0]                      # assumed: which training seeds get .rrd recordings

@@ -61,6 +61,7 @@ env.on_collision: {value: terminate, section: "§3.2", scope: training, note: "a
 env.reward.proximity_coef: {value: 0, section: "§3.2", scope: training, note: "the reward has no proximity shaping term", optional: true}
 sac.critic_layer_norm: {value: false, section: "§4.1", scope: training, note: "the critics are plain 2 x 256 MLPs", optional: true}
 train.demonstrations: {value: 0, section: "§3.4", scope: training, note: "Algorithm 1 starts from an empty replay buffer (no demonstrations)", optional: true}
+train.demonstration_pulse_prob: {value: null, section: "§4.1", scope: training, note: "one pulse probability for every flight of training", optional: true}
 sac.demonstration_bc: {value: 0, section: "§3.4", scope: training, note: "the actor loss is SAC's alone (no behaviour-cloning term)", optional: true}
 sac.demonstration_bc_until: {value: 0, section: "§3.4", scope: training, note: "no behaviour-cloning weight to anneal", optional: true}
 sac.demonstration_bc_from: {value: 0, section: "§3.4", scope: training, note: "no behaviour-cloning weight to hold", optional: true}
@@ -80,3 +81,5 @@ sac.critic_value_max: {value: 30, section: "§4.1", scope: training, note: "read
 sac.critic_ensemble: {value: 0, section: "§4.1", scope: training, note: "a twin critic (double Q), no larger ensemble", optional: true}
 sac.critic_dropout: {value: 0, section: "§4.1", scope: training, note: "the critics are plain MLPs without dropout", optional: true}
 sac.critic_hidden_sizes: {value: null, section: "§4.1", scope: training, note: "one size, sac.hidden_sizes, for the actor and the critics", optional: true}
+sac.actor_candidates: {value: 0, section: "§3.4", scope: training, note: "the actor follows Q's gradient alone", optional: true}
+sac.actor_candidate_weight: {value: 1, section: "§3.4", scope: training, note: "read only with actor_candidates > 0", optional: true}

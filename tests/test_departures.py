@@ -2,6 +2,7 @@
 the DAG and validate-env accept exactly the listed departures; every output of a departing configuration says so;
 the test never departs (held-out episodes run under the paper's rules)."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -13,6 +14,7 @@ from conftest import ROOT, copy_repo, snakemake
 
 from replication import cli, config, departures
 from replication.checks import validate_env as validate
+from replication.errors import ConfigError
 from replication.learn import train
 from replication.learn.critic_step import sample_batch
 from replication.learn.replay import NStepWindow, realised_returns
@@ -607,6 +609,36 @@ def test_the_q_filter_clones_only_the_demonstrated_actions_the_critic_prefers_to
     )
 
 
+def test_the_candidate_search_pulls_each_agent_s_mean_to_its_best_draw_where_it_beats_the_mean():
+    params = SACParams(hidden_sizes=(16,), actor_candidates=6, actor_candidate_weight=2.0)
+    agent = SAC("baseline", 3, 31, 2, params)
+    agent.critic = _PrefersHalfSpeed()  # Q_i depends on agent i's own action alone: its best draw is nearest 0.5
+    obs = torch.rand(8, 3, 31)
+    action, _ = agent.actor.sample(obs)
+    torch.manual_seed(5)
+    pull = agent.candidate_pull(obs, action)
+    torch.manual_seed(5)
+    draws = torch.rand(8, 3, 6, 2) * 2 - 1  # the same draws: (row, agent, draw, action)
+    mean = agent.actor.deterministic(obs).detach()
+    distance = (draws - 0.5).square().sum(-1)
+    best = draws.gather(2, distance.argmin(2)[..., None, None].expand(8, 3, 1, 2)).squeeze(2)
+    keep = (distance.min(2).values < (mean - 0.5).square().sum(-1)).float()
+    assert 0 < keep.mean() < 1
+    assert agent.candidate_share == pytest.approx(keep.mean().item())
+    assert pull.item() == pytest.approx(((mean - best).square() * keep[..., None]).mean().item(), rel=1e-6)
+    # The loss carries it at its weight; the critic-free control carries neither Q nor the pull.
+    torch.manual_seed(7)
+    loss = agent.update_actor(obs)[0]
+    assert 0 <= agent.candidate_share <= 1
+    free = SAC("baseline", 3, 31, 2, dataclasses.replace(params, critic_free_actor=True))
+    free.critic = _PrefersHalfSpeed()
+    free.update_actor(obs)
+    assert math.isnan(free.candidate_share) and math.isfinite(loss)
+    with pytest.raises(ConfigError, match=r"sac.actor_candidates, sac.actor_candidate_weight: got -1, 1.0"):
+        SAC("baseline", 3, 31, 2, SACParams(actor_candidates=-1))
+    assert SACParams().actor_candidates == 0
+
+
 def test_symmetric_sampling_keeps_the_demonstrations_apart_and_draws_its_share_of_every_batch_from_them():
     cfg = _smoke({"train": {"demonstrations": 2}, "sac": {"demonstration_share": 0.25}})
     trainer = train.Trainer(cfg, "baseline", 0)
@@ -624,6 +656,32 @@ def test_symmetric_sampling_keeps_the_demonstrations_apart_and_draws_its_share_o
     assert all(row.tobytes() not in demo_rows for row in obs[: size - share])
     assert all(row.tobytes() in demo_rows for row in obs[size - share :])
     assert train.Trainer(_smoke({"train": {"demonstrations": 2}}), "baseline", 0).demonstration_buffer is None
+
+
+def test_the_demonstrations_own_pulse_probability_flies_them_alone_and_null_is_the_training_s():
+    def seeded(demonstration_pulse_prob=None) -> train.Trainer:
+        extra = {} if demonstration_pulse_prob is None else {"demonstration_pulse_prob": demonstration_pulse_prob}
+        trainer = train.Trainer(
+            _smoke({"train": {"demonstrations": 3, **extra}, "sac": {"demonstration_bc": 1.0}}), "baseline", 0
+        )
+        trainer.seed_replay()
+        return trainer
+
+    default, wide = seeded(), seeded(1.0)
+    assert default.schedule.pulse_prob == wide.schedule.pulse_prob  # the online flights keep the training's
+    same = seeded(default.schedule.pulse_prob)
+    size = default.buffer.size
+    assert same.buffer.size == size
+    np.testing.assert_array_equal(same.buffer.action[:size], default.buffer.action[:size])
+    np.testing.assert_array_equal(same.demonstrations.actions, default.demonstrations.actions)
+
+    def off_label(trainer: train.Trainer) -> float:  # how far the flown action lies from the controller's own
+        flown = trainer.buffer.action[: trainer.buffer.size]
+        return float(np.abs(flown - trainer.demonstrations.actions).mean())
+
+    assert off_label(wide) > off_label(default) + 0.2  # every step a uniform draw, not the label plus noise
+    with pytest.raises(ConfigError, match="demonstration_pulse_prob"):
+        _smoke({"train": {"demonstration_pulse_prob": 1.5}})
 
 
 def test_the_conservative_gap_raises_the_demonstrated_action_s_q_above_the_policy_s_on_the_demonstrated_states():
@@ -667,8 +725,16 @@ def test_the_conservative_gap_raises_the_demonstrated_action_s_q_above_the_polic
         {"mc_return_bound": True, "n_step": 2, "reward_assignment": "per_agent"},
         {"demonstration_bc": 1.0, "demonstration_bc_from": 3, "demonstration_bc_until": 5},
         {"demonstration_conservative": 1.0},
+        {"actor_candidates": 4, "actor_candidate_weight": 0.5},
     ],
-    ids=["symmetric_sampling", "annealed_q_filtered_bc", "monte_carlo_bound", "held_then_annealed_bc", "conservative"],
+    ids=[
+        "symmetric_sampling",
+        "annealed_q_filtered_bc",
+        "monte_carlo_bound",
+        "held_then_annealed_bc",
+        "conservative",
+        "candidate_search",
+    ],
 )
 def test_the_critic_takeover_knobs_train_at_smoke_size_and_resume_from_a_checkpoint_byte_for_byte(tmp_path, sac):
     cfg = _smoke({"train": {"demonstrations": 2}, "sac": {"episodes": 6, **sac}})
@@ -681,6 +747,7 @@ def test_the_critic_takeover_knobs_train_at_smoke_size_and_resume_from_a_checkpo
     pd.testing.assert_frame_equal(pd.DataFrame(resumed.episode_rows), pd.DataFrame(whole.episode_rows))
     pd.testing.assert_frame_equal(pd.DataFrame(resumed.diagnostic_rows), pd.DataFrame(whole.diagnostic_rows))
     column = {"demonstration_bc_q_filter": "cloned_share", "mc_return_bound": "bound_share"}
+    column["actor_candidates"] = "candidate_share"
     for knob in set(column) & set(sac):
         shares = pd.DataFrame(whole.diagnostic_rows)[column[knob]].dropna()
         assert len(shares) and shares.between(0, 1).all()

@@ -24,8 +24,8 @@ Q_k(o_d, a_d)_i), so the critic rates the demonstrated action above the policy's
 follows the critic alone once the cloning weight is 0, is pulled back to the demonstrations by the critic. And one
 assumption the paper leaves open, ``actor_gradient``: ``all`` differentiates Q_i through
 every agent's resampled action, ``own`` through a_i only (MADDPG/MAAC style). One control, not part of any method:
-``critic_free_actor`` drops the actor loss's Q term (the critic still trains), so that held-out success with the
-term minus without measures what the critic teaches.
+``critic_free_actor`` drops the actor loss's Q term and the candidate pull with it (the critic still trains), so
+that held-out success with the term minus without measures what the critic teaches.
 
 Critic designs, departures screened on the critic bench (``replication.checks.critic_bench``), each off by default
 and alike for both critics: ``critic_input: factored`` (the baseline's own (o_i, a_i) apart from the others', as the
@@ -40,6 +40,9 @@ reflected by one of the world's exact symmetries or left as it is, uniformly; wo
 over a random pair of the K target critics, and Q read as the K critics' mean); ``critic_dropout`` (dropout on the
 critic's hidden layers, before its LayerNorm where there is one: DroQ, Hiraoka et al. 2022); ``critic_hidden_sizes``
 (the critics' layers apart from the actor's, which ``hidden_sizes`` sizes with them in the paper).
+
+One actor design, a departure screened with the bench's argmax read: ``actor_candidates`` (K uniform draws of each
+agent's own action rated by Q; the policy's mean pulled toward the best where it beats the mean; ``candidate_pull``).
 """
 
 from __future__ import annotations
@@ -97,6 +100,8 @@ class SACParams:
     critic_ensemble: int = 0  # 0: the paper's twin; K >= 3: REDQ's ensemble of K critics
     critic_dropout: float = 0.0  # dropout rate on the critic's hidden layers (0: none, the paper's)
     critic_hidden_sizes: tuple[int, ...] | None = None  # the critic's own layers (None: hidden_sizes, the actor's)
+    actor_candidates: int = 0  # 0: the actor follows Q's gradient alone; K > 0: also the best of K drawn actions
+    actor_candidate_weight: float = 1.0  # weight of that pull (read only with actor_candidates > 0)
 
     @classmethod
     def from_config(cls, sac_cfg: Mapping) -> SACParams:
@@ -209,6 +214,7 @@ class SAC:
         self.cloned_share = math.nan  # share of demonstrated rows the Q filter kept in the last actor step
         self.bound_share = math.nan  # share of target entries the realised return raised in the last critic step
         self.demonstration_gap = math.nan  # mean Q(o_d, a_d) - Q(o_d, pi(o_d)) in the last critic step
+        self.candidate_share = math.nan  # share of agents' rows whose best drawn action beat the mean, last actor step
         self._critic_params = trained
         self._target_params = list(self.target_critic.parameters())
         self._target_params += [p for e in self.events for p in e.target.parameters()]
@@ -216,6 +222,11 @@ class SAC:
         if self.learns_alpha:
             self.target_entropy = -float(act_dim)
             self.log_alpha = torch.tensor(math.log(INITIAL_ALPHA), requires_grad=True)
+        if params.actor_candidates < 0 or params.actor_candidate_weight < 0:
+            raise ConfigError(
+                "sac.actor_candidates, sac.actor_candidate_weight: got "
+                f"{params.actor_candidates}, {params.actor_candidate_weight}, expected a count >= 0 and a weight >= 0"
+            )
         if params.actor_gradient == "own":
             self._own_slot = torch.eye(n_agents, dtype=torch.bool)[None, :, :, None]  # (1, copy i, agent j, 1)
 
@@ -409,14 +420,37 @@ class SAC:
         self.cloned_share = float(keep.mean())
         return (squared * keep[..., None]).mean()
 
+    def candidate_pull(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        """The candidate search's term: per row and agent i, ``actor_candidates`` uniform draws of a_i on the action
+        box (the others' as sampled in ``action``) rated by the frozen Q_i; where the best beats Q_i of the policy's
+        mean action, MSE of that mean to it (every row in the denominator, as the Q filter's). Gradient steps find
+        a local slope only; the search finds the jump the critic bench's argmax read measures before a crash."""
+        batch, n, act_dim = action.shape
+        k = self.params.actor_candidates
+        mean_action = self.actor.deterministic(obs)
+        with torch.no_grad():
+            draws = torch.rand(batch, n, k, act_dim) * 2 - 1  # (B, agent i, draw, act)
+            own = torch.cat([draws, mean_action.detach()[:, :, None]], dim=2)  # the mean last: (B, i, K + 1, act)
+            slot = torch.eye(n, dtype=torch.bool)[None, :, None, :, None]  # (1, copy i, 1, agent j, 1)
+            joint = torch.where(slot, own[:, :, :, None], action.detach()[:, None, None])  # (B, i, K + 1, j, act)
+            rows = obs[:, None, None].expand(batch, n, k + 1, *obs.shape[1:]).reshape(-1, *obs.shape[1:])
+            q = self.read(self.q(rows, joint.reshape(-1, n, act_dim))).view(batch, n, k + 1, n)
+            q_own = q.diagonal(dim1=1, dim2=3)  # (B, K + 1, i): Q_i with agent i's candidate in copy i
+            best_q, best = q_own[:, :k].max(dim=1)  # (B, i)
+            keep = (best_q > q_own[:, k]).to(action.dtype)
+            target = draws.gather(2, best[:, :, None, None].expand(batch, n, 1, act_dim)).squeeze(2)
+        self.candidate_share = float(keep.mean())
+        return ((mean_action - target).square() * keep[..., None]).mean()
+
     def update_actor(
         self, obs, demonstration: tuple[torch.Tensor, torch.Tensor] | None = None, bc_weight: float | None = None
     ) -> tuple[float, float]:
         """One gradient step on the actor through the (frozen) critic; returns (loss, mean log-probability).
 
         ``demonstration`` (observations (B, N, obs_dim), the expert's actions there): the loss adds the
-        behaviour-cloning term on them, weighted by ``bc_weight`` (default: ``demonstration_bc``). With a learned
-        alpha, one step on log alpha follows, towards the target entropy.
+        behaviour-cloning term on them, weighted by ``bc_weight`` (default: ``demonstration_bc``); with
+        ``actor_candidates``, the candidate pull weighted by ``actor_candidate_weight``. With a learned alpha, one
+        step on log alpha follows, towards the target entropy.
         """
         critics = [self.critic, *(e.critic for e in self.events)]
         for critic in critics:  # no weight gradients for the critics in this pass
@@ -427,6 +461,8 @@ class SAC:
                 loss = (self.alpha * log_prob).mean()
             else:
                 loss = (self.alpha * log_prob - self.read(self.policy_q(obs, action))).mean()
+                if self.params.actor_candidates:
+                    loss = loss + self.params.actor_candidate_weight * self.candidate_pull(obs, action)
             if demonstration is not None:
                 weight = self.params.demonstration_bc if bc_weight is None else bc_weight
                 loss = loss + weight * self.cloning_loss(*demonstration)

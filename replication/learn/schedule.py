@@ -24,6 +24,7 @@ class Schedule:
     eval_episodes: int
     checkpoint_every: int
     demonstrations: int = 0  # scripted episodes in the replay before training (a departure; the paper's: none)
+    demonstration_pulse_prob: float | None = None  # their pulse probability (None: the training's, pulse_prob)
 
     @classmethod
     def from_config(cls, cfg: Mapping) -> Schedule:
@@ -42,4 +43,5 @@ class Schedule:
             eval_episodes=train["eval_episodes"],
             checkpoint_every=train["checkpoint_every"],
             demonstrations=train.get("demonstrations", cls.demonstrations),
+            demonstration_pulse_prob=train.get("demonstration_pulse_prob", cls.demonstration_pulse_prob),
         )

@@ -114,6 +114,8 @@ class Trainer:
         torch.manual_seed(derive_seed(seed, "torch"))
         params = SACParams.from_config(cfg["sac"])
         self.agent = SAC(variant, n, obs_dim, self.act_dim, params, **critic_design_inputs(self.env))
+        # The candidate search pulls the actor only where the critic reaches it (not in the critic-free control).
+        self._pulls_candidates = bool(params.actor_candidates) and not params.critic_free_actor
         self.per_agent_reward = cfg["sac"]["reward_assignment"] == "per_agent"
         self.buffer = self._replay(cfg["sac"]["buffer_size"])
         n_step = self.agent.params.n_step
@@ -196,6 +198,8 @@ class Trainer:
             actor_loss, log_prob = self.agent.update_actor(obs, demonstration, bc_weight)
             if demonstration is not None and self.agent.params.demonstration_bc_q_filter:
                 losses["cloned"].append(self.agent.cloned_share)
+            if self._pulls_candidates:
+                losses["candidate"].append(self.agent.candidate_share)
             self._guard("actor", actor_loss)
             losses["actor"].append(actor_loss)
             losses["log_prob"].append(log_prob)
@@ -229,7 +233,7 @@ class Trainer:
     def run_episode(self) -> dict:
         """One training episode; returns its row of episodes.csv (its diagnostics row goes to diagnostic_rows)."""
         obs, info = self.env.reset(seed=derive_seed(self.seed, "env", self.episode))
-        kinds = ("critic", "actor", "entropy", "q", "log_prob", "cloned", "bound", "gap")
+        kinds = ("critic", "actor", "entropy", "q", "log_prob", "cloned", "bound", "gap", "candidate")
         losses: dict[str, list[float]] = {k: [] for k in kinds}
         total, steps, actions, at_wall = 0.0, 0, [], []
         while True:
@@ -269,8 +273,9 @@ class Trainer:
 
     def seed_replay(self) -> None:
         """``train.demonstrations`` episodes of the scripted controller, flown with the training's pulse and noise
-        on their own layouts, stored as transitions (the action flown, the env's reward) before training starts:
-        in the replay, or with ``sac.demonstration_share`` in the demonstrations' own buffer.
+        (or ``train.demonstration_pulse_prob``'s pulses) on their own layouts, stored as transitions (the action
+        flown, the env's reward) before training starts: in the replay, or with ``sac.demonstration_share`` in the
+        demonstrations' own buffer.
 
         The noise is added to the controller's action whatever ``exploration.noise_placement`` says: the
         controller has no Gaussian sample before a tanh, and its turns sit at +-1, where atanh is infinite, so
@@ -282,10 +287,13 @@ class Trainer:
         expert = controllers.scripted(env.params)
         bias = np.asarray(self.cfg["exploration"]["action_bias"], dtype=np.float32)
         rng = np.random.default_rng(derive_seed(self.seed, DEMONSTRATION_PURPOSE))
+        exploration = self.cfg["exploration"]
+        if self.schedule.demonstration_pulse_prob is not None:
+            exploration = {**exploration, "pulse_prob": self.schedule.demonstration_pulse_prob}
         seen, labels = [], []
         for k in range(self.schedule.demonstrations):
             layout = derive_seed(self.seed, DEMONSTRATION_PURPOSE, k)
-            for step in scripted_episode(env, expert, layout, rng, self.cfg["exploration"], bias):
+            for step in scripted_episode(env, expert, layout, rng, exploration, bias):
                 seen.append(step.obs)
                 labels.append(step.label)
                 over = step.terminated or step.truncated
@@ -350,6 +358,8 @@ class Trainer:
             **({"cloned_share": _mean_or_nan(losses["cloned"])} if self.agent.params.demonstration_bc_q_filter else {}),
             # With the Monte Carlo bound: the share of target entries the realised return raised in this episode.
             **({"bound_share": _mean_or_nan(losses["bound"])} if self.agent.params.mc_return_bound else {}),
+            # With the candidate search: the share of agents' rows whose best drawn action the actor was pulled to.
+            **({"candidate_share": _mean_or_nan(losses["candidate"])} if self._pulls_candidates else {}),
             # With the conservative gap: how far the critic rates the demonstrated actions above the policy's own.
             **(
                 {"demonstration_gap": _mean_or_nan(losses["gap"])}

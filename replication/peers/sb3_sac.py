@@ -96,9 +96,12 @@ UNEXPRESSED = {
             "critic_ensemble",
             "critic_dropout",
             "critic_hidden_sizes",
+            "actor_candidates",
+            "actor_candidate_weight",
         )
     },
     "train.demonstrations": (Schedule, "demonstrations"),
+    "train.demonstration_pulse_prob": (Schedule, "demonstration_pulse_prob"),
 }
 
 
