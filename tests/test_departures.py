@@ -724,16 +724,14 @@ def test_the_conservative_gap_raises_the_demonstrated_action_s_q_above_the_polic
         {"demonstration_bc": 1.0, "demonstration_bc_until": 6, "demonstration_bc_q_filter": True},
         {"mc_return_bound": True, "n_step": 2, "reward_assignment": "per_agent"},
         {"demonstration_bc": 1.0, "demonstration_bc_from": 3, "demonstration_bc_until": 5},
-        {"demonstration_conservative": 1.0},
-        {"actor_candidates": 4, "actor_candidate_weight": 0.5},
+        {"demonstration_conservative": 1.0, "actor_candidates": 4, "actor_candidate_weight": 0.5},
     ],
     ids=[
         "symmetric_sampling",
         "annealed_q_filtered_bc",
         "monte_carlo_bound",
         "held_then_annealed_bc",
-        "conservative",
-        "candidate_search",
+        "conservative_candidates",
     ],
 )
 def test_the_critic_takeover_knobs_train_at_smoke_size_and_resume_from_a_checkpoint_byte_for_byte(tmp_path, sac):
