@@ -107,7 +107,8 @@ train:
   eval_episodes: 5                # assumed: held-out env seeds per evaluation
   checkpoint_every: 10            # assumed: episodes between resumable checkpoints
   # Optional, left out = the paper's empty replay: demonstrations: 0 (a departure: scripted episodes seeded first),
-  # flown with demonstration_pulse_prob: null (the training's exploration.pulse_prob; a number departs).
+  # flown with demonstration_pulse_prob: null (the training's exploration.pulse_prob; a number departs);
+  # counterfactual_actions: 0 (a departure: transitions of other actions from the flown states, not flown).
 
 record:
   seeds: [0]                      # assumed: which training seeds get .rrd recordings

@@ -684,6 +684,46 @@ def test_the_demonstrations_own_pulse_probability_flies_them_alone_and_null_is_t
         _smoke({"train": {"demonstration_pulse_prob": 1.5}})
 
 
+def test_a_counterfactual_is_the_step_one_uav_s_other_action_makes_from_the_flown_state():
+    from replication.learn.counterfactual import counterfactual_steps
+
+    env, twin = MultiUAVEnv(), MultiUAVEnv()
+    obs, _ = env.reset(seed=11)
+    rng = np.random.default_rng(0)
+    flown = [rng.uniform(-0.2, 0.2, (3, 2)).astype(np.float32) for _ in range(3)]
+    for action in flown:
+        obs = env.step(action)[0]
+    action = np.full((3, 2), 0.25, dtype=np.float32)
+    steps = list(counterfactual_steps(twin, 11, flown, obs, action, np.random.default_rng(1), 3))
+    assert len(steps) == 3
+    for step in steps:
+        assert (step.action != action).any(axis=1).sum() == 1  # one UAV's action redrawn, the others as flown
+        replay = MultiUAVEnv()
+        replay.reset(seed=11)
+        for past in flown:
+            replay.step(past)
+        next_obs, reward, terminated, _, _ = replay.step(step.action)
+        np.testing.assert_array_equal(step.next_obs, next_obs)
+        assert step.reward == reward and step.terminated == terminated
+    after = env.step(action)[0]  # the flown env is untouched by them
+    with pytest.raises(RuntimeError, match="did not return to the state"):
+        list(counterfactual_steps(twin, 11, flown, after, action, rng, 1))
+
+
+@pytest.mark.slow
+def test_counterfactuals_fill_the_replay_beside_the_flown_steps_and_resume_byte_for_byte(tmp_path):
+    cfg = _smoke({"train": {"counterfactual_actions": 1}, "sac": {"episodes": 6}})
+    whole = train.Trainer(cfg, "baseline", 0)
+    whole.train(checkpoint=tmp_path / "ckpt.pt", progress=False)
+    assert whole.buffer.size == 2 * whole.env_steps  # one stored beside each flown step, none flown
+    resumed = train.Trainer(cfg, "baseline", 0)
+    resumed.load_checkpoint(tmp_path / "ckpt.pt")
+    resumed.train(progress=False)
+    pd.testing.assert_frame_equal(pd.DataFrame(resumed.episode_rows), pd.DataFrame(whole.episode_rows))
+    with pytest.raises(ConfigError, match=r"train.counterfactual_actions: got 1 beside sac.n_step 2"):
+        train.Trainer(_smoke({"train": {"counterfactual_actions": 1}, "sac": {"n_step": 2}}), "baseline", 0)
+
+
 def test_the_conservative_gap_raises_the_demonstrated_action_s_q_above_the_policy_s_on_the_demonstrated_states():
     torch.manual_seed(0)
     obs, act = torch.rand(16, 3, 31), torch.rand(16, 3, 2) * 2 - 1

@@ -25,6 +25,7 @@ class Schedule:
     checkpoint_every: int
     demonstrations: int = 0  # scripted episodes in the replay before training (a departure; the paper's: none)
     demonstration_pulse_prob: float | None = None  # their pulse probability (None: the training's, pulse_prob)
+    counterfactual_actions: int = 0  # one-step transitions per flown step with one UAV's action redrawn, not flown
 
     @classmethod
     def from_config(cls, cfg: Mapping) -> Schedule:
@@ -44,4 +45,5 @@ class Schedule:
             checkpoint_every=train["checkpoint_every"],
             demonstrations=train.get("demonstrations", cls.demonstrations),
             demonstration_pulse_prob=train.get("demonstration_pulse_prob", cls.demonstration_pulse_prob),
+            counterfactual_actions=train.get("counterfactual_actions", cls.counterfactual_actions),
         )

@@ -37,6 +37,7 @@ from replication.contracts import (
 )
 from replication.errors import ConfigError, NonFiniteLoss
 from replication.learn import checkpoint as checkpoint_file
+from replication.learn.counterfactual import counterfactual_steps
 from replication.learn.critic_step import critic_step, sample_batch
 from replication.learn.exploration import scripted_episode, uniform_action, with_training_noise
 from replication.learn.imitation import Demonstrations
@@ -139,9 +140,24 @@ class Trainer:
         self.demonstration_steps = 0
         # With sac.demonstration_bc (or _conservative): the seeded episodes' observations and scripted clean actions.
         self.demonstrations: Demonstrations | None = None
+        # With train.counterfactual_actions: a second training env, replayed to each flown state (counterfactual.py).
+        self.counterfactual_env = self._counterfactual_env()
         # With sac.mc_return_bound: the current episode's step rewards and its transitions' slots, until it ends.
         self.episode_rewards: list = []
         self.episode_slots: list[int] = []
+
+    def _counterfactual_env(self) -> gym.Env | None:
+        """The env counterfactual steps are taken in, or None without them; refused beside the knobs that store a
+        transition by its episode (n-step windows, the realised-return bound), which a step not flown has not."""
+        if not self.schedule.counterfactual_actions:
+            return None
+        p = self.agent.params
+        if p.n_step > 1 or p.mc_return_bound:
+            raise ConfigError(
+                f"train.counterfactual_actions: got {self.schedule.counterfactual_actions} beside sac.n_step "
+                f"{p.n_step} and sac.mc_return_bound {p.mc_return_bound}; expected n_step 1 and no bound with it"
+            )
+        return (self.env_factory or uav_env_factory(self.cfg))()
 
     def _replay(self, capacity: int) -> ReplayBuffer:
         """A replay buffer holding what this run's learner knobs read (n-step discounts, returns, collisions)."""
@@ -169,6 +185,14 @@ class Trainer:
         act = self.agent.act_before_squash if before_tanh else self.agent.act
         sample = act(torch.from_numpy(obs)).numpy()
         return with_training_noise(sample, self.rng, self.cfg["exploration"], bias, squash=before_tanh)
+
+    def _store_counterfactuals(self, env_seed: int, flown: list, obs: np.ndarray, action: np.ndarray) -> None:
+        """``train.counterfactual_actions`` transitions from ``obs`` with one UAV's action redrawn, into the replay
+        beside the flown one (``counterfactual``); one step each, never flown, and no env step counted."""
+        count = self.schedule.counterfactual_actions
+        for step in counterfactual_steps(self.counterfactual_env, env_seed, flown, obs, action, self.rng, count):
+            stored = self._stored_reward(step.reward, step.info)
+            self._store(obs, step.action, stored, step.next_obs, step.terminated, True, events=agent_events(step.info))
 
     # ------------------------------------------------------------------ learning
     def _update_round(self, losses: dict[str, list[float]]) -> None:
@@ -232,12 +256,15 @@ class Trainer:
     # ------------------------------------------------------------------ episodes
     def run_episode(self) -> dict:
         """One training episode; returns its row of episodes.csv (its diagnostics row goes to diagnostic_rows)."""
-        obs, info = self.env.reset(seed=derive_seed(self.seed, "env", self.episode))
+        env_seed = derive_seed(self.seed, "env", self.episode)
+        obs, info = self.env.reset(seed=env_seed)
         kinds = ("critic", "actor", "entropy", "q", "log_prob", "cloned", "bound", "gap", "candidate")
         losses: dict[str, list[float]] = {k: [] for k in kinds}
         total, steps, actions, at_wall = 0.0, 0, [], []
         while True:
             action = self._train_action(obs)
+            if self.counterfactual_env is not None:
+                self._store_counterfactuals(env_seed, actions, obs, action)
             next_obs, reward, terminated, truncated, info = self.env.step(action)
             stored, over = self._stored_reward(reward, info), terminated or truncated
             self._store(obs, action, stored, next_obs, terminated, over, events=agent_events(info))

@@ -102,6 +102,7 @@ UNEXPRESSED = {
     },
     "train.demonstrations": (Schedule, "demonstrations"),
     "train.demonstration_pulse_prob": (Schedule, "demonstration_pulse_prob"),
+    "train.counterfactual_actions": (Schedule, "counterfactual_actions"),
 }
 
 
