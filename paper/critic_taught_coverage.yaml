@@ -12,4 +12,4 @@ study: screening
 seeds: [0]
 record: {seeds: [0]}
 regimes: []
-scenarios: [ct_mirror_terminal25_pulse50, ct_mirror_terminal25_pulse80, ct_mirror_terminal25_demo_pulse80, ct_mirror_terminal25_candidates4, ct_mirror_terminal25_counterfactual2]
+scenarios: [ct_mirror_terminal25_pulse50, ct_mirror_terminal25_pulse80, ct_mirror_terminal25_demo_pulse80, ct_mirror_terminal25_candidates4, ct_mirror_terminal25_counterfactual2, ct_mirror_terminal25_counterfactual2_candidates4]
