@@ -420,6 +420,12 @@ class SAC:
         self.cloned_share = float(keep.mean())
         return (squared * keep[..., None]).mean()
 
+    @property
+    def pulls_candidates(self) -> bool:
+        """Whether the actor loss carries the candidate pull: with ``actor_candidates``, but not in the critic-free
+        control, where nothing of the critic reaches the actor."""
+        return bool(self.params.actor_candidates) and not self.params.critic_free_actor
+
     def candidate_pull(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         """The candidate search's term: per row and agent i, ``actor_candidates`` uniform draws of a_i on the action
         box (the others' as sampled in ``action``) rated by the frozen Q_i; where the best beats Q_i of the policy's
@@ -461,8 +467,8 @@ class SAC:
                 loss = (self.alpha * log_prob).mean()
             else:
                 loss = (self.alpha * log_prob - self.read(self.policy_q(obs, action))).mean()
-                if self.params.actor_candidates:
-                    loss = loss + self.params.actor_candidate_weight * self.candidate_pull(obs, action)
+            if self.pulls_candidates:
+                loss = loss + self.params.actor_candidate_weight * self.candidate_pull(obs, action)
             if demonstration is not None:
                 weight = self.params.demonstration_bc if bc_weight is None else bc_weight
                 loss = loss + weight * self.cloning_loss(*demonstration)

@@ -115,8 +115,6 @@ class Trainer:
         torch.manual_seed(derive_seed(seed, "torch"))
         params = SACParams.from_config(cfg["sac"])
         self.agent = SAC(variant, n, obs_dim, self.act_dim, params, **critic_design_inputs(self.env))
-        # The candidate search pulls the actor only where the critic reaches it (not in the critic-free control).
-        self._pulls_candidates = bool(params.actor_candidates) and not params.critic_free_actor
         self.per_agent_reward = cfg["sac"]["reward_assignment"] == "per_agent"
         self.buffer = self._replay(cfg["sac"]["buffer_size"])
         n_step = self.agent.params.n_step
@@ -222,7 +220,7 @@ class Trainer:
             actor_loss, log_prob = self.agent.update_actor(obs, demonstration, bc_weight)
             if demonstration is not None and self.agent.params.demonstration_bc_q_filter:
                 losses["cloned"].append(self.agent.cloned_share)
-            if self._pulls_candidates:
+            if self.agent.pulls_candidates:
                 losses["candidate"].append(self.agent.candidate_share)
             self._guard("actor", actor_loss)
             losses["actor"].append(actor_loss)
@@ -386,7 +384,7 @@ class Trainer:
             # With the Monte Carlo bound: the share of target entries the realised return raised in this episode.
             **({"bound_share": _mean_or_nan(losses["bound"])} if self.agent.params.mc_return_bound else {}),
             # With the candidate search: the share of agents' rows whose best drawn action the actor was pulled to.
-            **({"candidate_share": _mean_or_nan(losses["candidate"])} if self._pulls_candidates else {}),
+            **({"candidate_share": _mean_or_nan(losses["candidate"])} if self.agent.pulls_candidates else {}),
             # With the conservative gap: how far the critic rates the demonstrated actions above the policy's own.
             **(
                 {"demonstration_gap": _mean_or_nan(losses["gap"])}
