@@ -109,6 +109,7 @@ train:
   # Optional, left out = the paper's empty replay: demonstrations: 0 (a departure: scripted episodes seeded first),
   # flown with demonstration_pulse_prob: null (the training's exploration.pulse_prob; a number departs);
   # counterfactual_actions: 0 (a departure: transitions of other actions from the flown states, not flown).
+  # counterfactual_horizon: 1 (a departure: each such branch flown on by the policy, H steps in all).
 
 record:
   seeds: [0]                      # assumed: which training seeds get .rrd recordings

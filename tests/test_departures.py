@@ -708,20 +708,45 @@ def test_a_counterfactual_is_the_step_one_uav_s_other_action_makes_from_the_flow
     after = env.step(action)[0]  # the flown env is untouched by them
     with pytest.raises(RuntimeError, match="did not return to the state"):
         list(counterfactual_steps(twin, 11, flown, after, action, rng, 1))
+    # With a horizon, a branch flies on by the policy from where its last step led, and stops where its episode ends.
+    seen = []
+
+    def policy(state):
+        seen.append(state)
+        return np.full((3, 2), -0.1, dtype=np.float32)
+
+    start, _ = MultiUAVEnv().reset(seed=11)
+    branch = list(counterfactual_steps(twin, 11, [], start, action, np.random.default_rng(2), 1, 4, policy))
+    assert [step.depth for step in branch] == [0, 1, 2, 3] and not any(step.terminated for step in branch)
+    assert np.array_equal(branch[0].obs, start) and (branch[0].action != action).any(axis=1).sum() == 1
+    for previous, step, state in zip(branch[:-1], branch[1:], seen, strict=True):
+        assert np.array_equal(step.obs, previous.next_obs) and np.array_equal(state, previous.next_obs)
+        assert np.array_equal(step.action, np.full((3, 2), -0.1, dtype=np.float32))
+    replay = MultiUAVEnv()  # the branch is the path its actions fly from the flown state
+    replay.reset(seed=11)
+    for step in branch:
+        np.testing.assert_array_equal(replay.step(step.action)[0], step.next_obs)
+    doomed = list(counterfactual_steps(twin, 11, flown, obs, action, np.random.default_rng(2), 1, 4, policy))
+    assert len(doomed) == 1 and doomed[0].terminated  # every action there crashes: the branch ends with it
+    with pytest.raises(ValueError, match="needs the policy"):
+        list(counterfactual_steps(twin, 11, [], start, action, rng, 1, 2))
 
 
 @pytest.mark.slow
-def test_counterfactuals_fill_the_replay_beside_the_flown_steps_and_resume_byte_for_byte(tmp_path):
-    cfg = _smoke({"train": {"counterfactual_actions": 1}, "sac": {"episodes": 6}})
+def test_counterfactual_branches_fill_the_replay_beside_the_flown_steps_and_resume_byte_for_byte(tmp_path):
+    cfg = _smoke({"train": {"counterfactual_actions": 1, "counterfactual_horizon": 2}, "sac": {"episodes": 6}})
     whole = train.Trainer(cfg, "baseline", 0)
     whole.train(checkpoint=tmp_path / "ckpt.pt", progress=False)
-    assert whole.buffer.size == 2 * whole.env_steps  # one stored beside each flown step, none flown
+    # a branch of one or two steps stored beside each flown step, none flown
+    assert 2 * whole.env_steps < whole.buffer.size <= 3 * whole.env_steps
     resumed = train.Trainer(cfg, "baseline", 0)
     resumed.load_checkpoint(tmp_path / "ckpt.pt")
     resumed.train(progress=False)
     pd.testing.assert_frame_equal(pd.DataFrame(resumed.episode_rows), pd.DataFrame(whole.episode_rows))
     with pytest.raises(ConfigError, match=r"train.counterfactual_actions: got 1 beside sac.n_step 2"):
         train.Trainer(_smoke({"train": {"counterfactual_actions": 1}, "sac": {"n_step": 2}}), "baseline", 0)
+    with pytest.raises(ConfigError, match=r"train.counterfactual_horizon: got 3 without train.counterfactual_actions"):
+        train.Trainer(_smoke({"train": {"counterfactual_horizon": 3}}), "baseline", 0)
 
 
 def test_the_conservative_gap_raises_the_demonstrated_action_s_q_above_the_policy_s_on_the_demonstrated_states():

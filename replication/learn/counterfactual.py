@@ -5,39 +5,77 @@ The simulator is the model (Dyna's simulated experience, Sutton 1990): a second 
 and replayed through the actions flown before the step, which the env's determinism returns to the flown state
 (checked against the observation), then stepped with the other action. The critic so sees the actions beside the
 policy's at the states the policy visits, where the bench finds it blind to them, without the policy flying them.
+With ``train.counterfactual_horizon`` H > 1 each branch flies on with the training's own policy for up to H - 1 more
+steps (MBPO's branched rollouts, Janner et al. 2019, with the simulator itself as the model).
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
 
 
 class Counterfactual(NamedTuple):
-    """One step that was not flown: the joint action with one UAV's replaced, and what the env gave for it."""
+    """One step that was not flown: from ``obs`` (the flown state at a branch's first step, ``depth`` 0; the branch's
+    own later), the joint action (at depth 0 with one UAV's replaced), and what the env gave for it."""
 
+    obs: np.ndarray
     action: np.ndarray
     reward: Any
     next_obs: np.ndarray
     terminated: bool
     info: dict
+    depth: int
 
 
 def counterfactual_steps(
-    env, env_seed: int, flown: Sequence[np.ndarray], obs: np.ndarray, action: np.ndarray, rng, count: int
+    env,
+    env_seed: int,
+    flown: Sequence[np.ndarray],
+    obs: np.ndarray,
+    action: np.ndarray,
+    rng,
+    count: int,
+    horizon: int = 1,
+    policy: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> Iterator[Counterfactual]:
-    """``count`` counterfactuals of the step about to fly ``action`` from ``obs``, the state ``env_seed``'s layout
-    reaches through ``flown``; each replaces the action of one UAV drawn uniformly by a uniform draw on the box."""
+    """``count`` branches off the step about to fly ``action`` from ``obs``, the state ``env_seed``'s layout reaches
+    through ``flown``: each replaces the action of one UAV drawn uniformly by a uniform draw on the box, then, with a
+    ``horizon`` H > 1, flies on by ``policy`` for up to H - 1 more steps (fewer where the episode ends), every step
+    yielded: the critic then also learns from the states a branch reaches, whose value its first step bootstraps."""
     n_agents, act_dim = action.shape
     for _ in range(count):
         other = action.copy()
         other[rng.integers(n_agents)] = rng.uniform(-1.0, 1.0, act_dim)
-        replayed, _ = env.reset(seed=env_seed)
-        for past in flown:
-            replayed = env.step(past)[0]
-        if not np.array_equal(replayed, obs):
-            raise RuntimeError(f"env seed {env_seed}: replaying {len(flown)} flown actions did not return to the state")
-        next_obs, reward, terminated, _, info = env.step(other)
-        yield Counterfactual(other, reward, next_obs, terminated, info)
+        yield from branch(env, env_seed, flown, obs, other, horizon, policy)
+
+
+def branch(
+    env,
+    env_seed: int,
+    flown: Sequence[np.ndarray],
+    obs: np.ndarray,
+    first: np.ndarray,
+    horizon: int = 1,
+    policy: Callable[[np.ndarray], np.ndarray] | None = None,
+) -> Iterator[Counterfactual]:
+    """One branch: ``env`` reset to ``env_seed``'s layout and replayed through ``flown`` to ``obs`` (checked), stepped
+    with the joint action ``first``, then flown on by ``policy`` for up to ``horizon`` - 1 more steps."""
+    if horizon > 1 and policy is None:
+        raise ValueError(f"a counterfactual horizon of {horizon} steps needs the policy that flies on")
+    replayed, _ = env.reset(seed=env_seed)
+    for past in flown:
+        replayed = env.step(past)[0]
+    if not np.array_equal(replayed, obs):
+        raise RuntimeError(f"env seed {env_seed}: replaying {len(flown)} flown actions did not return to the state")
+    state, action = obs, first
+    for depth in range(horizon):
+        if depth:
+            action = policy(state)
+        next_obs, reward, terminated, truncated, info = env.step(action)
+        yield Counterfactual(state, action, reward, next_obs, terminated, info, depth)
+        if terminated or truncated:
+            return
+        state = next_obs

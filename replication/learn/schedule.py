@@ -6,6 +6,8 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping
 
+from replication.errors import ConfigError
+
 
 @dataclasses.dataclass(frozen=True)
 class Schedule:
@@ -26,10 +28,18 @@ class Schedule:
     demonstrations: int = 0  # scripted episodes in the replay before training (a departure; the paper's: none)
     demonstration_pulse_prob: float | None = None  # their pulse probability (None: the training's, pulse_prob)
     counterfactual_actions: int = 0  # one-step transitions per flown step with one UAV's action redrawn, not flown
+    counterfactual_horizon: int = 1  # steps each such branch lasts, flown on by the training's policy after the first
 
     @classmethod
     def from_config(cls, cfg: Mapping) -> Schedule:
+        """The schedule of ``cfg``; ConfigError for a counterfactual horizon without the counterfactuals it shapes."""
         sac, exploration, train = cfg["sac"], cfg["exploration"], cfg["train"]
+        horizon = train.get("counterfactual_horizon", cls.counterfactual_horizon)
+        if horizon != cls.counterfactual_horizon and not train.get("counterfactual_actions"):
+            raise ConfigError(
+                f"train.counterfactual_horizon: got {horizon} without train.counterfactual_actions; expected 1, or "
+                "counterfactual_actions > 0 (the branches it lengthens)"
+            )
         return cls(
             episodes=sac["episodes"],
             warmup_steps=sac["warmup_steps"],
@@ -46,4 +56,5 @@ class Schedule:
             demonstrations=train.get("demonstrations", cls.demonstrations),
             demonstration_pulse_prob=train.get("demonstration_pulse_prob", cls.demonstration_pulse_prob),
             counterfactual_actions=train.get("counterfactual_actions", cls.counterfactual_actions),
+            counterfactual_horizon=train.get("counterfactual_horizon", cls.counterfactual_horizon),
         )

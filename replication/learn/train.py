@@ -185,12 +185,25 @@ class Trainer:
         return with_training_noise(sample, self.rng, self.cfg["exploration"], bias, squash=before_tanh)
 
     def _store_counterfactuals(self, env_seed: int, flown: list, obs: np.ndarray, action: np.ndarray) -> None:
-        """``train.counterfactual_actions`` transitions from ``obs`` with one UAV's action redrawn, into the replay
-        beside the flown one (``counterfactual``); one step each, never flown, and no env step counted."""
-        count = self.schedule.counterfactual_actions
-        for step in counterfactual_steps(self.counterfactual_env, env_seed, flown, obs, action, self.rng, count):
+        """``train.counterfactual_actions`` branches from ``obs`` with one UAV's action redrawn, into the replay beside
+        the flown step (``counterfactual``): ``train.counterfactual_horizon`` steps each at most, after the first flown
+        on as training flies (``_train_action``); never flown, and no env step counted."""
+        s = self.schedule
+        steps = counterfactual_steps(
+            self.counterfactual_env,
+            env_seed,
+            flown,
+            obs,
+            action,
+            self.rng,
+            s.counterfactual_actions,
+            s.counterfactual_horizon,
+            self._train_action,
+        )
+        for step in steps:
             stored = self._stored_reward(step.reward, step.info)
-            self._store(obs, step.action, stored, step.next_obs, step.terminated, True, events=agent_events(step.info))
+            events = agent_events(step.info)
+            self._store(step.obs, step.action, stored, step.next_obs, step.terminated, True, events=events)
 
     # ------------------------------------------------------------------ learning
     def _update_round(self, losses: dict[str, list[float]]) -> None:

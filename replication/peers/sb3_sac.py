@@ -103,6 +103,7 @@ UNEXPRESSED = {
     "train.demonstrations": (Schedule, "demonstrations"),
     "train.demonstration_pulse_prob": (Schedule, "demonstration_pulse_prob"),
     "train.counterfactual_actions": (Schedule, "counterfactual_actions"),
+    "train.counterfactual_horizon": (Schedule, "counterfactual_horizon"),
 }
 
 
