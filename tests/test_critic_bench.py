@@ -1,6 +1,7 @@
 """The critic bench (issue 44): its quick size end to end through the CLI, its metrics on hand-made cases, its
 layouts, and that it fits the critic with training's own critic step."""
 
+import collections
 import dataclasses
 import math
 import types
@@ -14,7 +15,7 @@ from replication import cli, config, source_data
 from replication.analysis import critic_bench as metrics
 from replication.checks import critic_bench
 from replication.learn import critic_step as critic_step_module
-from replication.learn.train import eval_env_seeds
+from replication.learn.train import eval_env_seeds, uav_env_factory
 
 
 @pytest.fixture(scope="module")
@@ -224,6 +225,7 @@ def test_bad_arguments_are_refused_before_any_work_naming_the_flag(tmp_path, cap
         (["--exact-rollouts", "1"], "--exact-rollouts: got 1, expected 0 (none) or at least 2"),
         (["--window-offset", "-1"], "--window-offset: got -1, expected 0 or more steps"),
         (["--argmax-grid", "1"], "--argmax-grid: got 1, expected 0 (none) or at least 2"),
+        (["--window-branches", "2", "--argmax-grid", "3"], "--window-branches: got 2, expected 0, or copies > 0"),
     ):
         assert cli.main(["critic-bench", "--quick", "--out", str(tmp_path / "out"), *argv]) == 2
         assert message in capsys.readouterr().err
@@ -276,6 +278,68 @@ def test_a_trained_critic_is_measured_on_the_episodes_its_own_policy_flies(tmp_p
     trained = summary[summary["design"] == "trained_sac"]
     assert list(trained["split"]) == ["heldout"] and list(trained["dataset"]) == ["policy"]
     assert trained["auc"].notna().all()
+
+
+def test_with_counterfactual_actions_the_bench_fits_the_steps_not_flown_beside_the_flown_ones(monkeypatch):
+    """train.counterfactual_actions on the bench as in training's replay: per flown step one transition with one
+    UAV's action redrawn, from the flown state, as a replayed env steps it, a' the behaviour's; fitted, never scored."""
+    cfg = config.scenario_config(config.load(["config.yaml"]), "competent")
+    behaviour = critic_bench.controller_mix(cfg)
+    data = critic_bench.collect(cfg, behaviour, "train", 2)
+    assert critic_bench.counterfactuals(cfg, behaviour, data, "train") is None, "off by default"
+    cfg = config.deep_merge(cfg, {"train": {"counterfactual_actions": 1}})
+    branched = critic_bench.counterfactuals(cfg, behaviour, data, "train")
+    assert len(branched.obs) == len(data.obs) and np.array_equal(branched.obs, data.obs)
+    assert ((branched.action != data.action).any(axis=2).sum(axis=1) == 1).all(), "one UAV's action redrawn"
+    assert np.isneginf(branched.returns).all() and (branched.ending == metrics.OTHER).all()
+    env, last = uav_env_factory(cfg)(), np.flatnonzero(data.episode == 1)[-1]
+    env.reset(seed=critic_bench.layouts("train", 2)[1])
+    for row in np.flatnonzero(data.episode == 1)[:-1]:
+        env.step(data.action[row])
+    next_obs, _, terminated, _, info = env.step(branched.action[last])  # per-agent rewards in the competent env
+    assert np.array_equal(next_obs.astype(np.float32), branched.next_obs[last])
+    assert np.array_equal(np.float32(info["agent_rewards"]), branched.reward[last])
+    assert bool(terminated) == bool(branched.terminated[last])
+    sizes = []
+    real = critic_step_module.critic_step
+    monkeypatch.setattr(
+        critic_bench, "critic_step", lambda agent, buffer, rng: sizes.append(buffer.size) or real(agent, buffer, rng)
+    )
+    critic_bench.fit_td(cfg, "baseline", "sac", data, data, critic_bench.QUICK, counterfactual=branched)
+    assert sizes[0] == 2 * len(data.obs)
+
+
+def test_window_branches_fly_every_argmax_candidate_of_each_crash_window_on_and_are_read_where_they_were_fitted():
+    """--window-branches: each candidate of each training crash-window pair flown on by the behaviour to the end,
+    copies times, a' its next action; the same fits read on the training episodes (NAME_train), whose exact values
+    are the behaviour's on the training layouts."""
+    import argparse
+
+    from replication.commands import critic_bench as command
+
+    cfg = config.scenario_config(config.load(["config.yaml"]), "competent")
+    behaviour = critic_bench.controller_mix(cfg)
+    data = critic_bench.collect(cfg, behaviour, "train", 8)
+    rows, uavs, _ = critic_bench.detour_pairs(cfg, data)
+    branches = critic_bench.window_branches(cfg, behaviour, data, "train", 2, 3)
+    expected = collections.Counter()  # (state, first action) of every branch: each pair's candidates, twice
+    for row, uav in zip(rows, uavs, strict=True):
+        for candidate in critic_bench.candidate_actions(data.action[row], uav, 3):
+            expected[data.obs[row].tobytes(), candidate.tobytes()] += 2
+    stored = collections.Counter((o.tobytes(), a.tobytes()) for o, a in zip(branches.obs, branches.action, strict=True))
+    assert len(rows) and all(stored[key] == count for key, count in expected.items())
+    flies_on = (branches.next_obs[:-1] == branches.obs[1:]).all(axis=(1, 2))  # a branch's next step
+    np.testing.assert_array_equal(branches.next_action[:-1][flies_on], branches.action[1:][flies_on])
+    assert np.isneginf(branches.returns).all()
+    args = argparse.Namespace(datasets=["mix"], policy_name="policy", data_sizes=[], window_branches=1, argmax_grid=3)
+    datasets, _, branched, splits = command._datasets(args, cfg, critic_bench.QUICK)
+    assert splits == {"mix": "heldout", "mix_train": "train"}
+    train, read = datasets["mix_train"]
+    assert read.count == critic_bench.QUICK.train_episodes and np.array_equal(read.obs, datasets["mix"][0].obs)
+    assert branched["mix_train"] is branched["mix"] and len(branched["mix"].obs) > 0
+    critic_bench.measure_exact(cfg, behaviour, "mix_train", data.first(3), 2, split="train")
+    with pytest.raises(RuntimeError, match="left the flown path"):  # training episodes replayed on held-out layouts
+        critic_bench.measure_exact(cfg, behaviour, "mix_train", data.first(3), 2, split="heldout")
 
 
 def test_the_exact_reference_replays_each_episode_and_scores_the_last_step_as_its_realised_return():

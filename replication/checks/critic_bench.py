@@ -12,6 +12,7 @@ classifier of "this step ends in an obstacle crash" on (o_i, a_i), and on reques
 from __future__ import annotations
 
 import dataclasses
+import functools
 import time
 from collections.abc import Callable, Mapping
 
@@ -24,10 +25,13 @@ from torch.nn import functional as F
 from replication.analysis import critic_bench as metrics
 from replication.config import deep_merge
 from replication.errors import ConfigError
+from replication.learn.counterfactual import branch as counterfactual_branch
+from replication.learn.counterfactual import counterfactual_steps
 from replication.learn.critic_step import critic_step
 from replication.learn.exploration import with_training_noise
 from replication.learn.replay import ReplayBuffer, realised_returns
 from replication.learn.sac import SAC, SACParams
+from replication.learn.schedule import Schedule
 from replication.learn.seeding import derive_seed
 from replication.learn.train import agent_events, critic_design_inputs, eval_env_seeds, uav_env_factory
 from replication.world import controllers
@@ -110,6 +114,13 @@ class Episodes:
         """The transitions of the first ``episodes`` episodes."""
         keep = self.episode < episodes
         return Episodes(**{f.name: getattr(self, f.name)[keep] for f in dataclasses.fields(self)})
+
+    def joined(self, other: Episodes | None) -> Episodes:
+        """These transitions followed by ``other``'s (None: these alone)."""
+        if other is None:
+            return self
+        fields = dataclasses.fields(self)
+        return Episodes(**{f.name: np.concatenate([getattr(self, f.name), getattr(other, f.name)]) for f in fields})
 
 
 def layouts(split: str, count: int) -> list[int]:
@@ -206,6 +217,93 @@ def _collect(cfg: Mapping, behaviour: Behaviour, split: str, count: int) -> Epis
     return Episodes(**arrays)
 
 
+def counterfactuals(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str) -> Episodes | None:
+    """``train.counterfactual_actions`` branches off each flown step of ``data`` (None without the knob), as training
+    stores them in its replay (``replication.learn.counterfactual``: one UAV's action redrawn uniformly, the others as
+    flown, from the flown state; with ``train.counterfactual_horizon`` H, flown on by the behaviour for up to H - 1
+    more steps), each step with the behaviour's next action as a'; never flown, so their returns are unknown (-inf)
+    and no metric reads them: they are fitted on, not measured."""
+    schedule = Schedule.from_config(cfg)
+    if not schedule.counterfactual_actions:
+        return None
+    with torch.random.fork_rng():  # a policy's sampling: seeded per episode below, the global stream kept
+        return _counterfactuals(
+            cfg, behaviour, data, split, schedule.counterfactual_actions, schedule.counterfactual_horizon
+        )
+
+
+def _counterfactuals(
+    cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, count: int, horizon: int
+) -> Episodes:
+    env = uav_env_factory(cfg)()
+    rows: dict[str, list] = {f.name: [] for f in dataclasses.fields(Episodes)}
+    for k, env_seed in enumerate(layouts(split, data.count)):
+        rng = np.random.default_rng(derive_seed(1, f"critic_bench_{split}_counterfactual", k))
+        torch.manual_seed(derive_seed(1, f"critic_bench_{split}_counterfactual_policy", k))
+        flown = np.flatnonzero(data.episode == k)
+        for t, row in enumerate(flown):
+            past, policy = list(data.action[flown[:t]]), functools.partial(behaviour, episode=k, rng=rng)
+            steps = counterfactual_steps(
+                env, env_seed, past, data.obs[row], data.action[row], rng, count, horizon, policy
+            )
+            _add_branches(cfg, rows, list(steps), policy, k)
+    return _branch_episodes(rows)
+
+
+def window_branches(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, copies: int, side: int) -> Episodes:
+    """At every crash-window pair of ``data`` (``detour_pairs``), each of the argmax read's candidates
+    (``candidate_actions``) flown on by the behaviour to the episode's end, ``copies`` times: what the exact
+    candidate values are made of, one rollout of each per copy, as data to fit on (returns unknown, as
+    ``counterfactuals``'). Where a critic fitted on them orders the candidates at these pairs but not at held-out ones,
+    it has memorised the order rather than learned it."""
+    with torch.random.fork_rng():
+        env, seeds = uav_env_factory(cfg)(), layouts(split, data.count)
+        rows: dict[str, list] = {f.name: [] for f in dataclasses.fields(Episodes)}
+        for p, (row, uav) in enumerate(zip(*detour_pairs(cfg, data)[:2], strict=True)):
+            k = int(data.episode[row])
+            rng = np.random.default_rng(derive_seed(1, f"critic_bench_{split}_window_branch", p))
+            torch.manual_seed(derive_seed(1, f"critic_bench_{split}_window_branch_policy", p))
+            past = list(data.action[(data.episode == k) & (np.arange(len(data.episode)) < row)])
+            policy = functools.partial(behaviour, episode=k, rng=rng)
+            for first in np.tile(candidate_actions(data.action[row], uav, side), (copies, 1, 1)):
+                steps = counterfactual_branch(env, seeds[k], past, data.obs[row], first, _TO_THE_END, policy)
+                _add_branches(cfg, rows, list(steps), policy, k)
+        return _branch_episodes(rows)
+
+
+_TO_THE_END = 10**9  # a branch's horizon that only the episode's end cuts short
+
+
+def _add_branches(cfg: Mapping, rows: dict[str, list], steps: list, policy: Callable, episode: int) -> None:
+    """Each step of ``steps`` (one or more branches, in order) into ``rows``, with a' the branch's next action where
+    it flies on and the behaviour's action at its last state where it stops."""
+    per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
+    for j, step in enumerate(steps):
+        flies_on = j + 1 < len(steps) and steps[j + 1].depth > 0
+        n_uavs = step.obs.shape[0]
+        for name, value in (
+            ("obs", step.obs),
+            ("action", step.action),
+            ("reward", step.info["agent_rewards"] if per_agent else step.reward),
+            ("next_obs", step.next_obs),
+            ("next_action", steps[j + 1].action if flies_on else policy(step.next_obs)),
+            ("terminated", float(step.terminated)),
+            *((name, flags.astype(np.float32)) for name, flags in agent_events(step.info).items()),
+            ("returns", np.full(n_uavs, -np.inf, dtype=np.float32)),
+            ("episode", episode),
+            ("steps_to_end", -1),
+            ("ending", [metrics.OTHER] * n_uavs),
+        ):
+            rows[name].append(value)
+
+
+def _branch_episodes(rows: dict[str, list]) -> Episodes:
+    arrays = {name: np.asarray(values) for name, values in rows.items()}
+    for name in ("obs", "action", "reward", "next_obs", "next_action", "collided", "reached", "terminated"):
+        arrays[name] = arrays[name].astype(np.float32)
+    return Episodes(**arrays)
+
+
 def _buffer(data: Episodes, params: SACParams) -> ReplayBuffer:
     """A replay holding ``data`` as training's replay holds it, plus the behaviour's next actions."""
     _, n, obs_dim = data.obs.shape
@@ -256,11 +354,19 @@ def predict(agent: SAC, data: Episodes, chunk: int = 4096) -> np.ndarray:
 
 
 def fit_td(
-    cfg: Mapping, variant: str, design: str, train: Episodes, heldout: Episodes, sizes: Sizes, seed: int = 0
+    cfg: Mapping,
+    variant: str,
+    design: str,
+    train: Episodes,
+    heldout: Episodes,
+    sizes: Sizes,
+    seed: int = 0,
+    counterfactual: Episodes | None = None,
 ) -> tuple[SAC, list[dict]]:
-    """The critic fitted by SAC's own critic step, ``sizes.updates`` times; the AUC curve against updates."""
+    """The critic fitted by SAC's own critic step, ``sizes.updates`` times, on ``train`` and the ``counterfactual``
+    transitions beside it (``counterfactuals``); the AUC curve against updates, measured on ``train``'s flown ones."""
     agent = _agent(cfg, variant, design, sizes, train.obs.shape[1:] + train.action.shape[2:], seed)
-    buffer = _buffer(train, agent.params)
+    buffer = _buffer(train.joined(counterfactual), agent.params)
     rng = np.random.default_rng(derive_seed(seed, "critic_bench_batches"))
     curve = []
     for update in range(1, sizes.updates + 1):
@@ -637,7 +743,14 @@ def measure_trained(
 
 
 def measure_exact(
-    cfg: Mapping, behaviour: Behaviour, dataset: str, heldout: Episodes, rollouts: int, offset: int = 0, grid: int = 0
+    cfg: Mapping,
+    behaviour: Behaviour,
+    dataset: str,
+    heldout: Episodes,
+    rollouts: int,
+    offset: int = 0,
+    grid: int = 0,
+    split: str = "heldout",
 ) -> tuple[pd.DataFrame, pd.DataFrame, np.ndarray, np.ndarray | None, float]:
     """The reference ``exact_q`` (critic ``behaviour``): the behaviour's own Q by rollouts, measured on a dataset's
     held-out episodes: (summary rows, read rows, its gradient in the crashing UAV's action, with a ``grid`` side its
@@ -646,19 +759,20 @@ def measure_exact(
     rollouts' gradient with the odd ones' (how far the estimate's own noise lets a critic agree with it), its argmax
     read ``metrics.exact_argmax_read`` (what a search over the candidates gains, chosen on one half of the rollouts
     and scored on the other, and how far the halves agree on their order). The read rows, the gradient and the
-    candidates are the crash window's ``offset`` steps early (``detour_pairs``)."""
+    candidates are the crash window's ``offset`` steps early (``detour_pairs``). ``split``: whose layouts the episodes
+    were flown on (the held-out ones, or the training ones for a read where the critics were fitted)."""
     started = time.perf_counter()
-    scores = {"heldout": metrics.measure(exact_q(cfg, behaviour, heldout, "heldout", rollouts), heldout)}
+    scores = {"heldout": metrics.measure(exact_q(cfg, behaviour, heldout, split, rollouts), heldout)}
     key = {"critic": "behaviour", "design": "exact_q", "dataset": dataset}
-    even, odd = exact_slope(cfg, behaviour, heldout, "heldout", rollouts, offset)
+    even, odd = exact_slope(cfg, behaviour, heldout, split, rollouts, offset)
     gradient = (even + odd) / 2
     rows, uavs, instead = detour_pairs(cfg, heldout, offset)
     step = instead[np.arange(len(rows)), uavs] - heldout.action[rows, uavs]
-    read = exact_detour(cfg, behaviour, heldout, "heldout", rollouts, offset)
+    read = exact_detour(cfg, behaviour, heldout, split, rollouts, offset)
     read |= metrics.slope(gradient, step) | metrics.slope_agreement(even, odd)
     values = None
     if grid:
-        even, odd = exact_candidates(cfg, behaviour, heldout, "heldout", rollouts, grid, offset)
+        even, odd = exact_candidates(cfg, behaviour, heldout, split, rollouts, grid, offset)
         pick, values = np.arange(len(rows)), (even + odd) / 2
         turns = _pair_candidates(heldout, rows, uavs, grid)[pick, :, uavs, TURN]
         read |= metrics.exact_argmax_read(even, odd, turns, instead[pick, uavs, TURN])
@@ -693,6 +807,11 @@ def _classifier_rows(
     return _rows(key, scores, splits["train"].count, sizes.updates, seconds), key | read
 
 
+def _branched(counterfactual: Episodes | None, episodes: int) -> Episodes | None:
+    """The counterfactual transitions of the first ``episodes`` episodes (None where there are none)."""
+    return None if counterfactual is None else counterfactual.first(episodes)
+
+
 def run(
     cfg: Mapping,
     variants: list[str],
@@ -706,6 +825,7 @@ def run(
     window_offset: int = 0,
     grid: int = 0,
     exact_values: Mapping[str, np.ndarray] = {},
+    counterfactual: Mapping[str, Episodes] = {},
 ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """Every (critic, design, dataset) fitted and measured, with the references unless told not to; returns
     (summary, AUC against updates, held-out AUC against data, the held-out reads of each fitted critic and of the
@@ -715,7 +835,8 @@ def run(
     most the episodes there). Where ``exact_gradients`` holds a dataset's ``exact_slope``, each critic's slope there
     is also compared with it; the detour and the slopes are read in the crash window ``window_offset`` steps early,
     and with a ``grid`` side each critic's argmax over ``candidate_actions`` too, scored by ``exact_values`` (a
-    dataset's ``exact_candidates``) where given."""
+    dataset's ``exact_candidates``) where given. A dataset's ``counterfactual`` transitions (``counterfactuals``, of
+    its training pool) are fitted on beside the episodes they branch from; the references fit the flown ones only."""
     summary, by_updates, by_data, detours = [], [], [], []
     once = dataclasses.replace(sizes, curve_every=sizes.updates)
     for dataset, (pool, heldout) in datasets.items():
@@ -725,7 +846,8 @@ def run(
             for design in designs:
                 key = {"critic": variant, "design": design, "dataset": dataset}
                 started = time.perf_counter()
-                agent, curve = fit_td(cfg, variant, design, train, heldout, sizes)
+                branched = _branched(counterfactual.get(dataset), sizes.train_episodes)
+                agent, curve = fit_td(cfg, variant, design, train, heldout, sizes, counterfactual=branched)
                 seconds = time.perf_counter() - started
                 summary += _rows(key, _at_end(curve), train.count, sizes.updates, seconds)
                 reads = _read_args(dataset, exact_gradients, window_offset, grid, exact_values)
@@ -735,7 +857,8 @@ def run(
                 progress(f"{dataset} {variant} {design}: held-out {metrics.describe(curve[-1])} ({seconds:.0f} s)")
                 for episodes in data_sizes:
                     subset = pool.first(episodes)
-                    _, points = fit_td(cfg, variant, design, subset, heldout, once)
+                    branched = _branched(counterfactual.get(dataset), episodes)
+                    _, points = fit_td(cfg, variant, design, subset, heldout, once, counterfactual=branched)
                     by_data.append({**key, "episodes": subset.count, **_at_end(points)["heldout"]})
             if references:
                 summary += _monte_carlo_rows(cfg, variant, dataset, splits, sizes)

@@ -13,6 +13,14 @@ instead, into ``detour_offsetK.*``, ``slope_offsetK.*``, ``slope_exact_offsetK.*
 Q of every candidate goes into ``exact_argmax.csv``, and each critic's choice, of this call or a later one, is scored
 by what it truly gains (windowed as the others).
 
+With ``train.counterfactual_actions`` (and ``train.counterfactual_horizon``) in the config, every critic is fitted
+on the counterfactual branches training would store beside each flown step of the training episodes, the behaviour
+flying them on (``replication.checks.critic_bench.counterfactuals``); the references fit the flown steps only.
+``--window-branches C`` (with ``--argmax-grid`` and ``--exact-rollouts``) also fits on every argmax candidate of
+every training crash-window pair flown on to the end C times, and reads the same fits on the training episodes as
+dataset ``NAME_train`` (its exact values on those layouts): does a critic that saw every candidate order them there,
+and does the order carry to the held-out layouts?
+
 Rows of an earlier run in ``--out`` with other keys are kept, so designs can be screened one call at a time;
 everything is written at the end, so a failed run leaves the folder as it was.
 """
@@ -73,6 +81,15 @@ def add_parser(subparsers) -> None:
         metavar="G",
         help="also read each critic's best of G x G own actions for the crashing UAV (default 0: not)",
     )
+    p.add_argument(
+        "--window-branches",
+        type=int,
+        default=0,
+        metavar="C",
+        help="also fit on every argmax candidate of every training crash-window pair, flown on to the end C times, and"
+        " read the critics on the training layouts too, as dataset NAME_train (default 0: not; needs --argmax-grid and"
+        " --exact-rollouts)",
+    )
     p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR")
     p.set_defaults(func=run)
 
@@ -108,6 +125,11 @@ def _check(args: argparse.Namespace) -> None:
     if args.argmax_grid < 0 or args.argmax_grid == 1:
         raise ConfigError(
             f"--argmax-grid: got {args.argmax_grid}, expected 0 (none) or at least 2 (a G x G grid over [-1, 1]^2)"
+        )
+    if args.window_branches < 0 or (args.window_branches and not (args.argmax_grid and args.exact_rollouts)):
+        raise ConfigError(
+            f"--window-branches: got {args.window_branches}, expected 0, or copies > 0 beside --argmax-grid (the"
+            " candidates it flies on) and --exact-rollouts (their values on the training layouts it reads)"
         )
     if args.window_offset < 0:
         raise ConfigError(f"--window-offset: got {args.window_offset}, expected 0 or more steps before the crash")
@@ -162,14 +184,18 @@ def _merged(path, new, keys: list[str], columns: list[str]):
     return pd.concat([old[(kept["_merge"] == "left_only").to_numpy()], new[columns]], ignore_index=True)
 
 
-def _datasets(args: argparse.Namespace, cfg, sizes) -> tuple[dict, dict]:
-    """({name: (training episodes, held-out episodes)}, {name: the behaviour that flew them}) of every dataset."""
+def _datasets(args: argparse.Namespace, cfg, sizes) -> tuple[dict, dict, dict, dict]:
+    """({name: (training episodes, held-out episodes)}, {name: the behaviour that flew them}, {name: the transitions
+    not flown beside its training episodes: ``train.counterfactual_actions``' and ``--window-branches``'}, {name: the
+    split its read episodes were flown on}) of every dataset; with ``--window-branches``, each dataset also as
+    NAME_train, read on its own training episodes."""
     from replication.checks import critic_bench
     from replication.learn.model import load_model
 
     flown = max([sizes.train_episodes, *args.data_sizes])
-    datasets, behaviours = {}, {}
+    datasets, behaviours, branched, splits = {}, {}, {}, {}
     for dataset in args.datasets:
+        splits[args.policy_name if dataset == "policy" else dataset] = "heldout"
         if dataset == "mix":
             behaviour = critic_bench.controller_mix(cfg)
         else:
@@ -179,16 +205,33 @@ def _datasets(args: argparse.Namespace, cfg, sizes) -> tuple[dict, dict]:
         datasets[name] = (train, critic_bench.collect(cfg, behaviour, "heldout", sizes.heldout_episodes))
         behaviours[name] = behaviour
         print(f"{dataset}: {train.count} training episodes ({len(train.obs)} transitions) flown")
-    return datasets, behaviours
+        counterfactual = critic_bench.counterfactuals(cfg, behaviour, train, "train")
+        if counterfactual is not None:
+            branched[name] = counterfactual
+            print(f"{dataset}: {len(counterfactual.obs)} counterfactual transitions beside them, fitted on")
+        if args.window_branches:
+            window = critic_bench.window_branches(
+                cfg, behaviour, train, "train", args.window_branches, args.argmax_grid
+            )
+            branched[name] = window if counterfactual is None else counterfactual.joined(window)
+            print(f"{dataset}: {len(window.obs)} transitions of the crash windows' candidates flown on, fitted on")
+            own = f"{name}_train"  # the same fits, read where they were fitted
+            datasets[own], behaviours[own], branched[own] = (
+                (train, train.first(sizes.train_episodes)),
+                behaviour,
+                branched[name],
+            )
+            splits[own] = "train"
+    return datasets, behaviours, branched, splits
 
 
-def _exact_rows(cfg, behaviour, name: str, heldout, rollouts: int, offset: int, grid: int):
-    """The ``exact_q`` reference's summary rows, read rows, gradient and candidate values for one dataset, reported
-    as measured."""
+def _exact_rows(cfg, behaviour, name: str, heldout, rollouts: int, offset: int, grid: int, split: str):
+    """The ``exact_q`` reference's summary rows, read rows, gradient and candidate values for one dataset (its read
+    episodes flown on ``split``'s layouts), reported as measured."""
     from replication.analysis import critic_bench as metrics
     from replication.checks import critic_bench
 
-    measured = critic_bench.measure_exact(cfg, behaviour, name, heldout, rollouts, offset, grid)
+    measured = critic_bench.measure_exact(cfg, behaviour, name, heldout, rollouts, offset, grid, split)
     rows, seconds = measured[0], measured[-1]
     print(
         f"{name} behaviour exact_q ({rollouts} rollouts): held-out {metrics.describe(rows.iloc[0])} ({seconds:.0f} s)"
@@ -197,13 +240,13 @@ def _exact_rows(cfg, behaviour, name: str, heldout, rollouts: int, offset: int, 
 
 
 def _exact_references(
-    cfg, datasets: dict, behaviours: dict, rollouts: int, offset: int, grid: int, out
+    cfg, datasets: dict, behaviours: dict, splits: dict, rollouts: int, offset: int, grid: int, out
 ) -> tuple[dict, dict, dict]:
     """({dataset: the exact reference's rows, gradient and candidate values} measured now, with ``rollouts``;
     {dataset: exact gradient} and {dataset: exact candidate values} of those and of the datasets an earlier call into
     ``out`` measured them for): first, so that every critic is compared with its own dataset's."""
     exact = {
-        n: _exact_rows(cfg, behaviours[n], n, held, rollouts, offset, grid)
+        n: _exact_rows(cfg, behaviours[n], n, held, rollouts, offset, grid, splits[n])
         for n, (_, held) in datasets.items()
         if rollouts
     }
@@ -410,9 +453,9 @@ def run(args: argparse.Namespace) -> int:
     cfg = config.scenario_config(main, args.scenario)
     sizes = _sizes(args)
     torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
-    datasets, behaviours = _datasets(args, cfg, sizes)
+    datasets, behaviours, branched, splits = _datasets(args, cfg, sizes)
     rollouts, offset, grid, out = args.exact_rollouts, args.window_offset, args.argmax_grid, Path(args.out)
-    exact, gradients, values = _exact_references(cfg, datasets, behaviours, rollouts, offset, grid, out)
+    exact, gradients, values = _exact_references(cfg, datasets, behaviours, splits, rollouts, offset, grid, out)
     summary, by_updates, by_data, fitted_detours = critic_bench.run(
         cfg,
         args.variants,
@@ -425,6 +468,7 @@ def run(args: argparse.Namespace) -> int:
         window_offset=offset,
         grid=grid,
         exact_values=values,
+        counterfactual=branched,
     )
     named = [token.partition(":") for token in args.trained_critic]
     trained = [
