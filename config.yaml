@@ -110,6 +110,7 @@ train:
   # flown with demonstration_pulse_prob: null (the training's exploration.pulse_prob; a number departs);
   # counterfactual_actions: 0 (a departure: transitions of other actions from the flown states, not flown).
   # counterfactual_horizon: 1 (a departure: each such branch flown on by the policy, H steps in all).
+  # crash_window_branches: 0 (a departure: after a crash, its last steps' candidate actions flown on, not flown).
 
 record:
   seeds: [0]                      # assumed: which training seeds get .rrd recordings

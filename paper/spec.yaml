@@ -64,6 +64,7 @@ train.demonstrations: {value: 0, section: "§3.4", scope: training, note: "Algor
 train.demonstration_pulse_prob: {value: null, section: "§4.1", scope: training, note: "one pulse probability for every flight of training", optional: true}
 train.counterfactual_actions: {value: 0, section: "§3.4", scope: training, note: "Algorithm 1's replay holds the flown transitions only", optional: true}
 train.counterfactual_horizon: {value: 1, section: "§3.4", scope: training, note: "Algorithm 1's replay holds the flown transitions only", optional: true}
+train.crash_window_branches: {value: 0, section: "§3.4", scope: training, note: "Algorithm 1's replay holds the flown transitions only", optional: true}
 sac.demonstration_bc: {value: 0, section: "§3.4", scope: training, note: "the actor loss is SAC's alone (no behaviour-cloning term)", optional: true}
 sac.demonstration_bc_until: {value: 0, section: "§3.4", scope: training, note: "no behaviour-cloning weight to anneal", optional: true}
 sac.demonstration_bc_from: {value: 0, section: "§3.4", scope: training, note: "no behaviour-cloning weight to hold", optional: true}

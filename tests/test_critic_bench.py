@@ -14,6 +14,7 @@ import torch
 from replication import cli, config, source_data
 from replication.analysis import critic_bench as metrics
 from replication.checks import critic_bench
+from replication.learn import counterfactual
 from replication.learn import critic_step as critic_step_module
 from replication.learn.train import eval_env_seeds, uav_env_factory
 
@@ -437,7 +438,7 @@ def test_the_slope_measure_is_the_cosine_of_q_s_gradient_in_the_own_action_with_
 
 
 def test_the_argmax_read_takes_each_pair_s_best_candidate_keeps_the_flown_one_on_ties_and_scores_it_exactly():
-    grid = critic_bench.action_grid(3)
+    grid = counterfactual.action_grid(3)
     assert grid.shape == (9, 2) and {tuple(a) for a in grid} == {(x, y) for x in (-1, 0, 1) for y in (-1, 0, 1)}
     flown = np.array([[0.5, 0.25], [0.1, 0.2], [0.3, 0.4]], dtype=np.float32)
     joint = critic_bench.candidate_actions(flown, 1, 3)

@@ -749,6 +749,28 @@ def test_counterfactual_branches_fill_the_replay_beside_the_flown_steps_and_resu
         train.Trainer(_smoke({"train": {"counterfactual_horizon": 3}}), "baseline", 0)
 
 
+@pytest.mark.slow
+def test_crash_window_branches_follow_each_obstacle_crash_into_the_replay_and_resume_byte_for_byte(tmp_path):
+    from replication.learn.counterfactual import CRASH_WINDOW_GRID, candidate_count
+
+    cfg = _smoke({"train": {"crash_window_branches": 1}, "sac": {"episodes": 6}})
+    whole = train.Trainer(cfg, "baseline", 0)
+    whole.train(checkpoint=tmp_path / "ckpt.pt", progress=False)
+    crashes = sum(row["outcome"] == "collision_obstacle" for row in whole.episode_rows)
+    assert crashes, "the smoke run crashes into an obstacle"
+    # every crash branches at least a step per candidate; nothing else is stored beside the flown steps
+    assert whole.buffer.size - whole.env_steps >= crashes * candidate_count(CRASH_WINDOW_GRID)
+    plain = train.Trainer(_smoke({"sac": {"episodes": 6}}), "baseline", 0)
+    plain.train(progress=False)
+    assert plain.buffer.size == plain.env_steps
+    resumed = train.Trainer(cfg, "baseline", 0)
+    resumed.load_checkpoint(tmp_path / "ckpt.pt")
+    resumed.train(progress=False)
+    pd.testing.assert_frame_equal(pd.DataFrame(resumed.episode_rows), pd.DataFrame(whole.episode_rows))
+    with pytest.raises(ConfigError, match=r"train.crash_window_branches: got 1 beside sac.n_step 2"):
+        train.Trainer(_smoke({"train": {"crash_window_branches": 1}, "sac": {"n_step": 2}}), "baseline", 0)
+
+
 def test_the_conservative_gap_raises_the_demonstrated_action_s_q_above_the_policy_s_on_the_demonstrated_states():
     torch.manual_seed(0)
     obs, act = torch.rand(16, 3, 31), torch.rand(16, 3, 2) * 2 - 1

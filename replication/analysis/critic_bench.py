@@ -21,10 +21,11 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from scipy import stats as scipy_stats
 
+from replication.learn.counterfactual import CRASH_WINDOW_STEPS
 from replication.outputs import DPI, FIGURE_RC
 
 SUCCESS, CRASH, OTHER = "success", "obstacle_crash", "other"
-LAST_STEPS = 3  # the spread ratio's window before an ending
+LAST_STEPS = CRASH_WINDOW_STEPS  # the spread ratio's window before an ending, and the crash window's
 SUMMARY_COLUMNS = [
     "critic",
     "design",

@@ -25,8 +25,8 @@ from torch.nn import functional as F
 from replication.analysis import critic_bench as metrics
 from replication.config import deep_merge
 from replication.errors import ConfigError
+from replication.learn.counterfactual import TO_THE_END, candidate_actions, candidate_count, counterfactual_steps
 from replication.learn.counterfactual import branch as counterfactual_branch
-from replication.learn.counterfactual import counterfactual_steps
 from replication.learn.critic_step import critic_step
 from replication.learn.exploration import with_training_noise
 from replication.learn.replay import ReplayBuffer, realised_returns
@@ -266,12 +266,9 @@ def window_branches(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: s
             past = list(data.action[(data.episode == k) & (np.arange(len(data.episode)) < row)])
             policy = functools.partial(behaviour, episode=k, rng=rng)
             for first in np.tile(candidate_actions(data.action[row], uav, side), (copies, 1, 1)):
-                steps = counterfactual_branch(env, seeds[k], past, data.obs[row], first, _TO_THE_END, policy)
+                steps = counterfactual_branch(env, seeds[k], past, data.obs[row], first, TO_THE_END, policy)
                 _add_branches(cfg, rows, list(steps), policy, k)
         return _branch_episodes(rows)
-
-
-_TO_THE_END = 10**9  # a branch's horizon that only the episode's end cuts short
 
 
 def _add_branches(cfg: Mapping, rows: dict[str, list], steps: list, policy: Callable, episode: int) -> None:
@@ -579,26 +576,6 @@ def read_pairs(
     if grid:
         read |= _argmax(score, data, rows, uavs, instead, grid, exact_values)
     return read
-
-
-def action_grid(side: int) -> np.ndarray:
-    """``side`` x ``side`` actions spread evenly over a UAV's action box [-1, 1]^2, (side^2, act_dim)."""
-    ticks = np.linspace(-1.0, 1.0, side, dtype=np.float32)
-    return np.stack(np.meshgrid(ticks, ticks, indexing="ij"), axis=-1).reshape(-1, 2)
-
-
-def candidate_count(side: int) -> int:
-    """How many candidates the argmax read scores at a pair: the flown action and the ``side`` x ``side`` grid."""
-    return side * side + 1
-
-
-def candidate_actions(flown: np.ndarray, uav: int, side: int) -> np.ndarray:
-    """The argmax read's candidate joint actions at one crash-window pair, (1 + side^2, N, act_dim): the flown one
-    first, then it with UAV ``uav``'s action replaced by each of ``action_grid(side)``, the others' as flown."""
-    grid = action_grid(side)
-    joint = np.repeat(flown[None], candidate_count(side), axis=0)
-    joint[1:, uav] = grid
-    return joint
 
 
 def _argmax(

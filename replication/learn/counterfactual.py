@@ -6,7 +6,10 @@ and replayed through the actions flown before the step, which the env's determin
 (checked against the observation), then stepped with the other action. The critic so sees the actions beside the
 policy's at the states the policy visits, where the bench finds it blind to them, without the policy flying them.
 With ``train.counterfactual_horizon`` H > 1 each branch flies on with the training's own policy for up to H - 1 more
-steps (MBPO's branched rollouts, Janner et al. 2019, with the simulator itself as the model).
+steps (MBPO's branched rollouts, Janner et al. 2019, with the simulator itself as the model). With
+``train.crash_window_branches`` C, after an obstacle crash, every candidate of the crashing UAV's own action at each of
+the last steps before it (the critic bench's argmax read) is flown on to the end, C times: where the critic bench
+finds the attention critic learning the candidates' order on layouts it has not seen.
 """
 
 from __future__ import annotations
@@ -15,6 +18,12 @@ from collections.abc import Callable, Iterator, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
+
+CRASH_WINDOW_STEPS = (
+    3  # the steps before an obstacle crash, its own included, that the argmax read and its branches take
+)
+CRASH_WINDOW_GRID = 5  # the side of the grid of a crashing UAV's own actions branched there (the bench's read)
+TO_THE_END = 10**9  # a branch's horizon that only its episode's end cuts short
 
 
 class Counterfactual(NamedTuple):
@@ -79,3 +88,23 @@ def branch(
         if terminated or truncated:
             return
         state = next_obs
+
+
+def action_grid(side: int) -> np.ndarray:
+    """``side`` x ``side`` actions spread evenly over a UAV's action box [-1, 1]^2, (side^2, act_dim)."""
+    ticks = np.linspace(-1.0, 1.0, side, dtype=np.float32)
+    return np.stack(np.meshgrid(ticks, ticks, indexing="ij"), axis=-1).reshape(-1, 2)
+
+
+def candidate_count(side: int) -> int:
+    """How many candidates the argmax read scores at a pair: the flown action and the ``side`` x ``side`` grid."""
+    return side * side + 1
+
+
+def candidate_actions(flown: np.ndarray, uav: int, side: int) -> np.ndarray:
+    """The argmax read's candidate joint actions at one crash-window pair, (1 + side^2, N, act_dim): the flown one
+    first, then it with UAV ``uav``'s action replaced by each of ``action_grid(side)``, the others' as flown."""
+    grid = action_grid(side)
+    joint = np.repeat(flown[None], candidate_count(side), axis=0)
+    joint[1:, uav] = grid
+    return joint

@@ -29,6 +29,7 @@ class Schedule:
     demonstration_pulse_prob: float | None = None  # their pulse probability (None: the training's, pulse_prob)
     counterfactual_actions: int = 0  # one-step transitions per flown step with one UAV's action redrawn, not flown
     counterfactual_horizon: int = 1  # steps each such branch lasts, flown on by the training's policy after the first
+    crash_window_branches: int = 0  # after an obstacle crash: its window's candidate actions flown on, this many times
 
     @classmethod
     def from_config(cls, cfg: Mapping) -> Schedule:
@@ -57,4 +58,5 @@ class Schedule:
             demonstration_pulse_prob=train.get("demonstration_pulse_prob", cls.demonstration_pulse_prob),
             counterfactual_actions=train.get("counterfactual_actions", cls.counterfactual_actions),
             counterfactual_horizon=train.get("counterfactual_horizon", cls.counterfactual_horizon),
+            crash_window_branches=train.get("crash_window_branches", cls.crash_window_branches),
         )

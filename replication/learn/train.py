@@ -37,7 +37,14 @@ from replication.contracts import (
 )
 from replication.errors import ConfigError, NonFiniteLoss
 from replication.learn import checkpoint as checkpoint_file
-from replication.learn.counterfactual import counterfactual_steps
+from replication.learn.counterfactual import (
+    CRASH_WINDOW_GRID,
+    CRASH_WINDOW_STEPS,
+    TO_THE_END,
+    branch,
+    candidate_actions,
+    counterfactual_steps,
+)
 from replication.learn.critic_step import critic_step, sample_batch
 from replication.learn.exploration import scripted_episode, uniform_action, with_training_noise
 from replication.learn.imitation import Demonstrations
@@ -145,15 +152,17 @@ class Trainer:
         self.episode_slots: list[int] = []
 
     def _counterfactual_env(self) -> gym.Env | None:
-        """The env counterfactual steps are taken in, or None without them; refused beside the knobs that store a
+        """The env counterfactual steps (and crash-window branches) are taken in, or None without them; refused beside
+        the knobs that store a
         transition by its episode (n-step windows, the realised-return bound), which a step not flown has not."""
-        if not self.schedule.counterfactual_actions:
+        s, p = self.schedule, self.agent.params
+        knob = next((k for k in ("counterfactual_actions", "crash_window_branches") if getattr(s, k)), None)
+        if knob is None:
             return None
-        p = self.agent.params
         if p.n_step > 1 or p.mc_return_bound:
             raise ConfigError(
-                f"train.counterfactual_actions: got {self.schedule.counterfactual_actions} beside sac.n_step "
-                f"{p.n_step} and sac.mc_return_bound {p.mc_return_bound}; expected n_step 1 and no bound with it"
+                f"train.{knob}: got {getattr(s, knob)} beside sac.n_step {p.n_step} and sac.mc_return_bound "
+                f"{p.mc_return_bound}; expected n_step 1 and no bound with it"
             )
         return (self.env_factory or uav_env_factory(self.cfg))()
 
@@ -204,6 +213,23 @@ class Trainer:
             stored = self._stored_reward(step.reward, step.info)
             events = agent_events(step.info)
             self._store(step.obs, step.action, stored, step.next_obs, step.terminated, True, events=events)
+
+    def _store_crash_window_branches(self, env_seed: int, flown: list, visited: list, crashed: np.ndarray) -> None:
+        """``train.crash_window_branches`` C, after an obstacle crash: from each of the last ``CRASH_WINDOW_STEPS``
+        flown states, every candidate of each crashing UAV's own action (``candidate_actions``: the flown one, then a
+        ``CRASH_WINDOW_GRID`` grid, the others' as flown) flown on as training flies to the episode's end, C times,
+        every step into the replay (``counterfactual.branch``); never flown, and no env step counted."""
+        copies = self.schedule.crash_window_branches
+        for t in range(max(0, len(flown) - CRASH_WINDOW_STEPS), len(flown)):
+            for uav in crashed:
+                for first in np.tile(candidate_actions(flown[t], uav, CRASH_WINDOW_GRID), (copies, 1, 1)):
+                    steps = branch(
+                        self.counterfactual_env, env_seed, flown[:t], visited[t], first, TO_THE_END, self._train_action
+                    )
+                    for step in steps:
+                        stored = self._stored_reward(step.reward, step.info)
+                        events = agent_events(step.info)
+                        self._store(step.obs, step.action, stored, step.next_obs, step.terminated, True, events=events)
 
     # ------------------------------------------------------------------ learning
     def _update_round(self, losses: dict[str, list[float]]) -> None:
@@ -271,11 +297,12 @@ class Trainer:
         obs, info = self.env.reset(seed=env_seed)
         kinds = ("critic", "actor", "entropy", "q", "log_prob", "cloned", "bound", "gap", "candidate")
         losses: dict[str, list[float]] = {k: [] for k in kinds}
-        total, steps, actions, at_wall = 0.0, 0, [], []
+        total, steps, actions, visited, at_wall = 0.0, 0, [], [], []
         while True:
             action = self._train_action(obs)
-            if self.counterfactual_env is not None:
+            if self.schedule.counterfactual_actions:
                 self._store_counterfactuals(env_seed, actions, obs, action)
+            visited.append(obs)
             next_obs, reward, terminated, truncated, info = self.env.step(action)
             stored, over = self._stored_reward(reward, info), terminated or truncated
             self._store(obs, action, stored, next_obs, terminated, over, events=agent_events(info))
@@ -292,6 +319,8 @@ class Trainer:
             if terminated or truncated:
                 break
         outcome = _outcome(info, terminated, truncated)
+        if self.schedule.crash_window_branches and outcome == "collision_obstacle":
+            self._store_crash_window_branches(env_seed, actions, visited, np.flatnonzero(info["collided"]))
         self.episode += 1
         self.diagnostic_rows.append(self._diagnostics(losses, np.asarray(actions), np.asarray(at_wall)))
         return {

@@ -104,6 +104,7 @@ UNEXPRESSED = {
     "train.demonstration_pulse_prob": (Schedule, "demonstration_pulse_prob"),
     "train.counterfactual_actions": (Schedule, "counterfactual_actions"),
     "train.counterfactual_horizon": (Schedule, "counterfactual_horizon"),
+    "train.crash_window_branches": (Schedule, "crash_window_branches"),
 }
 
 
