@@ -226,7 +226,7 @@ def test_bad_arguments_are_refused_before_any_work_naming_the_flag(tmp_path, cap
         (["--exact-rollouts", "1"], "--exact-rollouts: got 1, expected 0 (none) or at least 2"),
         (["--window-offset", "-1"], "--window-offset: got -1, expected 0 or more steps"),
         (["--argmax-grid", "1"], "--argmax-grid: got 1, expected 0 (none) or at least 2"),
-        (["--window-branches", "2", "--argmax-grid", "3"], "--window-branches: got 2, expected 0, or copies > 0"),
+        (["--window-branches", "2"], "--window-branches: got 2, expected 0, or copies > 0 beside --argmax-grid"),
     ):
         assert cli.main(["critic-bench", "--quick", "--out", str(tmp_path / "out"), *argv]) == 2
         assert message in capsys.readouterr().err

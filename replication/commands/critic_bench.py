@@ -16,10 +16,10 @@ by what it truly gains (windowed as the others).
 With ``train.counterfactual_actions`` (and ``train.counterfactual_horizon``) in the config, every critic is fitted
 on the counterfactual branches training would store beside each flown step of the training episodes, the behaviour
 flying them on (``replication.checks.critic_bench.counterfactuals``); the references fit the flown steps only.
-``--window-branches C`` (with ``--argmax-grid`` and ``--exact-rollouts``) also fits on every argmax candidate of
-every training crash-window pair flown on to the end C times, and reads the same fits on the training episodes as
-dataset ``NAME_train`` (its exact values on those layouts): does a critic that saw every candidate order them there,
-and does the order carry to the held-out layouts?
+``--window-branches C`` (with ``--argmax-grid``) also fits on every argmax candidate of every training crash-window
+pair flown on to the end C times, and reads the same fits on the training episodes as dataset ``NAME_train`` (scored
+by the exact values on those layouts, of ``--exact-rollouts`` or stored): does a critic that saw every candidate order
+them there, and does the order carry to the held-out layouts?
 
 Rows of an earlier run in ``--out`` with other keys are kept, so designs can be screened one call at a time;
 everything is written at the end, so a failed run leaves the folder as it was.
@@ -87,8 +87,8 @@ def add_parser(subparsers) -> None:
         default=0,
         metavar="C",
         help="also fit on every argmax candidate of every training crash-window pair, flown on to the end C times, and"
-        " read the critics on the training layouts too, as dataset NAME_train (default 0: not; needs --argmax-grid and"
-        " --exact-rollouts)",
+        " read the critics on the training layouts too, as dataset NAME_train (default 0: not; needs --argmax-grid;"
+        " the exact values there come from --exact-rollouts or an earlier call's)",
     )
     p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR")
     p.set_defaults(func=run)
@@ -126,10 +126,10 @@ def _check(args: argparse.Namespace) -> None:
         raise ConfigError(
             f"--argmax-grid: got {args.argmax_grid}, expected 0 (none) or at least 2 (a G x G grid over [-1, 1]^2)"
         )
-    if args.window_branches < 0 or (args.window_branches and not (args.argmax_grid and args.exact_rollouts)):
+    if args.window_branches < 0 or (args.window_branches and not args.argmax_grid):
         raise ConfigError(
             f"--window-branches: got {args.window_branches}, expected 0, or copies > 0 beside --argmax-grid (the"
-            " candidates it flies on) and --exact-rollouts (their values on the training layouts it reads)"
+            " candidates it flies on)"
         )
     if args.window_offset < 0:
         raise ConfigError(f"--window-offset: got {args.window_offset}, expected 0 or more steps before the crash")
