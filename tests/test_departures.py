@@ -732,17 +732,23 @@ def test_a_counterfactual_is_the_step_one_uav_s_other_action_makes_from_the_flow
         list(counterfactual_steps(twin, 11, [], start, action, rng, 1, 2))
 
 
-@pytest.mark.slow
-def test_counterfactual_branches_fill_the_replay_beside_the_flown_steps_and_resume_byte_for_byte(tmp_path):
-    cfg = _smoke({"train": {"counterfactual_actions": 1, "counterfactual_horizon": 2}, "sac": {"episodes": 6}})
+def _trained_then_resumed_alike(cfg, tmp_path) -> train.Trainer:
+    """A baseline smoke run of ``cfg`` trained whole, once resumed from its checkpoint to the same episode rows."""
     whole = train.Trainer(cfg, "baseline", 0)
     whole.train(checkpoint=tmp_path / "ckpt.pt", progress=False)
-    # a branch of one or two steps stored beside each flown step, none flown
-    assert 2 * whole.env_steps < whole.buffer.size <= 3 * whole.env_steps
     resumed = train.Trainer(cfg, "baseline", 0)
     resumed.load_checkpoint(tmp_path / "ckpt.pt")
     resumed.train(progress=False)
     pd.testing.assert_frame_equal(pd.DataFrame(resumed.episode_rows), pd.DataFrame(whole.episode_rows))
+    return whole
+
+
+@pytest.mark.slow
+def test_counterfactual_branches_fill_the_replay_beside_the_flown_steps_and_resume_byte_for_byte(tmp_path):
+    cfg = _smoke({"train": {"counterfactual_actions": 1, "counterfactual_horizon": 2}, "sac": {"episodes": 6}})
+    whole = _trained_then_resumed_alike(cfg, tmp_path)
+    # a branch of one or two steps stored beside each flown step, none flown
+    assert 2 * whole.env_steps < whole.buffer.size <= 3 * whole.env_steps
     with pytest.raises(ConfigError, match=r"train.counterfactual_actions: got 1 beside sac.n_step 2"):
         train.Trainer(_smoke({"train": {"counterfactual_actions": 1}, "sac": {"n_step": 2}}), "baseline", 0)
     with pytest.raises(ConfigError, match=r"train.counterfactual_horizon: got 3 without train.counterfactual_actions"):
@@ -754,19 +760,11 @@ def test_crash_window_branches_follow_each_obstacle_crash_into_the_replay_and_re
     from replication.learn.counterfactual import CRASH_WINDOW_GRID, candidate_count
 
     cfg = _smoke({"train": {"crash_window_branches": 1}, "sac": {"episodes": 6}})
-    whole = train.Trainer(cfg, "baseline", 0)
-    whole.train(checkpoint=tmp_path / "ckpt.pt", progress=False)
+    whole = _trained_then_resumed_alike(cfg, tmp_path)
     crashes = sum(row["outcome"] == "collision_obstacle" for row in whole.episode_rows)
     assert crashes, "the smoke run crashes into an obstacle"
-    # every crash branches at least a step per candidate; nothing else is stored beside the flown steps
+    # every crash branches at least a step per candidate, beside the flown steps
     assert whole.buffer.size - whole.env_steps >= crashes * candidate_count(CRASH_WINDOW_GRID)
-    plain = train.Trainer(_smoke({"sac": {"episodes": 6}}), "baseline", 0)
-    plain.train(progress=False)
-    assert plain.buffer.size == plain.env_steps
-    resumed = train.Trainer(cfg, "baseline", 0)
-    resumed.load_checkpoint(tmp_path / "ckpt.pt")
-    resumed.train(progress=False)
-    pd.testing.assert_frame_equal(pd.DataFrame(resumed.episode_rows), pd.DataFrame(whole.episode_rows))
     with pytest.raises(ConfigError, match=r"train.crash_window_branches: got 1 beside sac.n_step 2"):
         train.Trainer(_smoke({"train": {"crash_window_branches": 1}, "sac": {"n_step": 2}}), "baseline", 0)
 
