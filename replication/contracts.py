@@ -9,6 +9,9 @@ RUNNING = "running"  # the env's outcome while an episode goes on
 OUTCOMES = ("success", "collision_obstacle", "collision_uav", "collision_wall", "timeout")  # how an episode ends
 COLLISIONS = ("collision_obstacle", "collision_uav", "collision_wall")  # collision_wall only with env.lethal_walls
 TERMINAL = ("success", *COLLISIONS)  # outcomes that terminate; a timeout truncates
+# The steps before an obstacle crash, its own included, that the critic bench reads a crash window over and that
+# train.crash_window_branches branches from.
+CRASH_WINDOW_STEPS = 3
 
 # The files of one run directory ({results}/runs/{variant}/seed{seed}/).
 EPISODES_FILE = "episodes.csv"

@@ -21,7 +21,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from scipy import stats as scipy_stats
 
-from replication.learn.counterfactual import CRASH_WINDOW_STEPS
+from replication.contracts import CRASH_WINDOW_STEPS
 from replication.outputs import DPI, FIGURE_RC
 
 SUCCESS, CRASH, OTHER = "success", "obstacle_crash", "other"

@@ -19,9 +19,6 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-CRASH_WINDOW_STEPS = (
-    3  # the steps before an obstacle crash, its own included, that the argmax read and its branches take
-)
 CRASH_WINDOW_GRID = 5  # the side of the grid of a crashing UAV's own actions branched there (the bench's read)
 TO_THE_END = 10**9  # a branch's horizon that only its episode's end cuts short
 

@@ -28,6 +28,7 @@ from tqdm import tqdm
 
 from replication.config import config_hash
 from replication.contracts import (
+    CRASH_WINDOW_STEPS,
     DIAGNOSTICS_FILE,
     EPISODE_COLUMNS,
     EPISODES_FILE,
@@ -39,7 +40,6 @@ from replication.errors import ConfigError, NonFiniteLoss
 from replication.learn import checkpoint as checkpoint_file
 from replication.learn.counterfactual import (
     CRASH_WINDOW_GRID,
-    CRASH_WINDOW_STEPS,
     TO_THE_END,
     branch,
     candidate_actions,
