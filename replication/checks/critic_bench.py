@@ -211,10 +211,7 @@ def _collect(cfg: Mapping, behaviour: Behaviour, split: str, count: int) -> Epis
         rows["steps_to_end"].extend(range(steps - 1, -1, -1))
         ending = metrics.endings(info["outcome"], info["reward_terms"]["completion"] > 0, info["collided"])
         rows["ending"].extend([ending] * steps)
-    arrays = {name: np.asarray(values) for name, values in rows.items()}
-    for name in ("obs", "action", "reward", "next_obs", "next_action", "collided", "reached", "terminated"):
-        arrays[name] = arrays[name].astype(np.float32)
-    return Episodes(**arrays)
+    return _as_episodes(rows)
 
 
 def counterfactuals(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str) -> Episodes | None:
@@ -247,7 +244,7 @@ def _counterfactuals(
                 env, env_seed, past, data.obs[row], data.action[row], rng, count, horizon, policy
             )
             _add_branches(cfg, rows, list(steps), policy, k)
-    return _branch_episodes(rows)
+    return _as_episodes(rows)
 
 
 def window_branches(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: str, copies: int, side: int) -> Episodes:
@@ -268,7 +265,7 @@ def window_branches(cfg: Mapping, behaviour: Behaviour, data: Episodes, split: s
             for first in np.tile(candidate_actions(data.action[row], uav, side), (copies, 1, 1)):
                 steps = counterfactual_branch(env, seeds[k], past, data.obs[row], first, TO_THE_END, policy)
                 _add_branches(cfg, rows, list(steps), policy, k)
-        return _branch_episodes(rows)
+        return _as_episodes(rows)
 
 
 def _add_branches(cfg: Mapping, rows: dict[str, list], steps: list, policy: Callable, episode: int) -> None:
@@ -294,7 +291,8 @@ def _add_branches(cfg: Mapping, rows: dict[str, list], steps: list, policy: Call
             rows[name].append(value)
 
 
-def _branch_episodes(rows: dict[str, list]) -> Episodes:
+def _as_episodes(rows: dict[str, list]) -> Episodes:
+    """Row lists by field name as Episodes, the fields the replay stores in float32."""
     arrays = {name: np.asarray(values) for name, values in rows.items()}
     for name in ("obs", "action", "reward", "next_obs", "next_action", "collided", "reached", "terminated"):
         arrays[name] = arrays[name].astype(np.float32)

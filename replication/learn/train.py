@@ -145,16 +145,17 @@ class Trainer:
         self.demonstration_steps = 0
         # With sac.demonstration_bc (or _conservative): the seeded episodes' observations and scripted clean actions.
         self.demonstrations: Demonstrations | None = None
-        # With train.counterfactual_actions: a second training env, replayed to each flown state (counterfactual.py).
+        # With train.counterfactual_actions or crash_window_branches: a second training env, replayed to each flown
+        # state a branch starts from (counterfactual.py).
         self.counterfactual_env = self._counterfactual_env()
         # With sac.mc_return_bound: the current episode's step rewards and its transitions' slots, until it ends.
         self.episode_rewards: list = []
         self.episode_slots: list[int] = []
 
     def _counterfactual_env(self) -> gym.Env | None:
-        """The env counterfactual steps (and crash-window branches) are taken in, or None without them; refused beside
-        the knobs that store a
-        transition by its episode (n-step windows, the realised-return bound), which a step not flown has not."""
+        """The env counterfactual steps and crash-window branches are taken in, or None without them; refused beside
+        the knobs that store a transition by its episode (n-step windows, the realised-return bound), which a step not
+        flown has not."""
         s, p = self.schedule, self.agent.params
         knob = next((k for k in ("counterfactual_actions", "crash_window_branches") if getattr(s, k)), None)
         if knob is None:
@@ -209,10 +210,7 @@ class Trainer:
             s.counterfactual_horizon,
             self._train_action,
         )
-        for step in steps:
-            stored = self._stored_reward(step.reward, step.info)
-            events = agent_events(step.info)
-            self._store(step.obs, step.action, stored, step.next_obs, step.terminated, True, events=events)
+        self._store_not_flown(steps)
 
     def _store_crash_window_branches(self, env_seed: int, flown: list, visited: list, crashed: np.ndarray) -> None:
         """``train.crash_window_branches`` C, after an obstacle crash: from each of the last ``CRASH_WINDOW_STEPS``
@@ -226,10 +224,15 @@ class Trainer:
                     steps = branch(
                         self.counterfactual_env, env_seed, flown[:t], visited[t], first, TO_THE_END, self._train_action
                     )
-                    for step in steps:
-                        stored = self._stored_reward(step.reward, step.info)
-                        events = agent_events(step.info)
-                        self._store(step.obs, step.action, stored, step.next_obs, step.terminated, True, events=events)
+                    self._store_not_flown(steps)
+
+    def _store_not_flown(self, steps) -> None:
+        """Each step of a counterfactual branch (``counterfactual.Counterfactual``) into the replay as its own one-step
+        transition."""
+        for step in steps:
+            stored = self._stored_reward(step.reward, step.info)
+            events = agent_events(step.info)
+            self._store(step.obs, step.action, stored, step.next_obs, step.terminated, True, events=events)
 
     # ------------------------------------------------------------------ learning
     def _update_round(self, losses: dict[str, list[float]]) -> None:
