@@ -216,6 +216,31 @@ def test_the_bench_fits_with_training_s_critic_step_and_the_behaviour_s_next_act
     assert len(seen) == sizes.updates and "next_action" in seen[0]
 
 
+def test_a_policy_target_design_draws_a_prime_from_the_policy_that_flew_the_data_with_its_entropy_term(monkeypatch):
+    """policy_target: the target as SAC's critic step takes it (a' ~ pi(o'), alpha log pi in), the data held fixed."""
+    cfg = config.scenario_config(config.load(["config.yaml"]), "competent")
+    policy = critic_bench._agent(cfg, "baseline", "sac", critic_bench.QUICK, (3, 31, 2), 1)
+    data = critic_bench.collect(cfg, critic_bench.trained_policy(cfg, policy), "train", 2)
+    fields, drawn = [], []
+    real_step, real_sample = critic_step_module.critic_step, policy.actor.sample
+
+    def stepping(agent, buffer, rng, *rest):
+        fields.append(buffer.fields)
+        return real_step(agent, buffer, rng, *rest)
+
+    def sampling(obs):
+        drawn.append(len(obs))
+        return real_sample(obs)
+
+    monkeypatch.setattr(critic_bench, "critic_step", stepping)
+    monkeypatch.setattr(policy.actor, "sample", sampling)
+    agent, _ = critic_bench.fit_td(cfg, "attention", "sac+policy_target", data, data, critic_bench.QUICK, policy=policy)
+    assert "next_action" not in fields[0], "the recorded next action is not in the batch"
+    assert len(drawn) == critic_bench.QUICK.updates and agent.actor is policy.actor and agent.alpha == policy.alpha
+    with pytest.raises(config.ConfigError, match="policy_target needs a dataset flown by a trained policy"):
+        critic_bench.fit_td(cfg, "baseline", "sac+policy_target", data, data, critic_bench.QUICK)
+
+
 def test_bad_arguments_are_refused_before_any_work_naming_the_flag(tmp_path, capsys):
     for argv, message in (
         (["--designs", "sac,nope"], "--designs: got 'nope'"),
@@ -227,6 +252,7 @@ def test_bad_arguments_are_refused_before_any_work_naming_the_flag(tmp_path, cap
         (["--window-offset", "-1"], "--window-offset: got -1, expected 0 or more steps"),
         (["--argmax-grid", "1"], "--argmax-grid: got 1, expected 0 (none) or at least 2"),
         (["--window-branches", "2"], "--window-branches: got 2, expected 0, or copies > 0 beside --argmax-grid"),
+        (["--designs", "sac+policy_target"], "expected --datasets policy alone, got mix"),
     ):
         assert cli.main(["critic-bench", "--quick", "--out", str(tmp_path / "out"), *argv]) == 2
         assert message in capsys.readouterr().err
@@ -333,7 +359,7 @@ def test_window_branches_fly_every_argmax_candidate_of_each_crash_window_on_and_
     np.testing.assert_array_equal(branches.next_action[:-1][flies_on], branches.action[1:][flies_on])
     assert np.isneginf(branches.returns).all()
     args = argparse.Namespace(datasets=["mix"], policy_name="policy", data_sizes=[], window_branches=1, argmax_grid=3)
-    datasets, _, branched, splits = command._datasets(args, cfg, critic_bench.QUICK)
+    datasets, _, branched, splits, _ = command._datasets(args, cfg, critic_bench.QUICK)
     assert splits == {"mix": "heldout", "mix_train": "train"}
     train, read = datasets["mix_train"]
     assert read.count == critic_bench.QUICK.train_episodes and np.array_equal(read.obs, datasets["mix"][0].obs)

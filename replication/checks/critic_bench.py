@@ -53,7 +53,11 @@ DESIGNS: dict[str, dict] = {
     "wide": {"hidden_sizes": [512, 512]},
     "droq": {"critic_dropout": 0.01, "critic_layer_norm": True},  # DroQ's critic (Hiraoka et al. 2022)
     "redq": {"critic_ensemble": 10},  # REDQ's ensemble (Chen et al. 2021): 10 critics, the target's min over 2
+    # Not a sac knob: the target as SAC's critic step takes it, a' ~ pi(o') of the policy that flew the dataset with
+    # its entropy term (fit_td), in place of the recorded next action; datasets flown by a trained policy only.
+    "policy_target": {},
 }
+POLICY_TARGET = "policy_target"
 REFERENCES = ("monte_carlo", "classifier")  # fits that are not SAC's: what the critic's inputs allow
 # What ``read_pairs`` reads off a critic (or the classifier) in the crash windows: the detour, the slope and its
 # agreement with the exact one, the argmax over candidate actions; one row a critic
@@ -299,8 +303,9 @@ def _as_episodes(rows: dict[str, list]) -> Episodes:
     return Episodes(**arrays)
 
 
-def _buffer(data: Episodes, params: SACParams) -> ReplayBuffer:
-    """A replay holding ``data`` as training's replay holds it, plus the behaviour's next actions."""
+def _buffer(data: Episodes, params: SACParams, next_action: bool = True) -> ReplayBuffer:
+    """A replay holding ``data`` as training's replay holds it, plus the behaviour's next actions (unless told not
+    to: then the target draws a' from the agent's actor, as in training)."""
     _, n, obs_dim = data.obs.shape
     buffer = ReplayBuffer(
         len(data.obs),
@@ -310,7 +315,7 @@ def _buffer(data: Episodes, params: SACParams) -> ReplayBuffer:
         per_agent_reward=data.reward.ndim == 2,
         with_collided=params.collision_critic != "none",
         with_reached=params.completion_critic != "none",
-        with_next_action=True,
+        with_next_action=next_action,
     )
     for t in range(len(data.obs)):
         buffer.add(
@@ -321,7 +326,7 @@ def _buffer(data: Episodes, params: SACParams) -> ReplayBuffer:
             bool(data.terminated[t]),
             collided=data.collided[t],
             reached=data.reached[t],
-            next_action=data.next_action[t],
+            next_action=data.next_action[t] if next_action else None,
         )
     return buffer
 
@@ -357,11 +362,17 @@ def fit_td(
     sizes: Sizes,
     seed: int = 0,
     counterfactual: Episodes | None = None,
+    policy: SAC | None = None,
 ) -> tuple[SAC, list[dict]]:
     """The critic fitted by SAC's own critic step, ``sizes.updates`` times, on ``train`` and the ``counterfactual``
-    transitions beside it (``counterfactuals``); the AUC curve against updates, measured on ``train``'s flown ones."""
+    transitions beside it (``counterfactuals``); the AUC curve against updates, measured on ``train``'s flown ones.
+    A design with ``policy_target`` evaluates ``policy`` (the trained agent that flew ``train``) as SAC's target does:
+    a' ~ pi(o') with its entropy term, in place of the recorded next action."""
     agent = _agent(cfg, variant, design, sizes, train.obs.shape[1:] + train.action.shape[2:], seed)
-    buffer = _buffer(train.joined(counterfactual), agent.params)
+    sampled = POLICY_TARGET in design.split("+")
+    if sampled:
+        _evaluate(agent, policy, design)
+    buffer = _buffer(train.joined(counterfactual), agent.params, next_action=not sampled)
     rng = np.random.default_rng(derive_seed(seed, "critic_bench_batches"))
     curve = []
     for update in range(1, sizes.updates + 1):
@@ -372,6 +383,21 @@ def fit_td(
                 scores = metrics.measure(predict(agent, data), data)
                 curve.append({"split": split, "updates": update, **scores})
     return agent, curve
+
+
+def _evaluate(agent: SAC, policy: SAC | None, design: str) -> None:
+    """Point ``agent``'s target at ``policy``: its actor draws a' and its alpha weighs the entropy term (the critic step
+    never steps the actor); ConfigError where the dataset was not flown by a trained policy."""
+    if policy is None:
+        raise ConfigError(
+            f"--designs: got {design!r}, whose {POLICY_TARGET} needs a dataset flown by a trained policy"
+            " (--datasets policy), not a controller"
+        )
+    agent.actor, agent.learns_alpha = policy.actor, policy.learns_alpha
+    if policy.learns_alpha:
+        agent.log_alpha = policy.log_alpha.detach()
+    else:
+        agent.params = dataclasses.replace(agent.params, alpha=policy.params.alpha)
 
 
 def fit_monte_carlo(cfg: Mapping, variant: str, train: Episodes, sizes: Sizes, seed: int = 0) -> SAC:
@@ -801,6 +827,7 @@ def run(
     grid: int = 0,
     exact_values: Mapping[str, np.ndarray] = {},
     counterfactual: Mapping[str, Episodes] = {},
+    policies: Mapping[str, SAC] = {},
 ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """Every (critic, design, dataset) fitted and measured, with the references unless told not to; returns
     (summary, AUC against updates, held-out AUC against data, the held-out reads of each fitted critic and of the
@@ -811,7 +838,8 @@ def run(
     is also compared with it; the detour and the slopes are read in the crash window ``window_offset`` steps early,
     and with a ``grid`` side each critic's argmax over ``candidate_actions`` too, scored by ``exact_values`` (a
     dataset's ``exact_candidates``) where given. A dataset's ``counterfactual`` transitions (``counterfactuals``, of
-    its training pool) are fitted on beside the episodes they branch from; the references fit the flown ones only."""
+    its training pool) are fitted on beside the episodes they branch from; the references fit the flown ones only.
+    ``policies``: the trained agent that flew each such dataset, for the designs with ``policy_target``."""
     summary, by_updates, by_data, detours = [], [], [], []
     once = dataclasses.replace(sizes, curve_every=sizes.updates)
     for dataset, (pool, heldout) in datasets.items():
@@ -822,7 +850,8 @@ def run(
                 key = {"critic": variant, "design": design, "dataset": dataset}
                 started = time.perf_counter()
                 branched = _branched(counterfactual.get(dataset), sizes.train_episodes)
-                agent, curve = fit_td(cfg, variant, design, train, heldout, sizes, counterfactual=branched)
+                fit = functools.partial(fit_td, cfg, variant, design, policy=policies.get(dataset))
+                agent, curve = fit(train, heldout, sizes, counterfactual=branched)
                 seconds = time.perf_counter() - started
                 summary += _rows(key, _at_end(curve), train.count, sizes.updates, seconds)
                 reads = _read_args(dataset, exact_gradients, window_offset, grid, exact_values)
@@ -833,7 +862,7 @@ def run(
                 for episodes in data_sizes:
                     subset = pool.first(episodes)
                     branched = _branched(counterfactual.get(dataset), episodes)
-                    _, points = fit_td(cfg, variant, design, subset, heldout, once, counterfactual=branched)
+                    _, points = fit(subset, heldout, once, counterfactual=branched)
                     by_data.append({**key, "episodes": subset.count, **_at_end(points)["heldout"]})
             if references:
                 summary += _monte_carlo_rows(cfg, variant, dataset, splits, sizes)

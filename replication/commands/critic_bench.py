@@ -19,7 +19,9 @@ flying them on (``replication.checks.critic_bench.counterfactuals``); the refere
 ``--window-branches C`` (with ``--argmax-grid``) also fits on every argmax candidate of every training crash-window
 pair flown on to the end C times, and reads the same fits on the training episodes as dataset ``NAME_train`` (scored
 by the exact values on those layouts, of ``--exact-rollouts`` or stored): does a critic that saw every candidate order
-them there, and does the order carry to the held-out layouts?
+them there, and does the order carry to the held-out layouts? A design with ``policy_target`` (``--datasets policy``)
+fits the target as SAC's critic step takes it, a' drawn from that policy with its entropy term, in place of the
+recorded next action: policy evaluation of the policy itself, as in training, with the data held fixed.
 
 Rows of an earlier run in ``--out`` with other keys are kept, so designs can be screened one call at a time;
 everything is written at the end, so a failed run leaves the folder as it was.
@@ -28,6 +30,7 @@ everything is written at the end, so a failed run leaves the folder as it was.
 from __future__ import annotations
 
 import argparse
+from typing import NamedTuple
 
 DEFAULT_OUT = "figures/critic_bench"
 DATASETS = ("mix", "policy")
@@ -96,7 +99,7 @@ def add_parser(subparsers) -> None:
 
 def _check(args: argparse.Namespace) -> None:
     """Every argument checked before any work: ConfigError naming the flag, the value and what was expected."""
-    from replication.checks.critic_bench import design_overlay
+    from replication.checks.critic_bench import POLICY_TARGET, design_overlay
     from replication.errors import ConfigError
     from replication.variants import VARIANTS
 
@@ -110,6 +113,12 @@ def _check(args: argparse.Namespace) -> None:
             raise ConfigError(f"--datasets: got {dataset!r}, expected one of {', '.join(DATASETS)}")
     if "policy" in args.datasets and not args.policy_model:
         raise ConfigError("--datasets: got 'policy', which needs --policy-model (a trained run's model.pt)")
+    sampled = [design for design in args.designs if POLICY_TARGET in design.split("+")]
+    if sampled and args.datasets != ["policy"]:
+        raise ConfigError(
+            f"--designs: got {sampled[0]!r}, whose {POLICY_TARGET} draws a' from the policy that flew the data:"
+            f" expected --datasets policy alone, got {','.join(args.datasets)}"
+        )
     for token in args.trained_critic:
         name, _, model = token.partition(":")
         if not name or not model:
@@ -184,24 +193,35 @@ def _merged(path, new, keys: list[str], columns: list[str]):
     return pd.concat([old[(kept["_merge"] == "left_only").to_numpy()], new[columns]], ignore_index=True)
 
 
-def _datasets(args: argparse.Namespace, cfg, sizes) -> tuple[dict, dict, dict, dict]:
-    """({name: (training episodes, held-out episodes)}, {name: the behaviour that flew them}, {name: the transitions
-    not flown beside its training episodes: ``train.counterfactual_actions``' and ``--window-branches``'}, {name: the
-    split its read episodes were flown on}) of every dataset; with ``--window-branches``, each dataset also as
-    NAME_train, read on its own training episodes."""
+class Flown(NamedTuple):
+    """What the bench's behaviours flew, by dataset name: (training episodes, held-out episodes); the behaviour; the
+    transitions not flown beside its training episodes (``train.counterfactual_actions``' and ``--window-branches``');
+    the split its read episodes were flown on; the trained agent that flew it, for ``policy_target`` designs."""
+
+    datasets: dict
+    behaviours: dict
+    branched: dict
+    splits: dict
+    policies: dict
+
+
+def _datasets(args: argparse.Namespace, cfg, sizes) -> Flown:
+    """Every dataset flown; with ``--window-branches``, each also as NAME_train, read on its own training episodes."""
     from replication.checks import critic_bench
     from replication.learn.model import load_model
 
     flown = max([sizes.train_episodes, *args.data_sizes])
-    datasets, behaviours, branched, splits = {}, {}, {}, {}
+    policy = load_model(args.policy_model) if "policy" in args.datasets else None
+    found = Flown({}, {}, {}, {}, {})
+    datasets, behaviours, branched, splits, policies = found
     for dataset in args.datasets:
-        splits[args.policy_name if dataset == "policy" else dataset] = "heldout"
+        name = args.policy_name if dataset == "policy" else dataset
+        splits[name] = "heldout"
         if dataset == "mix":
             behaviour = critic_bench.controller_mix(cfg)
         else:
-            behaviour = critic_bench.trained_policy(cfg, load_model(args.policy_model))
+            behaviour, policies[name] = critic_bench.trained_policy(cfg, policy), policy
         train = critic_bench.collect(cfg, behaviour, "train", flown)
-        name = args.policy_name if dataset == "policy" else dataset
         datasets[name] = (train, critic_bench.collect(cfg, behaviour, "heldout", sizes.heldout_episodes))
         behaviours[name] = behaviour
         print(f"{dataset}: {train.count} training episodes ({len(train.obs)} transitions) flown")
@@ -222,7 +242,9 @@ def _datasets(args: argparse.Namespace, cfg, sizes) -> tuple[dict, dict, dict, d
                 branched[name],
             )
             splits[own] = "train"
-    return datasets, behaviours, branched, splits
+            if name in policies:
+                policies[own] = policy
+    return found
 
 
 def _exact_rows(cfg, behaviour, name: str, heldout, rollouts: int, offset: int, grid: int, split: str):
@@ -453,7 +475,7 @@ def run(args: argparse.Namespace) -> int:
     cfg = config.scenario_config(main, args.scenario)
     sizes = _sizes(args)
     torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
-    datasets, behaviours, branched, splits = _datasets(args, cfg, sizes)
+    datasets, behaviours, branched, splits, policies = _datasets(args, cfg, sizes)
     rollouts, offset, grid, out = args.exact_rollouts, args.window_offset, args.argmax_grid, Path(args.out)
     exact, gradients, values = _exact_references(cfg, datasets, behaviours, splits, rollouts, offset, grid, out)
     summary, by_updates, by_data, fitted_detours = critic_bench.run(
@@ -469,6 +491,7 @@ def run(args: argparse.Namespace) -> int:
         grid=grid,
         exact_values=values,
         counterfactual=branched,
+        policies=policies,
     )
     named = [token.partition(":") for token in args.trained_critic]
     trained = [
