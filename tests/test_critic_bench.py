@@ -16,7 +16,8 @@ from replication.analysis import critic_bench as metrics
 from replication.checks import critic_bench
 from replication.learn import counterfactual
 from replication.learn import critic_step as critic_step_module
-from replication.learn.train import eval_env_seeds, uav_env_factory
+from replication.learn.schedule import Schedule
+from replication.learn.train import demonstration_steps, eval_env_seeds, uav_env_factory
 
 
 @pytest.fixture(scope="module")
@@ -239,6 +240,37 @@ def test_a_policy_target_design_draws_a_prime_from_the_policy_that_flew_the_data
     assert len(drawn) == critic_bench.QUICK.updates and agent.actor is policy.actor and agent.alpha == policy.alpha
     with pytest.raises(config.ConfigError, match="policy_target needs a dataset flown by a trained policy"):
         critic_bench.fit_td(cfg, "baseline", "sac+policy_target", data, data, critic_bench.QUICK)
+
+
+def test_a_demonstrations_design_fits_the_scripted_episodes_a_run_seeds_and_its_conservative_gap(monkeypatch):
+    """demonstrations: the critic step of a run that seeds its replay (train.demonstrations) and, with
+    sac.demonstration_conservative, draws the gap's batch from their states: the same episodes as the run's."""
+    base = config.scenario_config(config.load(["config.yaml"]), "competent")
+    cfg = config.deep_merge(base, {"train": {"demonstrations": 2}, "sac": {"demonstration_conservative": 1.0}})
+    policy = critic_bench._agent(cfg, "baseline", "sac", critic_bench.QUICK, (3, 31, 2), 1)
+    data = critic_bench.collect(cfg, critic_bench.trained_policy(cfg, policy), "train", 2)
+    shown, states = critic_bench.demonstrated(cfg, policy.params, "policy_target+demonstrations")
+    env = uav_env_factory(cfg)()
+    steps = list(demonstration_steps(cfg, Schedule.from_config(cfg), 0, env))
+    assert np.array_equal(shown.obs, np.stack([s.obs for s in steps])) and shown.count == 2
+    assert np.array_equal(states.actions, np.stack([s.label for s in steps])), "the gap's labels: the clean actions"
+    seen = []
+    real = critic_step_module.critic_step
+
+    def stepping(agent, buffer, rng, apart=None, draw=None):
+        seen.append((buffer.size, draw))
+        return real(agent, buffer, rng, apart, draw)
+
+    monkeypatch.setattr(critic_bench, "critic_step", stepping)
+    design = "policy_target+demonstrations"
+    critic_bench.fit_td(cfg, "baseline", design, data, data, critic_bench.QUICK, policy=policy)
+    assert seen[0][0] == len(data.obs) + len(steps) and seen[0][1] is not None
+    for overlay, message in (
+        ({"train": {"demonstrations": 0}}, "needs train.demonstrations > 0"),
+        ({}, "expected policy_target beside demonstrations"),
+    ):
+        with pytest.raises(config.ConfigError, match=message):
+            critic_bench.check_design(config.deep_merge(cfg, overlay), "demonstrations" if not overlay else design)
 
 
 def test_bad_arguments_are_refused_before_any_work_naming_the_flag(tmp_path, capsys):

@@ -27,13 +27,20 @@ from replication.config import deep_merge
 from replication.errors import ConfigError
 from replication.learn.counterfactual import TO_THE_END, candidate_actions, candidate_count, counterfactual_steps
 from replication.learn.counterfactual import branch as counterfactual_branch
-from replication.learn.critic_step import critic_step
+from replication.learn.critic_step import critic_step, demonstration_batch
 from replication.learn.exploration import with_training_noise
+from replication.learn.imitation import Demonstrations
 from replication.learn.replay import ReplayBuffer, realised_returns
 from replication.learn.sac import SAC, SACParams
 from replication.learn.schedule import Schedule
 from replication.learn.seeding import derive_seed
-from replication.learn.train import agent_events, critic_design_inputs, eval_env_seeds, uav_env_factory
+from replication.learn.train import (
+    agent_events,
+    critic_design_inputs,
+    demonstration_steps,
+    eval_env_seeds,
+    uav_env_factory,
+)
 from replication.world import controllers
 
 # Each design is one named knob overlay of the sac section (its one home: SACParams); "a+b" combines designs.
@@ -56,8 +63,11 @@ DESIGNS: dict[str, dict] = {
     # Not a sac knob: the target as SAC's critic step takes it, a' ~ pi(o') of the policy that flew the dataset with
     # its entropy term (fit_td), in place of the recorded next action; datasets flown by a trained policy only.
     "policy_target": {},
+    # Not a sac knob either: the config's train.demonstrations scripted episodes fitted on beside the data, and with
+    # sac.demonstration_conservative the conservative gap on their states, as a run's critic step has them (fit_td).
+    "demonstrations": {},
 }
-POLICY_TARGET = "policy_target"
+POLICY_TARGET, DEMONSTRATIONS = "policy_target", "demonstrations"
 REFERENCES = ("monte_carlo", "classifier")  # fits that are not SAC's: what the critic's inputs allow
 # What ``read_pairs`` reads off a critic (or the classifier) in the crash windows: the detour, the slope and its
 # agreement with the exact one, the argmax over candidate actions; one row a critic
@@ -367,22 +377,92 @@ def fit_td(
     """The critic fitted by SAC's own critic step, ``sizes.updates`` times, on ``train`` and the ``counterfactual``
     transitions beside it (``counterfactuals``); the AUC curve against updates, measured on ``train``'s flown ones.
     A design with ``policy_target`` evaluates ``policy`` (the trained agent that flew ``train``) as SAC's target does:
-    a' ~ pi(o') with its entropy term, in place of the recorded next action."""
+    a' ~ pi(o') with its entropy term, in place of the recorded next action; one with ``demonstrations`` fits the
+    config's scripted demonstrations beside the data (``demonstrated``), as a run's replay holds them."""
     agent = _agent(cfg, variant, design, sizes, train.obs.shape[1:] + train.action.shape[2:], seed)
-    sampled = POLICY_TARGET in design.split("+")
+    parts = design.split("+")
+    sampled = POLICY_TARGET in parts
     if sampled:
         _evaluate(agent, policy, design)
-    buffer = _buffer(train.joined(counterfactual), agent.params, next_action=not sampled)
+    fitted, apart, gap = train.joined(counterfactual), None, None
+    if DEMONSTRATIONS in parts:
+        shown, states = demonstrated(cfg, agent.params, design)
+        if agent.params.demonstration_share:  # RLPD: their own buffer, a set share of each batch
+            apart = _buffer(shown, agent.params, next_action=not sampled)
+        else:
+            fitted = fitted.joined(shown)
+        gap = states
+    buffer = _buffer(fitted, agent.params, next_action=not sampled)
     rng = np.random.default_rng(derive_seed(seed, "critic_bench_batches"))
+    draw = None if gap is None else functools.partial(demonstration_batch, gap, rng, agent.params.batch_size)
     curve = []
     for update in range(1, sizes.updates + 1):
-        critic_step(agent, buffer, rng)
+        critic_step(agent, buffer, rng, apart, draw)
         agent.update_target()
         if update % sizes.curve_every == 0 or update == sizes.updates:
             for split, data in (("train", train), ("heldout", heldout)):
                 scores = metrics.measure(predict(agent, data), data)
                 curve.append({"split": split, "updates": update, **scores})
     return agent, curve
+
+
+def check_design(cfg: Mapping, design: str) -> None:
+    """ConfigError naming ``design`` where the config cannot fit it: ``demonstrations`` without
+    ``train.demonstrations``, or with ``sac.demonstration_conservative`` but no ``policy_target`` (the gap compares
+    the scripted actions with the policy's, and the bench's own actor is untrained)."""
+    parts = design.split("+")
+    if DEMONSTRATIONS not in parts:
+        return
+    if not Schedule.from_config(cfg).demonstrations:
+        raise ConfigError(
+            f"--designs: got {design!r}, whose {DEMONSTRATIONS} needs train.demonstrations > 0 in the config"
+            " (a --scenario that seeds them)"
+        )
+    conservative = SACParams.from_config(deep_merge(cfg["sac"], design_overlay(design))).demonstration_conservative
+    if conservative and POLICY_TARGET not in parts:
+        raise ConfigError(
+            f"--designs: got {design!r}: the config's sac.demonstration_conservative compares the scripted actions with"
+            f" the policy's, expected {POLICY_TARGET} beside {DEMONSTRATIONS}"
+        )
+
+
+def demonstrated(cfg: Mapping, params: SACParams, design: str, seed: int = 0) -> tuple[Episodes, Demonstrations | None]:
+    """The ``train.demonstrations`` scripted episodes a run of ``seed`` seeds its replay with
+    (``learn.train.demonstration_steps``), as rows to fit on (returns unknown; a' the next action flown, the clean
+    scripted action where an episode ends), and with ``sac.demonstration_conservative`` their states and clean actions
+    for the conservative gap; ConfigError where the config seeds none, or where the gap would compare the scripted
+    actions with an untrained actor's (the gap needs ``policy_target``)."""
+    check_design(cfg, design)
+    schedule = Schedule.from_config(cfg)
+    env = uav_env_factory(cfg)()
+    expert = controllers.scripted(env.params)
+    steps = list(demonstration_steps(cfg, schedule, seed, env))
+    rows: dict[str, list] = {f.name: [] for f in dataclasses.fields(Episodes)}
+    per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
+    episode = 0
+    for j, step in enumerate(steps):
+        over = step.terminated or step.truncated
+        n_uavs = step.obs.shape[0]
+        for name, value in (
+            ("obs", step.obs),
+            ("action", step.action),
+            ("reward", step.info["agent_rewards"] if per_agent else step.reward),
+            ("next_obs", step.next_obs),
+            ("next_action", expert(step.next_obs) if over else steps[j + 1].action),
+            ("terminated", float(step.terminated)),
+            *((name, flags.astype(np.float32)) for name, flags in agent_events(step.info).items()),
+            ("returns", np.full(n_uavs, -np.inf, dtype=np.float32)),
+            ("episode", episode),
+            ("steps_to_end", -1),
+            ("ending", [metrics.OTHER] * n_uavs),
+        ):
+            rows[name].append(value)
+        episode += over
+    states = None
+    if params.demonstration_conservative:
+        labels = np.stack([step.label for step in steps]).astype(np.float32)
+        states = Demonstrations(np.stack([step.obs for step in steps]).astype(np.float32), labels, episode)
+    return _as_episodes(rows), states
 
 
 def _evaluate(agent: SAC, policy: SAC | None, design: str) -> None:

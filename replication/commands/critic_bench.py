@@ -21,7 +21,10 @@ pair flown on to the end C times, and reads the same fits on the training episod
 by the exact values on those layouts, of ``--exact-rollouts`` or stored): does a critic that saw every candidate order
 them there, and does the order carry to the held-out layouts? A design with ``policy_target`` (``--datasets policy``)
 fits the target as SAC's critic step takes it, a' drawn from that policy with its entropy term, in place of the
-recorded next action: policy evaluation of the policy itself, as in training, with the data held fixed.
+recorded next action: policy evaluation of the policy itself, as in training, with the data held fixed. One with
+``demonstrations`` (a ``--scenario`` with ``train.demonstrations``) fits the scripted episodes such a run seeds its
+replay with beside the data, and with the scenario's ``sac.demonstration_conservative`` the conservative gap on their
+states (the gap needs ``policy_target``): the critic step of that run, not of the competent one.
 
 Rows of an earlier run in ``--out`` with other keys are kept, so designs can be screened one call at a time;
 everything is written at the end, so a failed run leaves the folder as it was.
@@ -473,6 +476,8 @@ def run(args: argparse.Namespace) -> int:
     _check(args)
     main = config.load(args.config or ["config.yaml"])
     cfg = config.scenario_config(main, args.scenario)
+    for design in args.designs:  # what the scenario's config cannot fit is refused before any flight
+        critic_bench.check_design(cfg, design)
     sizes = _sizes(args)
     torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
     datasets, behaviours, branched, splits, policies = _datasets(args, cfg, sizes)

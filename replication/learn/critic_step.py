@@ -8,6 +8,7 @@ from collections.abc import Callable
 import numpy as np
 import torch
 
+from replication.learn.imitation import Demonstrations
 from replication.learn.replay import ReplayBuffer
 from replication.learn.sac import SAC, SACParams
 
@@ -29,6 +30,15 @@ def sample_batch(
     online = buffer.sample(rng, size - from_demonstrations, share)
     demonstrated = demonstration_buffer.sample(rng, from_demonstrations)
     return {f: torch.cat(pair) for f, pair in zip(buffer.fields, zip(online, demonstrated, strict=True), strict=True)}
+
+
+def demonstration_batch(
+    demonstrations: Demonstrations, rng: np.random.Generator, size: int
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """A uniform batch of ``size`` demonstrated (observations, scripted clean actions): the conservative gap's (and
+    the actor's cloning term's) draw."""
+    idx = rng.integers(0, len(demonstrations.obs), size=size)
+    return torch.from_numpy(demonstrations.obs[idx]), torch.from_numpy(demonstrations.actions[idx])
 
 
 def critic_step(

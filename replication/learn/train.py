@@ -17,7 +17,7 @@ import math
 import os
 import sys
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 
 import gymnasium as gym
@@ -45,8 +45,8 @@ from replication.learn.counterfactual import (
     candidate_actions,
     counterfactual_steps,
 )
-from replication.learn.critic_step import critic_step, sample_batch
-from replication.learn.exploration import scripted_episode, uniform_action, with_training_noise
+from replication.learn.critic_step import critic_step, demonstration_batch, sample_batch
+from replication.learn.exploration import ScriptedStep, scripted_episode, uniform_action, with_training_noise
 from replication.learn.imitation import Demonstrations
 from replication.learn.model import save_model
 from replication.learn.replay import NStepWindow, ReplayBuffer, realised_returns
@@ -100,6 +100,20 @@ def _outcome(info: Mapping, terminated: bool, truncated: bool) -> str:
 
 def _mean_or_nan(values: list[float]) -> float:
     return float(np.mean(values)) if values else math.nan
+
+
+def demonstration_steps(cfg: Mapping, schedule: Schedule, seed: int, env) -> Iterator[ScriptedStep]:
+    """The ``train.demonstrations`` scripted episodes a run of ``seed`` seeds its replay with, step by step: the
+    scripted controller flown with the training's pulse and noise (or ``train.demonstration_pulse_prob``'s pulses),
+    each on its own layout (what ``Trainer.seed_replay`` stores, and the critic bench fits beside its data)."""
+    expert = controllers.scripted(env.params)
+    bias = np.asarray(cfg["exploration"]["action_bias"], dtype=np.float32)
+    rng = np.random.default_rng(derive_seed(seed, DEMONSTRATION_PURPOSE))
+    exploration = cfg["exploration"]
+    if schedule.demonstration_pulse_prob is not None:
+        exploration = {**exploration, "pulse_prob": schedule.demonstration_pulse_prob}
+    for k in range(schedule.demonstrations):
+        yield from scripted_episode(env, expert, derive_seed(seed, DEMONSTRATION_PURPOSE, k), rng, exploration, bias)
 
 
 class Trainer:
@@ -275,8 +289,7 @@ class Trainer:
         without demonstrations."""
         if self.demonstrations is None:
             return None
-        idx = self.rng.integers(0, len(self.demonstrations.obs), size=self.agent.params.batch_size)
-        return torch.from_numpy(self.demonstrations.obs[idx]), torch.from_numpy(self.demonstrations.actions[idx])
+        return demonstration_batch(self.demonstrations, self.rng, self.agent.params.batch_size)
 
     def _guard(self, which: str, loss: float) -> None:
         if not math.isfinite(loss):
@@ -354,31 +367,23 @@ class Trainer:
         with the controller's clean action there (the label, as the imitation reference's), for the actor's
         behaviour-cloning term (or the critic's conservative gap)."""
         env = (self.env_factory or uav_env_factory(self.cfg))()
-        expert = controllers.scripted(env.params)
-        bias = np.asarray(self.cfg["exploration"]["action_bias"], dtype=np.float32)
-        rng = np.random.default_rng(derive_seed(self.seed, DEMONSTRATION_PURPOSE))
-        exploration = self.cfg["exploration"]
-        if self.schedule.demonstration_pulse_prob is not None:
-            exploration = {**exploration, "pulse_prob": self.schedule.demonstration_pulse_prob}
         seen, labels = [], []
-        for k in range(self.schedule.demonstrations):
-            layout = derive_seed(self.seed, DEMONSTRATION_PURPOSE, k)
-            for step in scripted_episode(env, expert, layout, rng, exploration, bias):
-                seen.append(step.obs)
-                labels.append(step.label)
-                over = step.terminated or step.truncated
-                reward = self._stored_reward(step.reward, step.info)
-                self._store(
-                    step.obs,
-                    step.action,
-                    reward,
-                    step.next_obs,
-                    step.terminated,
-                    over,
-                    self.demonstration_buffer,
-                    agent_events(step.info),
-                )
-                self.demonstration_steps += 1
+        for step in demonstration_steps(self.cfg, self.schedule, self.seed, env):
+            seen.append(step.obs)
+            labels.append(step.label)
+            over = step.terminated or step.truncated
+            reward = self._stored_reward(step.reward, step.info)
+            self._store(
+                step.obs,
+                step.action,
+                reward,
+                step.next_obs,
+                step.terminated,
+                over,
+                self.demonstration_buffer,
+                agent_events(step.info),
+            )
+            self.demonstration_steps += 1
         if self.agent.params.demonstration_bc or self.agent.params.demonstration_conservative:
             self.demonstrations = Demonstrations(np.stack(seen), np.stack(labels), self.schedule.demonstrations)
 
