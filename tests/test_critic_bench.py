@@ -329,6 +329,7 @@ def test_a_trained_critic_is_measured_on_the_episodes_its_own_policy_flies(tmp_p
     from replication.learn.sac import SAC, SACParams
 
     model = tmp_path / "model.pt"
+    torch.manual_seed(0)  # an untrained policy whose held-out flights both crash and arrive (unseeded, some do not)
     save_model(model, SAC("baseline", 3, 31, 2, SACParams(hidden_sizes=(16, 16))), "0" * 16)
     argv = ["critic-bench", "--quick", "--variants", "baseline", "--datasets", "policy", "--policy-model", str(model)]
     argv += ["--trained-critic", f"trained_sac:{model}", "--no-references", "--out", str(tmp_path / "out")]
@@ -361,9 +362,12 @@ def test_with_counterfactual_actions_the_bench_fits_the_steps_not_flown_beside_t
     assert bool(terminated) == bool(branched.terminated[last])
     sizes = []
     real = critic_step_module.critic_step
-    monkeypatch.setattr(
-        critic_bench, "critic_step", lambda agent, buffer, rng: sizes.append(buffer.size) or real(agent, buffer, rng)
-    )
+
+    def counting(agent, buffer, rng, *rest):
+        sizes.append(buffer.size)
+        return real(agent, buffer, rng, *rest)
+
+    monkeypatch.setattr(critic_bench, "critic_step", counting)
     critic_bench.fit_td(cfg, "baseline", "sac", data, data, critic_bench.QUICK, counterfactual=branched)
     assert sizes[0] == 2 * len(data.obs)
 
