@@ -288,21 +288,27 @@ def _add_branches(cfg: Mapping, rows: dict[str, list], steps: list, policy: Call
     per_agent = cfg["sac"]["reward_assignment"] == "per_agent"
     for j, step in enumerate(steps):
         flies_on = j + 1 < len(steps) and steps[j + 1].depth > 0
-        n_uavs = step.obs.shape[0]
-        for name, value in (
-            ("obs", step.obs),
-            ("action", step.action),
-            ("reward", step.info["agent_rewards"] if per_agent else step.reward),
-            ("next_obs", step.next_obs),
-            ("next_action", steps[j + 1].action if flies_on else policy(step.next_obs)),
-            ("terminated", float(step.terminated)),
-            *((name, flags.astype(np.float32)) for name, flags in agent_events(step.info).items()),
-            ("returns", np.full(n_uavs, -np.inf, dtype=np.float32)),
-            ("episode", episode),
-            ("steps_to_end", -1),
-            ("ending", [metrics.OTHER] * n_uavs),
-        ):
-            rows[name].append(value)
+        _add_unscored(rows, step, steps[j + 1].action if flies_on else policy(step.next_obs), episode, per_agent)
+
+
+def _add_unscored(rows: dict[str, list], step, next_action: np.ndarray, episode: int, per_agent: bool) -> None:
+    """One transition that is fitted on and never scored (a branch's, a demonstration's: its return unknown) into
+    ``rows``, with ``next_action`` as its a'."""
+    n_uavs = step.obs.shape[0]
+    for name, value in (
+        ("obs", step.obs),
+        ("action", step.action),
+        ("reward", step.info["agent_rewards"] if per_agent else step.reward),
+        ("next_obs", step.next_obs),
+        ("next_action", next_action),
+        ("terminated", float(step.terminated)),
+        *((name, flags.astype(np.float32)) for name, flags in agent_events(step.info).items()),
+        ("returns", np.full(n_uavs, -np.inf, dtype=np.float32)),
+        ("episode", episode),
+        ("steps_to_end", -1),
+        ("ending", [metrics.OTHER] * n_uavs),
+    ):
+        rows[name].append(value)
 
 
 def _as_episodes(rows: dict[str, list]) -> Episodes:
@@ -442,21 +448,7 @@ def demonstrated(cfg: Mapping, params: SACParams, design: str, seed: int = 0) ->
     episode = 0
     for j, step in enumerate(steps):
         over = step.terminated or step.truncated
-        n_uavs = step.obs.shape[0]
-        for name, value in (
-            ("obs", step.obs),
-            ("action", step.action),
-            ("reward", step.info["agent_rewards"] if per_agent else step.reward),
-            ("next_obs", step.next_obs),
-            ("next_action", expert(step.next_obs) if over else steps[j + 1].action),
-            ("terminated", float(step.terminated)),
-            *((name, flags.astype(np.float32)) for name, flags in agent_events(step.info).items()),
-            ("returns", np.full(n_uavs, -np.inf, dtype=np.float32)),
-            ("episode", episode),
-            ("steps_to_end", -1),
-            ("ending", [metrics.OTHER] * n_uavs),
-        ):
-            rows[name].append(value)
+        _add_unscored(rows, step, expert(step.next_obs) if over else steps[j + 1].action, episode, per_agent)
         episode += over
     states = None
     if params.demonstration_conservative:
