@@ -392,12 +392,11 @@ def fit_td(
         _evaluate(agent, policy, design)
     fitted, apart, gap = train.joined(counterfactual), None, None
     if DEMONSTRATIONS in parts:
-        shown, states = demonstrated(cfg, agent.params, design)
+        shown, gap = demonstrated(cfg, agent.params, design)
         if agent.params.demonstration_share:  # RLPD: their own buffer, a set share of each batch
             apart = _buffer(shown, agent.params, next_action=not sampled)
         else:
             fitted = fitted.joined(shown)
-        gap = states
     buffer = _buffer(fitted, agent.params, next_action=not sampled)
     rng = np.random.default_rng(derive_seed(seed, "critic_bench_batches"))
     draw = None if gap is None else functools.partial(demonstration_batch, gap, rng, agent.params.batch_size)
@@ -452,8 +451,9 @@ def demonstrated(cfg: Mapping, params: SACParams, design: str, seed: int = 0) ->
         episode += over
     states = None
     if params.demonstration_conservative:
+        seen = np.stack([step.obs for step in steps]).astype(np.float32)
         labels = np.stack([step.label for step in steps]).astype(np.float32)
-        states = Demonstrations(np.stack([step.obs for step in steps]).astype(np.float32), labels, episode)
+        states = Demonstrations(seen, labels, schedule.demonstrations)
     return _as_episodes(rows), states
 
 
