@@ -30,6 +30,10 @@ STUDIES = {  # a study's config files over config.yaml, as its README command pa
         "paper/scenarios/ct_bc_hold150_until200_cql1_mirror_terminal25.yaml",
         "paper/critic_taught_mirror_scaling.yaml",
     ],
+    "critic_taught_utd4": [
+        "paper/scenarios/ct_mirror_terminal25_window1_without_gap_utd4.yaml",
+        "paper/critic_taught_utd4.yaml",
+    ],
     "ten_seeds": ["paper/ten_seeds.yaml"],
     "seeds_5_9": ["paper/seeds_5_9.yaml"],
 }
