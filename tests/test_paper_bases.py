@@ -34,6 +34,10 @@ STUDIES = {  # a study's config files over config.yaml, as its README command pa
         "paper/scenarios/ct_mirror_terminal25_window1_without_gap_utd4.yaml",
         "paper/critic_taught_utd4.yaml",
     ],
+    "critic_taught_utd4_scaling": [
+        "paper/scenarios/ct_mirror_terminal25_window1_without_gap_utd4.yaml",
+        "paper/critic_taught_utd4_scaling.yaml",
+    ],
     "ten_seeds": ["paper/ten_seeds.yaml"],
     "seeds_5_9": ["paper/seeds_5_9.yaml"],
 }
