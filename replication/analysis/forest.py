@@ -33,6 +33,8 @@ REGIME_STYLES = (  # one per regime, in the order of config.yaml's regimes
     {"color": "#9467bd", "marker": "v"},
     {"color": "#ff7f0e", "marker": "P"},
     {"color": "#8c564b", "marker": "X"},
+    {"color": "#17becf", "marker": "*"},
+    {"color": "#e377c2", "marker": "h"},
 )
 VERDICT_WORDS = {"supported": "supported", "not supported": "not supp.", "inconclusive": "inconcl."}
 
