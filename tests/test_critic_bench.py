@@ -340,6 +340,22 @@ def test_a_trained_critic_is_measured_on_the_episodes_its_own_policy_flies(tmp_p
     assert trained["auc"].notna().all()
 
 
+def test_a_model_of_another_team_size_is_refused_before_any_flight_naming_both_shapes(tmp_path, capsys):
+    from replication.learn.model import save_model
+    from replication.learn.sac import SAC, SACParams
+
+    model = tmp_path / "model.pt"  # trained for 8 UAVs (observations of 51), given to the bench's 3-UAV config
+    save_model(model, SAC("baseline", 8, 51, 2, SACParams(hidden_sizes=(16, 16))), "0" * 16)
+    out = tmp_path / "out"
+    for flags in (["--datasets", "policy", "--policy-model", str(model)], ["--trained-critic", f"sac8:{model}"]):
+        argv = ["critic-bench", "--quick", "--variants", "baseline", "--no-references", "--out", str(out), *flags]
+        assert cli.main(argv) == 2
+        err = capsys.readouterr().err
+        assert "trained for 8 UAVs with observations of size 51" in err and "env.n_uavs=3" in err, err
+        assert "--scenario" in err
+    assert not out.exists()
+
+
 def test_with_counterfactual_actions_the_bench_fits_the_steps_not_flown_beside_the_flown_ones(monkeypatch):
     """train.counterfactual_actions on the bench as in training's replay: per flown step one transition with one
     UAV's action redrawn, from the flown state, as a replayed env steps it, a' the behaviour's; fitted, never scored."""

@@ -175,6 +175,19 @@ def _check_curve_room(args: argparse.Namespace) -> None:
             )
 
 
+def _check_models(args: argparse.Namespace, cfg) -> None:
+    """Every model given (``--policy-model``, ``--trained-critic``) loaded and checked against the env of the bench's
+    config before any flight: ModelError naming the file, its team size and observation size, and the config's."""
+    from replication.learn.model import load_model, require_team
+    from replication.world.params import EnvParams
+
+    p = EnvParams.from_config(cfg["env"])
+    models = [args.policy_model] if "policy" in args.datasets else []
+    for path in [*models, *(token.partition(":")[2] for token in args.trained_critic)]:
+        agent = load_model(path)  # ModelError for a missing or unreadable file
+        require_team(path, agent, p.n_uavs, p.n_obstacles, p.obs_dim, "give the run's --scenario or --config")
+
+
 MAX_DATA_SIZE = 6400  # episodes: the issue's data curve runs from 100 to 6 400
 
 
@@ -478,6 +491,7 @@ def run(args: argparse.Namespace) -> int:
     cfg = config.scenario_config(main, args.scenario)
     for design in args.designs:  # what the scenario's config cannot fit is refused before any flight
         critic_bench.check_design(cfg, design)
+    _check_models(args, cfg)
     sizes = _sizes(args)
     torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
     datasets, behaviours, branched, splits, policies = _datasets(args, cfg, sizes)

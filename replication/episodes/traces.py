@@ -17,7 +17,7 @@ import torch
 
 from replication.contracts import MODEL_FILE
 from replication.errors import ModelError
-from replication.learn.model import load_model
+from replication.learn.model import load_model, require_team
 from replication.learn.sac import SAC
 from replication.learn.train import rollout, uav_env_factory
 from replication.world import rewards
@@ -69,15 +69,8 @@ def load_run(cfg: Mapping, run_dir: str | Path, variant: str | None = None) -> L
     agent = load_model(model_path)  # ModelError for a missing or unreadable file
     if variant is not None and agent.variant != variant:
         raise ModelError(f"model file {model_path} is a {agent.variant!r} model, but --variant {variant} was given")
-    shape = agent.shape
-    if shape["n_agents"] != n_agents or shape["obs_dim"] != obs_dim:
-        p = env.params
-        raise ModelError(
-            f"model file {model_path} was trained for {shape['n_agents']} UAVs with observations of size "
-            f"{shape['obs_dim']}, but the env built from the config has {n_agents} UAVs with observations of size "
-            f"{obs_dim} (env.n_uavs={p.n_uavs}, env.n_obstacles={p.n_obstacles}); use the config the run was "
-            "trained with"
-        )
+    p, shape = env.params, agent.shape
+    require_team(model_path, agent, n_agents, p.n_obstacles, obs_dim, "use the config the run was trained with")
     if shape["act_dim"] != env.action_space.shape[1]:
         raise ModelError(
             f"model file {model_path} has action size {shape['act_dim']}, the env expects {env.action_space.shape[1]}"

@@ -51,6 +51,18 @@ def save_model(path: str | Path, agent: SAC, config_hash: str) -> None:
         tmp.write_bytes(buffer.getvalue())
 
 
+def require_team(path: str | Path, agent: SAC, n_uavs: int, n_obstacles: int, obs_dim: int, fix: str) -> None:
+    """ModelError unless the model at ``path`` was trained for ``n_uavs`` UAVs with observations of size ``obs_dim``
+    (the env's): the message names both shapes, the config's keys and ``fix``, what to give instead."""
+    shape = agent.shape
+    if (shape["n_agents"], shape["obs_dim"]) != (n_uavs, obs_dim):
+        raise ModelError(
+            f"model file {path} was trained for {shape['n_agents']} UAVs with observations of size "
+            f"{shape['obs_dim']}, but the env built from the config has {n_uavs} UAVs with observations of size "
+            f"{obs_dim} (env.n_uavs={n_uavs}, env.n_obstacles={n_obstacles}); {fix}"
+        )
+
+
 def load_model(
     path: str | Path, variant: str | None = None, n_agents: int | None = None, obs_dim: int | None = None
 ) -> SAC:
