@@ -24,6 +24,8 @@ regimes:                          # assumed: committed figure folders whose verd
   - {name: critic_taught_mirror_n8_3_seeds,                              # paper/critic_taught_mirror_scaling.yaml
      figures: figures/scaling/critic_taught_mirror/ct_mirror_terminal25_team8}  # (N = 8 UAVs: departs)
   - {name: critic_taught_utd4_5_seeds, figures: figures/critic_taught_utd4}  # paper/critic_taught_utd4.yaml (departs)
+  - {name: critic_taught_utd4_n8_3_seeds,                                # paper/critic_taught_utd4_scaling.yaml
+     figures: figures/scaling/critic_taught_utd4/ct_utd4_team8}      # (N = 8 UAVs: departs)
 departures: {}                    # assumed: none; an overlay lists each paper value it changes, key -> reason
 variants: [attention, baseline]   # paper §4: critic with multi-head attention vs classical double Q-network
 seeds: [0, 1, 2, 3, 4]            # assumed: the paper reports one run; 5 seeds give a 95% CI
