@@ -365,15 +365,15 @@ def test_a_verdict_held_only_where_every_replicate_gives_the_same_one():
     forest.render(replicated)  # draws the moved mark without a row count mismatch
 
 
-def test_the_forest_plot_s_legend_stays_inside_the_figure_and_clear_of_its_title_for_nine_regimes():
+def test_the_forest_plot_s_legend_stays_inside_the_figure_and_clear_of_its_title_for_every_committed_regime():
     from replication.analysis import forest, verdicts
 
     long = verdicts.read(ROOT / "figures" / "verdicts.csv")
     first = long[long["regime"] == long["regime"].iloc[0]]
-    names = [*dict.fromkeys(long["regime"]), "critic_taught_utd4_n8_3_seeds (departs: 8)"]  # the committed eight
-    assert len(names) == 9
-    assert len(forest.REGIME_STYLES) >= len(names), "two regimes would share a marker and a colour"
-    for count in (3, 4, 6, 9):
+    names = list(dict.fromkeys(long["regime"]))  # config.yaml's regimes, nine of them now
+    assert len(names) >= 9
+    assert len(forest.REGIME_STYLES) >= len(names), "two regimes would share a marker and a colour: add a style"
+    for count in sorted({3, 4, 6, len(names)}):
         fig = forest.render(pd.concat([first.assign(regime=name) for name in names[:count]], ignore_index=True))
         renderer = fig.canvas.get_renderer()
         legend = fig.axes[0].get_legend().get_window_extent(renderer)
