@@ -175,17 +175,23 @@ def _check_curve_room(args: argparse.Namespace) -> None:
             )
 
 
-def _check_models(args: argparse.Namespace, cfg) -> None:
-    """Every model given (``--policy-model``, ``--trained-critic``) loaded and checked against the env of the bench's
-    config before any flight: ModelError naming the file, its team size and observation size, and the config's."""
+def _load_models(args: argparse.Namespace, cfg):
+    """The policy that flies the ``policy`` dataset (None without it) and each ``--trained-critic`` as (name, agent),
+    loaded once and checked against the env of the bench's config before any flight: ModelError naming the file, its
+    team size and observation size, and the config's."""
     from replication.learn.model import load_model, require_team
     from replication.world.params import EnvParams
 
     p = EnvParams.from_config(cfg["env"])
-    models = [args.policy_model] if "policy" in args.datasets else []
-    for path in [*models, *(token.partition(":")[2] for token in args.trained_critic)]:
+
+    def loaded(path):
         agent = load_model(path)  # ModelError for a missing or unreadable file
         require_team(path, agent, p.n_uavs, p.n_obstacles, p.obs_dim, "give the run's --scenario or --config")
+        return agent
+
+    policy = loaded(args.policy_model) if "policy" in args.datasets else None
+    named = [token.partition(":") for token in args.trained_critic]
+    return policy, [(name, loaded(model)) for name, _, model in named]
 
 
 MAX_DATA_SIZE = 6400  # episodes: the issue's data curve runs from 100 to 6 400
@@ -221,13 +227,12 @@ class Flown(NamedTuple):
     policies: dict
 
 
-def _datasets(args: argparse.Namespace, cfg, sizes) -> Flown:
-    """Every dataset flown; with ``--window-branches``, each also as NAME_train, read on its own training episodes."""
+def _datasets(args: argparse.Namespace, cfg, sizes, policy=None) -> Flown:
+    """Every dataset flown (``policy``, the loaded ``--policy-model``, flies the ``policy`` one); with
+    ``--window-branches``, each also as NAME_train, read on its own training episodes."""
     from replication.checks import critic_bench
-    from replication.learn.model import load_model
 
     flown = max([sizes.train_episodes, *args.data_sizes])
-    policy = load_model(args.policy_model) if "policy" in args.datasets else None
     found = Flown({}, {}, {}, {}, {})
     datasets, behaviours, branched, splits, policies = found
     for dataset in args.datasets:
@@ -483,7 +488,6 @@ def run(args: argparse.Namespace) -> int:
 
     from replication import config
     from replication.checks import critic_bench
-    from replication.learn.model import load_model
     from replication.outputs import save_figure, write_text
 
     _check(args)
@@ -491,10 +495,10 @@ def run(args: argparse.Namespace) -> int:
     cfg = config.scenario_config(main, args.scenario)
     for design in args.designs:  # what the scenario's config cannot fit is refused before any flight
         critic_bench.check_design(cfg, design)
-    _check_models(args, cfg)
+    policy, trained_critics = _load_models(args, cfg)
     sizes = _sizes(args)
     torch.set_num_threads(1)  # as in training: the bits do not depend on the machine's core count
-    datasets, behaviours, branched, splits, policies = _datasets(args, cfg, sizes)
+    datasets, behaviours, branched, splits, policies = _datasets(args, cfg, sizes, policy)
     rollouts, offset, grid, out = args.exact_rollouts, args.window_offset, args.argmax_grid, Path(args.out)
     exact, gradients, values = _exact_references(cfg, datasets, behaviours, splits, rollouts, offset, grid, out)
     summary, by_updates, by_data, fitted_detours = critic_bench.run(
@@ -512,10 +516,9 @@ def run(args: argparse.Namespace) -> int:
         counterfactual=branched,
         policies=policies,
     )
-    named = [token.partition(":") for token in args.trained_critic]
     trained = [
-        critic_bench.measure_trained(load_model(model), name, cfg, datasets, gradients, offset, grid, values)
-        for name, _, model in named
+        critic_bench.measure_trained(agent, name, cfg, datasets, gradients, offset, grid, values)
+        for name, agent in trained_critics
     ]
     measured = trained + [(rows, read) for rows, read, _, _ in exact.values()]
     summary = pd.concat([summary, *(rows for rows, _ in measured)], ignore_index=True)
