@@ -45,6 +45,27 @@ def test_iqm_on_known_arrays():
     assert low <= value <= high
 
 
+def test_iqm_is_scipy_s_trim_mean_to_the_bit():
+    """The interquartile mean is written out (no scipy.stats import in the tabulating processes): it must give
+    scipy.stats.trim_mean(x, 0.25)'s bits, NaN where a slice holds one, on any shape and axis, ties included."""
+    from scipy.stats import trim_mean
+
+    rng = np.random.default_rng(0)
+    for trial in range(400):
+        shape = tuple(int(n) for n in rng.integers(1, 10, size=1 + trial % 3))
+        x = rng.normal(size=shape) * 10.0 ** rng.integers(-3, 4)
+        if trial % 4 == 1:
+            x = np.round(x, 1)
+        elif trial % 4 == 2:
+            x = rng.integers(0, 3, size=shape).astype(float)
+        elif trial % 4 == 3:
+            x.flat[rng.integers(0, x.size)] = np.nan
+        for axis in range(x.ndim):
+            expected = np.asarray(trim_mean(x, 0.25, axis=axis))
+            got = stats.iqm(x, axis=axis)
+            assert got.shape == expected.shape and got.tobytes() == expected.tobytes(), (shape, axis, x)
+
+
 def test_probability_of_improvement_on_known_arrays():
     high, low = np.array([5.0, 6.0, 7.0]), np.array([1.0, 2.0])
     assert stats.probability_of_improvement(high, low) == 1.0

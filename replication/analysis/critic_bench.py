@@ -19,7 +19,6 @@ import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from scipy import stats as scipy_stats
 
 from replication.contracts import CRASH_WINDOW_STEPS
 from replication.outputs import DPI, FIGURE_RC
@@ -144,6 +143,8 @@ def argmax_read(
         "argmax_gain": float((values[pick, best] - values[:, 0]).mean()),
     } | dict.fromkeys(ARGMAX_EXACT, math.nan)
     if exact is not None:
+        from scipy import stats as scipy_stats  # here, not at the top: the redraw draws this module's figures
+
         exact = np.asarray(exact, dtype=np.float64)
         gain, drawn = exact[pick, best] - exact[:, 0], exact[:, 1:] - exact[:, :1]
         ranked = [scipy_stats.spearmanr(v, e).statistic for v, e in zip(values, exact, strict=True) if _varies(v, e)]
@@ -169,6 +170,8 @@ def exact_argmax_read(
     crossed = [argmax_read(chosen, turns, scripted_turn, scored) for chosen, scored in ((even, odd), (odd, even))]
     for name in ("argmax_exact_gain", "argmax_exact_better"):
         read[name] = float(np.mean([r[name] for r in crossed]))
+    from scipy import stats as scipy_stats
+
     halves = [scipy_stats.spearmanr(e, o).statistic for e, o in zip(even, odd, strict=True) if _varies(e, o)]
     return read | {"rank_corr": float(np.mean(halves)) if halves else math.nan}
 
@@ -228,6 +231,8 @@ def auc(positive: np.ndarray, negative: np.ndarray) -> float:
     """P(a positive scores above a negative), ties counting half (the Mann-Whitney U over both counts)."""
     if not len(positive) or not len(negative):
         return math.nan
+    from scipy import stats as scipy_stats
+
     ranks = scipy_stats.rankdata(np.concatenate((positive, negative)))
     u = ranks[: len(positive)].sum() - len(positive) * (len(positive) + 1) / 2
     return float(u / (len(positive) * len(negative)))

@@ -10,7 +10,6 @@ of each other (a stratified bootstrap), so they may hold different numbers of ru
 from __future__ import annotations
 
 import numpy as np
-from scipy import stats as scipy_stats
 
 LEVEL = 0.95
 
@@ -47,10 +46,17 @@ def mean_ci(x, samples: int, seed: int, level: float = LEVEL) -> tuple[np.ndarra
 def iqm(x, axis: int = 0) -> np.ndarray:
     """Interquartile mean: the mean of the middle 50% of values along ``axis`` (25% trimmed from each end).
 
-    As rliable (``scipy.stats.trim_mean(x, 0.25)``): ``int(0.25 * n)`` values are cut from each end, so with
-    fewer than 4 values it is the plain mean.
+    As rliable (``scipy.stats.trim_mean(x, 0.25)``, to the bit: the same partition and mean, NaN where a slice
+    holds one): ``int(0.25 * n)`` values are cut from each end, so with fewer than 4 values it is the plain mean.
+    Written out because importing scipy.stats costs every process that tabulates 1.5 CPU seconds.
     """
-    return np.asarray(scipy_stats.trim_mean(np.asarray(x, dtype=float), 0.25, axis=axis))
+    x = np.moveaxis(np.asarray(x, dtype=float), axis, -1)
+    n = x.shape[-1]
+    if n == 0:
+        return np.full(x.shape[:-1], np.nan)
+    cut = int(0.25 * n)
+    middle = np.partition(x, (cut, n - cut - 1), axis=-1)[..., cut : n - cut]
+    return np.where(np.isnan(x).any(axis=-1), np.nan, middle.mean(axis=-1))
 
 
 def iqm_ci(x, samples: int, seed: int, level: float = LEVEL) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
