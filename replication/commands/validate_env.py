@@ -57,7 +57,9 @@ def run(args: argparse.Namespace) -> int:
     # ... and only those that bear on this config are listed, so a new optional entry leaves env_spec.json as it is
     summary = validate.report(cfg, validate.applying(spec, cfg), resized, departed=departed)
     write_text(args.out, json.dumps(summary, sort_keys=True, indent=1) + "\n")
-    step_us = median_step_us(MultiUAVEnv(config=cfg["env"]))
+    # A log line beside the check, not a benchmark (`bench` times the step at its default, 5 rounds of 2 000 steps,
+    # 3 CPU s): the better of 2 rounds of 1 000, since every run config of every DAG validates its env
+    step_us = median_step_us(MultiUAVEnv(config=cfg["env"]), steps=1000, rounds=2)
     for mismatch in resized:
         print(f"resized (allowed): {mismatch}")
     for mismatch in departed:
