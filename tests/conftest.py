@@ -238,8 +238,13 @@ def _snakemake_forked(repo: Path, args: list[str]) -> subprocess.CompletedProces
     """``snakemake.cli.main(args)`` in a child forked from this test process, which imports snakemake once: a fresh
     ``python -m snakemake`` spends about 1.5 of its 2.5 CPU seconds importing it, and the suite starts ~60. The child
     sees what a fresh process would: ``repo`` as its folder, environment and first import path, the copy's package
-    imported anew (so a change made in the copy is the code that runs), and its own stdout and stderr files."""
+    imported anew (so a change made in the copy is the code that runs), and its own stdout and stderr files. What
+    every invocation imports on its way (its profile's reader, the report module, smart_open with boto3) is imported
+    here once too: another 0.25 CPU s a call."""
+    import smart_open  # noqa: F401
     import snakemake.cli
+    import snakemake.profiles  # noqa: F401
+    import snakemake.report  # noqa: F401
     import snakemake.workflow
 
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
