@@ -57,6 +57,8 @@ REFERENCE_COLUMNS = [
 ]
 # provenance.json: the fields the analysis reads (the file holds more: versions, CPU, git state).
 PROVENANCE_FIELDS = ("variant", "seed", "wall_seconds", "update_rounds", "env_steps", "episodes")
+# ... and one a run of the UAV world writes and the compute claim reads where every run has it (checks.compute)
+ROUND_GFLOP_FIELD = "update_round_gflop"
 
 # The peer learners (replication.peers): stable-baselines3's SAC, centralised, with the paper's fixed entropy
 # coefficient and with SB3's automatic tuning. Their runs write final_eval.csv and provenance.json as ours do.

@@ -7,6 +7,7 @@ import torch
 from torch.utils.flop_counter import FlopCounterMode
 
 from replication.checks import bench
+from replication.learn import flops
 from replication.learn.sac import SAC, SACParams
 
 SMALL = SACParams(batch_size=8, hidden_sizes=(16, 16), attention_heads=2)
@@ -32,16 +33,16 @@ def test_recorder_sees_every_matmul_flop_counter_mode_counts(variant):
     """The floor's throughput comes from the recorded shapes, so they must cover the update's matmul FLOPs."""
     torch.manual_seed(0)
     agent = SAC(variant, 3, 7, 2, SMALL)
-    update = bench._update_fn(agent, bench.random_batch(SMALL.batch_size, 3, 7, 2))
+    update = flops.update_round(agent, flops.random_batch(SMALL.batch_size, 3, 7, 2))
     recorder = bench._MatmulRecorder()
-    with FlopCounterMode(display=False) as flops, recorder:
+    with FlopCounterMode(display=False) as counter, recorder:
         update()
     recorded = sum(bench._matmul_flops(name, shapes) * n for (name, shapes), n in recorder.calls.items())
-    counted = flops.get_flop_counts()["Global"]
+    counted = counter.get_flop_counts()["Global"]
     matmul_counted = sum(v for op, v in counted.items() if op.__name__.split(".")[0] in bench.MATMULS)
     assert recorded == matmul_counted > 0
     if variant == "baseline":  # only matrix products: FlopCounterMode's total is theirs
-        assert recorded == flops.get_total_flops()
+        assert recorded == counter.get_total_flops()
 
 
 FAKE_MEASURED = {

@@ -334,16 +334,17 @@ def test_every_critic_design_at_once_trains_at_smoke_size_and_resumes_byte_for_b
 def test_the_compute_claim_counts_the_update_of_a_critic_that_reads_the_world():
     """train_gflop builds the update with the world's design inputs, so a mirrored critic's update is counted (it
     was refused: no mirrors), at the plain update's FLOPs (each batch row reflected once, no extra products)."""
-    from replication.checks import bench
+    from replication.checks import compute
+    from replication.learn import flops
     from replication.learn.train import critic_design_inputs
     from replication.world.env import MultiUAVEnv
 
     cfg = config.load(["config.yaml"])
     mirrored = {**cfg, "sac": {**cfg["sac"], "critic_mirror": True}}
     runs = pd.DataFrame({"variant": ["baseline"], "update_rounds": [10]})
-    plain, reflected = (bench.with_train_gflop(runs, c)["train_gflop"].iloc[0] for c in (cfg, mirrored))
+    plain, reflected = (compute.with_train_gflop(runs, c)["train_gflop"].iloc[0] for c in (cfg, mirrored))
     assert reflected == plain > 0
     env = MultiUAVEnv(config=cfg["env"])
     shape = (*env.observation_space.shape, env.action_space.shape[1])
     params = SACParams.from_config(cfg["sac"])
-    assert bench.update_gflop("baseline", *shape, params, critic_design_inputs(env)) == plain / 10
+    assert flops.update_gflop("baseline", *shape, params, critic_design_inputs(env)) == plain / 10

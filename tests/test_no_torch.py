@@ -3,8 +3,8 @@
 Each command runs in a fresh interpreter with an import hook that refuses torch, so any ``import torch``
 (direct or through another module) raises ImportError, on real smoke-trained runs (conftest.smoke_runs).
 (``sys.modules["torch"] = None`` would not do: scipy takes a ``None`` there for an imported torch.)
-The claims command runs without ``--runs``: the training-compute claim counts the update's FLOPs with torch
-and is then "not checked".
+The claims command reads the runs too: their provenance.json records the FLOPs of an update round, so the
+training-compute claim is judged without torch.
 """
 
 import os
@@ -12,6 +12,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -54,13 +55,14 @@ def test_the_guard_blocks_torch(tmp_path):
 
 
 @pytest.mark.slow
-def test_aggregate_figure_table_and_claims_run_without_torch(tables, tmp_path):
+def test_aggregate_figure_table_and_claims_run_without_torch(tables, smoke_runs, tmp_path):
     episodes, evals = (str(p) for p in tables)
     commands = [
         ["figure", *SMOKE, "--kind", "reward", "--episodes", episodes, "--out-png", str(tmp_path / "f.png")],
         ["table", *SMOKE, "--episodes", episodes, "--eval", evals, "--out-md", str(tmp_path / "t.md")],
         ["claims", *SMOKE, "--episodes", episodes, "--eval", evals, "--claims", str(ROOT / "paper" / "claims.yaml")],
     ]
+    commands[2] += ["--runs", *map(str, smoke_runs.values())]  # the compute claim reads the runs' recorded FLOPs
     commands[0] += ["--out-svg", str(tmp_path / "f.svg")]
     commands[1] += ["--out-csv", str(tmp_path / "t.csv")]
     commands[2] += ["--out-md", str(tmp_path / "c.md"), "--out-csv", str(tmp_path / "c.csv")]
@@ -69,6 +71,8 @@ def test_aggregate_figure_table_and_claims_run_without_torch(tables, tmp_path):
         assert result.returncode == 0, f"{argv[0]}: {result.stderr}"
     for name in ("f.png", "f.svg", "t.md", "t.csv", "c.md", "c.csv"):
         assert (tmp_path / name).stat().st_size > 0, name
+    compute_claims = pd.read_csv(tmp_path / "c.csv").query("metric == 'train_gflop'")
+    assert len(compute_claims) and (compute_claims["verdict"] != "not checked").all()
 
 
 @pytest.mark.slow  # a command in its own process

@@ -14,6 +14,9 @@ import pandas as pd
 import pytest
 
 from replication import cli, config
+from replication.analysis import aggregate
+from replication.checks import compute
+from replication.contracts import ROUND_GFLOP_FIELD
 from replication.errors import CheckpointError, ConfigError, NonFiniteLoss
 from replication.learn import train
 from replication.world.env import MultiUAVEnv
@@ -64,6 +67,11 @@ def test_run_writes_the_contracted_files(tmp_path, cfg, variant):
     assert stored["config_hash"] == provenance["config_hash"] == config.config_hash(cfg)
     for key in ("git_commit", "git_dirty", "packages", "cpu", "cpu_capability", "wall_seconds", "update_rounds"):
         assert key in stored
+    # The GFLOP of an update round it records is the count the compute claim makes from the config, to the bit.
+    recorded = aggregate.read_provenance([tmp_path])
+    assert stored[ROUND_GFLOP_FIELD] > 0 and ROUND_GFLOP_FIELD in recorded
+    counted = compute.with_train_gflop(recorded.drop(columns=[ROUND_GFLOP_FIELD]), cfg)
+    pd.testing.assert_frame_equal(compute.with_train_gflop(recorded, cfg), counted, check_exact=True)
 
 
 @pytest.mark.slow

@@ -33,6 +33,7 @@ from replication.contracts import (
     PROVENANCE_FIELDS,
     PROVENANCE_FILE,
     REFERENCE_COLUMNS,
+    ROUND_GFLOP_FIELD,
 )
 from replication.errors import RunFileError
 from replication.outputs import atomic_path
@@ -265,7 +266,8 @@ def load_eval(path: str | Path) -> pd.DataFrame:
 
 # ---------------------------------------------------------------------------------------------- provenance
 def read_provenance(run_dirs: Sequence[str | Path]) -> pd.DataFrame:
-    """The timing fields of each run's ``provenance.json``: one row per run, sorted by (variant, seed)."""
+    """The timing fields of each run's ``provenance.json``, and the GFLOP of an update round where a run recorded it
+    (NaN for a run that did not): one row per run, sorted by (variant, seed)."""
     rows = []
     for run_dir in run_dirs:
         path = Path(run_dir) / PROVENANCE_FILE
@@ -278,8 +280,9 @@ def read_provenance(run_dirs: Sequence[str | Path]) -> pd.DataFrame:
         missing = [k for k in PROVENANCE_FIELDS if not isinstance(data, dict) or k not in data]
         if missing:
             raise RunFileError(f"{path}: missing field(s) {', '.join(missing)}")
-        rows.append({k: data[k] for k in PROVENANCE_FIELDS})
-    frame = pd.DataFrame(rows, columns=list(PROVENANCE_FIELDS))
+        rows.append({k: data[k] for k in (*PROVENANCE_FIELDS, ROUND_GFLOP_FIELD) if k in data})
+    recorded = [ROUND_GFLOP_FIELD] if any(ROUND_GFLOP_FIELD in row for row in rows) else []
+    frame = pd.DataFrame(rows, columns=[*PROVENANCE_FIELDS, *recorded])
     return frame.sort_values(["variant", "seed"], kind="mergesort").reset_index(drop=True)
 
 

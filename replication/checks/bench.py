@@ -12,15 +12,14 @@ from __future__ import annotations
 
 import json
 from collections import Counter
-from collections.abc import Callable, Mapping
 
 import torch
 from torch.utils._python_dispatch import TorchDispatchMode
 from torch.utils.flop_counter import FlopCounterMode
 
 from replication.checks.timing import best_of, median_step_us
+from replication.learn.flops import random_batch, update_round
 from replication.learn.sac import SAC, SACParams
-from replication.learn.train import critic_design_inputs
 from replication.variants import VARIANTS
 from replication.world.env import MultiUAVEnv
 from replication.world.params import EnvParams
@@ -63,37 +62,6 @@ def _matmul_replay(calls: Counter, repeats: int) -> tuple[float, float]:
     return best, seconds_all
 
 
-def _update_fn(agent: SAC, batch: tuple[torch.Tensor, ...]) -> Callable[[], None]:
-    def update():
-        agent.update_critic(*batch)
-        agent.update_actor(batch[0])
-        agent.update_target()
-
-    return update
-
-
-def random_batch(batch: int, n: int, obs_dim: int, act_dim: int) -> tuple[torch.Tensor, ...]:
-    """A replay batch of the right shapes (the values do not matter for timing or FLOP counts)."""
-    return (
-        torch.rand(batch, n, obs_dim) * 2 - 1,
-        torch.rand(batch, n, act_dim) * 2 - 1,
-        torch.randn(batch),
-        torch.rand(batch, n, obs_dim) * 2 - 1,
-        torch.zeros(batch),
-    )
-
-
-def update_gflop(
-    variant: str, n: int, obs_dim: int, act_dim: int, params: SACParams, design_inputs: Mapping | None = None
-) -> float:
-    """GFLOP of one update round (critic step, actor step, Polyak) at these sizes; deterministic. ``design_inputs``:
-    what the critic designs take from the world (``train.critic_design_inputs``), for a config that uses them."""
-    agent = SAC(variant, n, obs_dim, act_dim, params, **(design_inputs or {}))
-    with FlopCounterMode(display=False) as flops:
-        _update_fn(agent, random_batch(params.batch_size, n, obs_dim, act_dim))()
-    return flops.get_total_flops() / 1e9
-
-
 def measure(repeats: int = 30, params: SACParams | None = None, env_params: EnvParams | None = None) -> dict:
     """All benchmark numbers at paper sizes, as a flat dict (see the module docstring)."""
     torch.set_num_threads(1)
@@ -108,7 +76,7 @@ def measure(repeats: int = 30, params: SACParams | None = None, env_params: EnvP
     for variant in VARIANTS:
         agent = SAC(variant, n, obs_dim, act_dim, params)
         batch = random_batch(params.batch_size, n, obs_dim, act_dim)
-        update = _update_fn(agent, batch)
+        update = update_round(agent, batch)
         if "act_us" not in result:  # the actor is the same for every variant: time it once
             obs = batch[0][0]
             result["act_us"] = best_of(lambda obs=obs, agent=agent: agent.act(obs), 200) * 1e6
@@ -150,20 +118,3 @@ JSON_KEYS = ("env_step_us", "act_us", "update_ms", "floor_ms", "efficiency")
 def as_json(result: dict) -> str:
     """The benchmark's contract: one JSON object with exactly JSON_KEYS."""
     return json.dumps({k: result[k] for k in JSON_KEYS}, sort_keys=True)
-
-
-def with_train_gflop(provenance, cfg: Mapping):
-    """Add ``train_gflop``: each run's update rounds times the FLOPs of one update round at the config's sizes.
-
-    A round of K critic and K actor steps (``sac.critic_updates`` = ``sac.actor_updates`` = K) costs K rounds of
-    one step each; with K_critic != K_actor the larger K is counted (an upper bound).
-    """
-    env = MultiUAVEnv(config=cfg["env"])
-    (n, obs_dim), act_dim = env.observation_space.shape, env.action_space.shape[1]
-    params = SACParams.from_config(cfg["sac"])
-    steps = max(cfg["sac"]["critic_updates"], cfg["sac"]["actor_updates"])
-    inputs = critic_design_inputs(env)
-    per_update = {
-        v: steps * update_gflop(v, n, obs_dim, act_dim, params, inputs) for v in provenance["variant"].unique()
-    }
-    return provenance.assign(train_gflop=provenance["update_rounds"] * provenance["variant"].map(per_update))

@@ -36,8 +36,8 @@ def run(args: argparse.Namespace) -> int:
     claimed = claims_file.load_claims(args.claims)
     episodes, evals = aggregate.load_episodes(args.episodes), aggregate.load_eval(args.eval)
     provenance = None
-    if args.runs:  # the training-compute claim counts the update's FLOPs with torch: only with --runs
-        from replication.checks.bench import with_train_gflop
+    if args.runs:  # the training-compute claim reads the runs' recorded update FLOPs: only with --runs
+        from replication.checks.compute import with_train_gflop
 
         provenance = with_train_gflop(aggregate.read_provenance(args.runs), cfg)
     results = claims.check(claimed, episodes, evals, cfg["stats"], provenance)

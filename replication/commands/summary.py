@@ -39,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
     import pandas as pd
 
     from replication.analysis import aggregate, screening
-    from replication.checks.bench import with_train_gflop
+    from replication.checks.compute import with_train_gflop
     from replication.outputs import save_figure, write_text
 
     runs = runs_by_name(args.run)

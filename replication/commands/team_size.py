@@ -33,7 +33,7 @@ def _team_size(name: str, token: str, flag: str) -> int:
 def run(args: argparse.Namespace) -> int:
     from replication import config, departures
     from replication.analysis import aggregate, team_size
-    from replication.checks.bench import with_train_gflop
+    from replication.checks.compute import with_train_gflop
     from replication.outputs import save_figure, write_text
     from replication.spec import load_spec
 

@@ -12,6 +12,7 @@ counters) that its checkpoint must capture; what touches none of it lives in ``s
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
@@ -35,9 +36,11 @@ from replication.contracts import (
     EVAL_COLUMNS,
     EVAL_FILE,
     MODEL_FILE,
+    ROUND_GFLOP_FIELD,
 )
 from replication.errors import ConfigError, NonFiniteLoss
 from replication.learn import checkpoint as checkpoint_file
+from replication.learn import flops
 from replication.learn.counterfactual import (
     CRASH_WINDOW_GRID,
     TO_THE_END,
@@ -581,7 +584,14 @@ class Trainer:
             "seconds_per_env_step": round(self.wall_seconds / max(self.env_steps, 1), 6),
             "resumed_from_episode": self.resumed_from,
             **({"demonstration_steps": self.demonstration_steps} if self.demonstration_steps else {}),
+            **({ROUND_GFLOP_FIELD: self.round_gflop} if self.env_factory is None else {}),
         }
+
+    @functools.cached_property
+    def round_gflop(self) -> float:
+        """GFLOP of one of this run's update rounds in the UAV world, counted on an agent of its own: what the compute
+        claim multiplies by the update rounds, recorded so that its readers need not import torch."""
+        return flops.round_gflop(self.variant, self.cfg["sac"], self.env, critic_design_inputs(self.env))
 
 
 def rollout(agent: SAC, env: gym.Env, env_seed: int, on_step: Callable | None = None) -> tuple[float, int, dict]:
