@@ -20,12 +20,10 @@ def with_train_gflop(provenance: pd.DataFrame, cfg: Mapping) -> pd.DataFrame:
     recorded = provenance.get(ROUND_GFLOP_FIELD)
     if recorded is None or recorded.isna().any():
         from replication.learn import flops
-        from replication.learn.train import critic_design_inputs
         from replication.world.env import MultiUAVEnv
 
         env = MultiUAVEnv(config=cfg["env"])
-        inputs = critic_design_inputs(env)
-        per_round = {v: flops.round_gflop(v, cfg["sac"], env, inputs) for v in provenance["variant"].unique()}
+        per_round = {v: flops.round_gflop(v, cfg["sac"], env) for v in provenance["variant"].unique()}
         recorded = provenance["variant"].map(per_round)
     runs = provenance.drop(columns=[ROUND_GFLOP_FIELD], errors="ignore")
     return runs.assign(train_gflop=provenance["update_rounds"] * recorded)

@@ -10,6 +10,7 @@ import torch
 from torch.utils.flop_counter import FlopCounterMode
 
 from replication.learn.sac import SAC, SACParams
+from replication.learn.train import critic_design_inputs
 
 
 def update_round(agent: SAC, batch: tuple[torch.Tensor, ...]) -> Callable[[], None]:
@@ -47,10 +48,11 @@ def update_gflop(
     return flops.get_total_flops() / 1e9
 
 
-def round_gflop(variant: str, sac: Mapping, env: gym.Env, design_inputs: Mapping) -> float:
-    """GFLOP of one of a run's update rounds: the update at ``sac``'s sizes in ``env``, K times for K critic and K
-    actor steps a round (``sac.critic_updates`` = ``sac.actor_updates`` = K); with K_critic != K_actor the larger
-    K is counted (an upper bound)."""
+def round_gflop(variant: str, sac: Mapping, env: gym.Env) -> float:
+    """GFLOP of one of a run's update rounds: the update at ``sac``'s sizes in ``env`` (with what its critic designs
+    take from it), K times for K critic and K actor steps a round (``sac.critic_updates`` = ``sac.actor_updates`` =
+    K); with K_critic != K_actor the larger K is counted (an upper bound)."""
     (n, obs_dim), act_dim = env.observation_space.shape, env.action_space.shape[1]
     steps = max(sac["critic_updates"], sac["actor_updates"])
-    return steps * update_gflop(variant, n, obs_dim, act_dim, SACParams.from_config(sac), design_inputs)
+    params = SACParams.from_config(sac)
+    return steps * update_gflop(variant, n, obs_dim, act_dim, params, critic_design_inputs(env))

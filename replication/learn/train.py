@@ -40,7 +40,6 @@ from replication.contracts import (
 )
 from replication.errors import ConfigError, NonFiniteLoss
 from replication.learn import checkpoint as checkpoint_file
-from replication.learn import flops
 from replication.learn.counterfactual import (
     CRASH_WINDOW_GRID,
     TO_THE_END,
@@ -591,7 +590,9 @@ class Trainer:
     def round_gflop(self) -> float:
         """GFLOP of one of this run's update rounds in the UAV world, counted on an agent of its own: what the compute
         claim multiplies by the update rounds, recorded so that its readers need not import torch."""
-        return flops.round_gflop(self.variant, self.cfg["sac"], self.env, critic_design_inputs(self.env))
+        from replication.learn import flops  # it builds agents with this module's critic_design_inputs
+
+        return flops.round_gflop(self.variant, self.cfg["sac"], self.env)
 
 
 def rollout(agent: SAC, env: gym.Env, env_seed: int, on_step: Callable | None = None) -> tuple[float, int, dict]:
