@@ -7,6 +7,7 @@
 #   snakemake -j2 scenarios                         only the scenarios named in `scenarios` (paper/scenarios/)
 #   snakemake -j2 peers                             SB3's SAC beside ours, per configuration (figures/peer.csv)
 #   snakemake -j2 redraw                            every committed figure from its committed source data, no runs
+#                                                   (drawn where figures/redrawn.sha256 does not vouch for it)
 #
 # Stages live in rules/: common.smk (config, scenarios, paths), train.smk, analysis.smk, episodes.smk,
 # screening.smk (the summary of the named scenarios), peers.smk (the imitation reference and the peer learners).
@@ -64,6 +65,8 @@ rule scenarios:
 
 
 # Not part of `all`: it reads only what is committed (each figure's source data beside it) and writes the figures.
+# It draws what the record figures/redrawn.sha256 does not vouch for, and one figure of each kind to bear the record
+# out on this machine; `python -m replication redraw --all` draws every one (docs/redraw.md).
 rule redraw:
     log:
         f"{LOGS}/redraw.log",

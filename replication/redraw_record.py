@@ -1,26 +1,29 @@
-"""What a redraw drew: per figure, the sha256 of its source data, its PNG and its SVG, under a key of the drawing
-code and the libraries that drew them (``<folder>/redrawn.sha256``, written by ``redraw FOLDER``).
+"""What a redraw drew: per figure, the sha256 of its source data, its PNG and its SVG, under a key per figure kind of
+the drawing code and the libraries that drew it (``<folder>/redrawn.sha256``, written by ``redraw FOLDER``).
 
-``redraw --check`` needs to draw again only a figure whose source data or drawing code changed since: with the same
-source bytes, code and libraries, the drawing gives the recorded bytes (it is deterministic; the committed figures
-are the proof), so comparing the committed files' sha256 with the record's answers the check for the rest. The
-record holds for this machine's fonts and rasteriser only if a drawn figure says so: ``redraw`` draws one figure of
-each kind anyway and trusts the record only if each gives the recorded bytes (docs/redraw.md).
+A redraw needs to draw again only a figure whose source data, committed files or kind's drawing code changed since:
+with the same source bytes, code and libraries the drawing gives the recorded bytes (it is deterministic; the
+committed figures are the proof). Each kind has its own key (the modules its drawing reaches), so a change to one
+kind's code redraws that kind alone. The record holds for this machine's fonts and rasteriser only if a drawn figure
+says so: ``redraw`` draws one figure of each kind anyway and trusts the record only if each gives the recorded bytes
+(docs/redraw.md).
 """
 
 from __future__ import annotations
 
 import ast
+import functools
 import hashlib
 import sys
+from collections.abc import Iterable
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 
 FILE_NAME = "redrawn.sha256"
-DRAWING_ROOT = "replication.commands.redraw"  # the closure of its imports is the drawing code
+KIND_TABLE = "replication.commands.redraw"  # names each kind's source data and drawing: its own source is in every key
 LIBRARIES = ("matplotlib", "numpy", "pandas", "pillow", "contourpy", "kiwisolver", "fonttools", "pyparsing")
-KEY_LINE = "# drawing code and libraries: "
+KEY_LINE = "# drawing code and libraries of "  # then "<kind>: <key>"
 
 
 @dataclass(frozen=True)
@@ -72,11 +75,14 @@ def _source(module: str) -> Path | None:
     return None
 
 
-def drawing_modules(root: str = DRAWING_ROOT) -> dict[str, Path]:
-    """{module: source file} of every ``replication`` module the redraw can import, found by reading the sources."""
+def drawing_modules(roots: Iterable[str]) -> dict[str, Path]:
+    """{module: source file} of every ``replication`` module that importing ``roots`` can import (their packages
+    included), found by reading the sources."""
     modules: dict[str, Path] = {}
-    parts = root.split(".")
-    todo = [".".join(parts[:i]) for i in range(1, len(parts) + 1)]
+    todo = []
+    for root in roots:
+        parts = root.split(".")
+        todo += [".".join(parts[:i]) for i in range(1, len(parts) + 1)]
     while todo:
         name = todo.pop()
         path = _source(name)
@@ -87,40 +93,46 @@ def drawing_modules(root: str = DRAWING_ROOT) -> dict[str, Path]:
     return dict(sorted(modules.items()))
 
 
-def code_key() -> str:
-    """sha256 of the drawing code's sources, Python's and the libraries' versions, and the matplotlibrc in effect."""
+@functools.cache
+def code_key(roots: tuple[str, ...]) -> str:
+    """sha256 of the sources of every module ``roots`` can import and of the kind table's own, Python's and the
+    libraries' versions, and the matplotlibrc in effect: what draws a kind whose drawing reaches ``roots``."""
     import matplotlib
 
     parts = [f"python {sys.version_info.major}.{sys.version_info.minor}"]
     parts += [f"{lib} {metadata.version(lib)}" for lib in LIBRARIES]
-    parts += [f"{name} {digest(path.read_bytes())}" for name, path in drawing_modules().items()]
+    modules = {KIND_TABLE: _source(KIND_TABLE), **drawing_modules(roots)}
+    parts += [f"{name} {digest(path.read_bytes())}" for name, path in sorted(modules.items())]
     parts.append(f"matplotlibrc {digest(Path(matplotlib.matplotlib_fname()).read_bytes())}")
     return digest("\n".join(parts).encode())
 
 
-def read(folder: Path) -> tuple[str | None, dict[str, Drawn]]:
-    """(code key, {figure path relative to ``folder``: what it drew}) of ``folder``'s record; (None, {}) if none."""
+def read(folder: Path) -> tuple[dict[str, str], dict[str, Drawn]]:
+    """({kind: code key}, {figure path relative to ``folder``: what it drew}) of ``folder``'s record; ({}, {}) if
+    it has none."""
     path = Path(folder) / FILE_NAME
     if not path.is_file():
-        return None, {}
-    key, entries = None, {}
+        return {}, {}
+    keys, entries = {}, {}
     for line in path.read_text().splitlines():
         if line.startswith(KEY_LINE):
-            key = line[len(KEY_LINE) :]
+            kind, _, key = line[len(KEY_LINE) :].partition(": ")
+            keys[kind] = key
         elif line and not line.startswith("#"):
             source, png, svg, name = line.split(maxsplit=3)
             entries[name] = Drawn(source, png, svg)
-    return key, entries
+    return keys, entries
 
 
-def write(folder: Path, key: str, entries: dict[str, Drawn]) -> None:
-    """``folder``'s record: the code key, then one ``source png svg ./path`` line per figure, sorted by path."""
+def write(folder: Path, keys: dict[str, str], entries: dict[str, Drawn]) -> None:
+    """``folder``'s record: one code key line per kind, then one ``source png svg ./path`` line per figure, both
+    sorted."""
     from replication.outputs import write_text
 
     lines = [
         "# what `python -m replication redraw` drew here: per figure, the sha256 of its source data, PNG and SVG",
-        "# (replication/redraw_record.py; `redraw --check` draws again only what changed since)",
-        KEY_LINE + key,
+        "# (replication/redraw_record.py; a redraw draws again only what changed since)",
+        *(f"{KEY_LINE}{kind}: {key}" for kind, key in sorted(keys.items())),
         *(f"{d.source}  {d.png}  {d.svg}  {name}" for name, d in sorted(entries.items())),
     ]
     write_text(Path(folder) / FILE_NAME, "\n".join(lines) + "\n")

@@ -86,7 +86,7 @@ def test_the_redraw_draws_the_episode_figures_without_torch(tmp_path):
 
     for stem in ("fig1_episode", "attention_weights"):
         (tmp_path / stem).mkdir()
-        for name in (f"{stem}.png", f"{stem}.svg", _kinds()[stem][0]):
+        for name in (f"{stem}.png", f"{stem}.svg", _kinds()[stem].source):
             shutil.copy(ROOT / "figures" / name, tmp_path / stem / name)
     result = without_torch("redraw", "--check", "--all", str(tmp_path))
     assert result.returncode == 0, result.stderr + result.stdout

@@ -1,14 +1,16 @@
-"""``redraw``: every figure under the given folders re-rendered from the source data committed beside it, with
-no runs present; ``--check`` renders them aside and names each figure whose bytes differ (issue 30).
+"""``redraw``: every figure under the given folders as the source data committed beside it draws it, with no runs
+present, written in place; ``--check`` writes nothing and names each figure whose bytes differ (issue 30).
 
-Each figure kind (its file stem) names the file beside it that holds what it plots and the function that draws
-it from that file. A figure without that file is refused, named: a figure nothing can redraw is not reviewable.
+Each figure kind (its file stem) names the file beside it that holds what it plots, the function that draws it from
+that file and the modules that function reaches. A figure without that file is refused, named: a figure nothing can
+redraw is not reviewable.
 
-Figures are drawn by ``--jobs`` worker processes (default: the CPUs this process may use), forked once matplotlib,
-the fonts and the drawing modules are loaded; figures of one kind with byte-identical source data are drawn once.
-A redraw writes what it drew to ``<folder>/redrawn.sha256`` (replication/redraw_record.py); ``--check`` draws again
-only the figures whose source data, drawing code or libraries changed since, and one of each kind to prove the
-record holds on this machine (``--all``: every figure). Where the time goes, measured: docs/redraw.md.
+A redraw writes what it drew to ``<folder>/redrawn.sha256`` (replication/redraw_record.py). Both modes draw only the
+figures that record does not vouch for (their source data, committed files or kind's drawing code changed since)
+and one figure of each kind to prove the record holds on this machine; ``--all`` draws every figure. Figures are
+drawn by ``--jobs`` worker processes (default: the CPUs this process may use), forked once matplotlib, the fonts
+and the drawing modules are loaded; figures of one kind with byte-identical source data are drawn once. Where the
+time goes, measured: docs/redraw.md.
 """
 
 from __future__ import annotations
@@ -21,16 +23,26 @@ import os
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import NamedTuple
 
 from replication import redraw_record
 
 DEFAULT_ROOT = "figures"
 
 
+class Kind(NamedTuple):
+    """A figure kind: the file beside the figure that holds what it plots, the function that draws the figure from
+    that file, and the modules that function reaches (what the kind's key in the record covers)."""
+
+    source: str
+    draw: Callable
+    modules: tuple[str, ...]
+
+
 @functools.cache
-def _kinds() -> dict:
-    """figure stem -> (its source data file beside it, the function that draws the figure from that file)."""
-    from replication import source_data
+def _kinds() -> dict[str, Kind]:
+    """figure stem -> its Kind."""
+    from replication import outputs, source_data
     from replication.analysis import (
         critic_adds,
         critic_bench,
@@ -43,6 +55,9 @@ def _kinds() -> dict:
     )
     from replication.episodes import figures
 
+    def kind(source, draw, *modules):
+        return Kind(source, draw, tuple(sorted({m.__name__ for m in (outputs, *modules)})))
+
     def read(module, columns="SOURCE_COLUMNS"):
         return lambda path: source_data.read(path, getattr(module, columns))
 
@@ -50,27 +65,44 @@ def _kinds() -> dict:
         return lambda path: curves.draw(read(curves)(path), kind)
 
     return {
-        **{stem: (f"{stem}.source.csv", curve(kind)) for stem, kind in curves.FIGURE_STEMS.items()},
-        "diagnostics": ("diagnostics.source.csv", lambda path: diagnostics.draw(read(diagnostics)(path))),
-        "fig1_episode": (
+        **{
+            stem: kind(f"{stem}.source.csv", curve(name), curves, source_data)
+            for stem, name in curves.FIGURE_STEMS.items()
+        },
+        "diagnostics": kind(
+            "diagnostics.source.csv", lambda path: diagnostics.draw(read(diagnostics)(path)), diagnostics, source_data
+        ),
+        "fig1_episode": kind(
             "fig1_episode.source.csv",
             lambda path: figures.draw_episode(read(figures, "EPISODE_COLUMNS")(path)),
+            figures,
+            source_data,
         ),
-        "attention_weights": (
+        "attention_weights": kind(
             "attention_weights.source.csv",
             lambda path: figures.draw_attention(read(figures, "ATTENTION_COLUMNS")(path)),
+            figures,
+            source_data,
         ),
-        "summary_success": ("summary_success.source.csv", lambda path: screening.draw(read(screening)(path))),
-        "success_vs_n": ("success_vs_n.source.csv", lambda path: team_size.draw(read(team_size)(path))),
-        "verdicts": ("verdicts.csv", lambda path: forest.render(verdicts.read(path))),
-        "critic_adds": ("critic_adds.csv", lambda path: critic_adds.render(critic_adds.read(path))),
-        "auc_vs_updates": (
+        "summary_success": kind(
+            "summary_success.source.csv", lambda path: screening.draw(read(screening)(path)), screening, source_data
+        ),
+        "success_vs_n": kind(
+            "success_vs_n.source.csv", lambda path: team_size.draw(read(team_size)(path)), team_size, source_data
+        ),
+        "verdicts": kind("verdicts.csv", lambda path: forest.render(verdicts.read(path)), forest, verdicts),
+        "critic_adds": kind("critic_adds.csv", lambda path: critic_adds.render(critic_adds.read(path)), critic_adds),
+        "auc_vs_updates": kind(
             "auc_vs_updates.source.csv",
             lambda path: critic_bench.draw_updates(read(critic_bench, "UPDATES_COLUMNS")(path)),
+            critic_bench,
+            source_data,
         ),
-        "auc_vs_data": (
+        "auc_vs_data": kind(
             "auc_vs_data.source.csv",
             lambda path: critic_bench.draw_data(read(critic_bench, "DATA_COLUMNS")(path)),
+            critic_bench,
+            source_data,
         ),
     }
 
@@ -84,9 +116,9 @@ def survey(root: str | Path) -> list[Path]:
     for png in figures:
         if png.stem not in kinds:
             raise RunFileError(f"{png}: a figure of no known kind (expected one of {', '.join(kinds)})")
-    missing = [png for png in figures if not (png.parent / kinds[png.stem][0]).is_file()]
+    missing = [png for png in figures if not (png.parent / kinds[png.stem].source).is_file()]
     if missing:
-        named = ", ".join(f"{png} (expected {png.parent / kinds[png.stem][0]})" for png in missing)
+        named = ", ".join(f"{png} (expected {png.parent / kinds[png.stem].source})" for png in missing)
         raise RunFileError(f"{len(missing)} figure(s) without source data beside them: {named}")
     return figures
 
@@ -95,8 +127,8 @@ def draw(png: Path, out_png: Path, out_svg: Path) -> None:
     """The figure ``png`` (and its SVG) drawn from the source data beside it, written to ``out_png``/``out_svg``."""
     from replication.outputs import save_figure
 
-    source, draw_from = _kinds()[png.stem]
-    save_figure(draw_from(png.parent / source), out_png, out_svg)
+    kind = _kinds()[png.stem]
+    save_figure(kind.draw(png.parent / kind.source), out_png, out_svg)
 
 
 def available_cpus() -> int:
@@ -135,7 +167,7 @@ def rendered(figures: list[Path], jobs: int = 1) -> Iterator[tuple[Path, bytes, 
     kinds = _kinds()
     alike: dict[tuple[str, bytes], list[Path]] = {}
     for png in figures:
-        alike.setdefault((png.stem, (png.parent / kinds[png.stem][0]).read_bytes()), []).append(png)
+        alike.setdefault((png.stem, (png.parent / kinds[png.stem].source).read_bytes()), []).append(png)
     with tempfile.TemporaryDirectory() as scratch:
         drawn = _in_workers(
             functools.partial(_rendered_bytes, scratch=scratch), [same[0] for same in alike.values()], jobs
@@ -147,46 +179,42 @@ def rendered(figures: list[Path], jobs: int = 1) -> Iterator[tuple[Path, bytes, 
 
 def _source_digest(png: Path) -> str:
     """The sha256 of the source data file a figure is drawn from."""
-    return redraw_record.digest((png.parent / _kinds()[png.stem][0]).read_bytes())
+    return redraw_record.digest((png.parent / _kinds()[png.stem].source).read_bytes())
 
 
-def redraw(figures: list[Path], jobs: int = 1, record: Path | None = None) -> None:
-    """Re-render every figure and its SVG in place, in ``jobs`` processes; with ``record`` (the folder the figures
-    were surveyed in), write there the record of what was drawn."""
-    from replication.outputs import atomic_path
-
-    drawn = {}
-    for png, png_bytes, svg_bytes in rendered(figures, jobs):
-        for path, content in ((png, png_bytes), (png.with_suffix(".svg"), svg_bytes)):
-            with atomic_path(path) as tmp:
-                tmp.write_bytes(content)
-        drawn[png] = redraw_record.Drawn(
-            _source_digest(png), redraw_record.digest(png_bytes), redraw_record.digest(svg_bytes)
-        )
-    if record is not None:
-        entries = {f"./{png.relative_to(record).as_posix()}": d for png, d in drawn.items()}
-        redraw_record.write(record, redraw_record.code_key(), entries)
+def _kind_key(stem: str) -> str:
+    """The record's key of what draws figures of kind ``stem``: its modules' sources and the libraries."""
+    return redraw_record.code_key(_kinds()[stem].modules)
 
 
-def recorded(figures: list[Path], record: Path) -> dict[Path, redraw_record.Drawn]:
-    """The figures whose source data and drawing code are those ``record``'s folder's record drew them with, and
-    what they drew then."""
-    key, entries = redraw_record.read(record)
-    if key is None or key != redraw_record.code_key():
-        return {}
+def vouched(figures: list[Path], record: Path) -> dict[Path, redraw_record.Drawn]:
+    """The figures whose source data and committed PNG and SVG are those ``record``'s folder's record drew, with
+    their kind's drawing code as it was then, and what the record says they drew."""
+    keys, entries = redraw_record.read(record)
     known = {}
     for png in figures:
         entry = entries.get(f"./{png.relative_to(record).as_posix()}")
-        if entry is not None and entry.source == _source_digest(png):
+        if (
+            entry is not None
+            and keys.get(png.stem) == _kind_key(png.stem)
+            and entry.source == _source_digest(png)
+            and all(
+                path.is_file() and redraw_record.digest(path.read_bytes()) == sha
+                for path, sha in ((png, entry.png), (png.with_suffix(".svg"), entry.svg))
+            )
+        ):
             known[png] = entry
     return known
 
 
-def check(figures: list[Path], jobs: int = 1, record: Path | None = None) -> tuple[list[Path], int]:
-    """(the figures, PNG or SVG, whose committed bytes differ from what their source data draws; how many figures
-    were drawn), in ``jobs`` processes. With ``record``, a figure the record still describes is compared with the
-    sha256 it drew, once one drawn figure of each such kind gave the recorded bytes (otherwise every one is drawn)."""
-    known = recorded(figures, record) if record is not None else {}
+def drawn_or_vouched(
+    figures: list[Path], jobs: int = 1, record: Path | None = None
+) -> tuple[dict[Path, tuple[bytes, bytes]], dict[Path, redraw_record.Drawn]]:
+    """({figure: its PNG and SVG bytes} of the figures drawn here, {figure: what it drew} of the rest, which
+    ``record``'s folder's record vouches for), in ``jobs`` processes. Without ``record`` every figure is drawn; with
+    it, what the record does not vouch for, and one vouched-for figure of each kind: if one draws other bytes than
+    the record says, this machine does not bear the record out, and every figure is drawn."""
+    known = vouched(figures, record) if record is not None else {}
     witnesses = {}
     for png in known:
         witnesses.setdefault(png.stem, png)
@@ -196,20 +224,44 @@ def check(figures: list[Path], jobs: int = 1, record: Path | None = None) -> tup
     if any(
         (redraw_record.digest(drawn[png][0]), redraw_record.digest(drawn[png][1])) != (known[png].png, known[png].svg)
         for png in witnesses.values()
-    ):  # this machine does not draw what the record says: it proves nothing here
+    ):
         drawn.update({png: pair for png, *pair in rendered([p for p in figures if p not in drawn], jobs)})
-        known = {}
+    return drawn, {png: entry for png, entry in known.items() if png not in drawn}
+
+
+def redraw(figures: list[Path], jobs: int = 1, record: Path | None = None, everything: bool = False) -> tuple[int, int]:
+    """Every figure and its SVG as its source data draws them, in place, in ``jobs`` processes; with ``record`` (the
+    folder the figures were surveyed in) only what its record does not vouch for is drawn (``everything``: all),
+    and the record of what was drawn is written there. (figures drawn, files rewritten)."""
+    from replication.outputs import atomic_path
+
+    drawn, known = drawn_or_vouched(figures, jobs, None if everything else record)
+    rewritten = 0
+    for png, (png_bytes, svg_bytes) in drawn.items():
+        for path, content in ((png, png_bytes), (png.with_suffix(".svg"), svg_bytes)):
+            if not path.is_file() or path.read_bytes() != content:
+                with atomic_path(path) as tmp:
+                    tmp.write_bytes(content)
+                rewritten += 1
+        known[png] = redraw_record.Drawn(
+            _source_digest(png), redraw_record.digest(png_bytes), redraw_record.digest(svg_bytes)
+        )
+    if record is not None:
+        entries = {f"./{png.relative_to(record).as_posix()}": d for png, d in known.items()}
+        redraw_record.write(record, {png.stem: _kind_key(png.stem) for png in figures}, entries)
+    return len(drawn), rewritten
+
+
+def check(figures: list[Path], jobs: int = 1, record: Path | None = None) -> tuple[list[Path], int]:
+    """(the figures, PNG or SVG, whose committed bytes differ from what their source data draws; how many figures
+    were drawn), in ``jobs`` processes; with ``record``, the figures its record vouches for are not drawn (they
+    hold the bytes it recorded, once one drawn figure of each kind bears the record out)."""
+    drawn, _ = drawn_or_vouched(figures, jobs, record)
     differ = []
-    for png in figures:
-        svg = png.with_suffix(".svg")
-        if png in drawn:
-            pairs = ((png, drawn[png][0]), (svg, drawn[png][1]))
-            differ += [path for path, content in pairs if not path.is_file() or path.read_bytes() != content]
-        else:
-            pairs = ((png, known[png].png), (svg, known[png].svg))
-            differ += [
-                path for path, sha in pairs if not path.is_file() or redraw_record.digest(path.read_bytes()) != sha
-            ]
+    for png in filter(drawn.__contains__, figures):
+        for path, content in zip((png, png.with_suffix(".svg")), drawn[png], strict=True):
+            if not path.is_file() or path.read_bytes() != content:
+                differ.append(path)
     return differ, len(drawn)
 
 
@@ -219,9 +271,7 @@ def add_parser(subparsers) -> None:
     p.add_argument(
         "--check", action="store_true", help="do not write: name every figure whose bytes differ (exit 1 if any)"
     )
-    p.add_argument(
-        "--all", action="store_true", help="with --check: draw every figure, whatever the folder's record says"
-    )
+    p.add_argument("--all", action="store_true", help="draw every figure, whatever the folder's record vouches for")
     p.add_argument(
         "--jobs", type=int, default=available_cpus(), metavar="N", help="worker processes (default: the CPUs usable)"
     )
@@ -241,8 +291,11 @@ def run(args: argparse.Namespace) -> int:
         surveyed.append((folder, found))
     if not args.check:
         for folder, figures in surveyed:
-            redraw(figures, args.jobs, record=folder)
-            print(f"redrew {len(figures)} figure(s) from their source data ({folder / redraw_record.FILE_NAME})")
+            drawn, rewritten = redraw(figures, args.jobs, record=folder, everything=args.all)
+            print(
+                f"{folder}: {len(figures)} figure(s) as their source data draws them: {drawn} drawn, "
+                f"{len(figures) - drawn} as {folder / redraw_record.FILE_NAME} vouches; {rewritten} file(s) rewritten"
+            )
         return 0
     total = differing = 0
     for folder, figures in surveyed:
@@ -250,6 +303,6 @@ def run(args: argparse.Namespace) -> int:
         for path in differ:
             print(f"differs from what its source data draws: {path}")
         total, differing = total + len(figures), differing + len(differ)
-        print(f"{folder}: {drawn} drawn, {len(figures) - drawn} compared with {redraw_record.FILE_NAME}")
+        print(f"{folder}: {drawn} drawn, {len(figures) - drawn} as {redraw_record.FILE_NAME} vouches")
     print(f"checked {total} figure(s): {differing} differ")
     return 1 if differing else 0
