@@ -2,6 +2,7 @@
 changed plotted value is caught naming its figure (drawn in parallel workers too), and `snakemake redraw` runs with no
 runs present."""
 
+import functools
 import shutil
 import subprocess
 import sys
@@ -118,24 +119,30 @@ def test_a_record_this_machine_does_not_bear_out_or_of_other_code_spares_nothing
 
 
 def _modules_reached(function) -> set[str]:
-    """The modules ``function`` names, in its closure and its globals, and those of the functions it closes over."""
+    """The ``replication`` modules ``function`` reaches: its own, those its closure and globals name, and those of
+    the ``replication`` functions (and partials) it reaches so."""
     reached, todo, seen = set(), [function], set()
     while todo:
-        f = todo.pop()
-        if id(f) in seen:
+        value = todo.pop()
+        if id(value) in seen:
             continue
-        seen.add(id(f))
-        named = [cell.cell_contents for cell in f.__closure__ or ()]
-        named += [f.__globals__[name] for name in f.__code__.co_names if name in f.__globals__]
-        reached.update(v.__name__ for v in named if isinstance(v, types.ModuleType))
-        todo += [v for v in named if isinstance(v, types.FunctionType)]
-    return reached
+        seen.add(id(value))
+        if isinstance(value, types.ModuleType):
+            reached.add(value.__name__)
+        elif isinstance(value, functools.partial):
+            todo += [value.func, *value.args, *value.keywords.values()]
+        elif isinstance(value, types.FunctionType) and value.__module__.startswith("replication"):
+            reached.add(value.__module__)
+            todo += [cell.cell_contents for cell in value.__closure__ or ()]
+            todo += [value.__globals__[name] for name in value.__code__.co_names if name in value.__globals__]
+    return {name for name in reached if name.startswith("replication")}
 
 
 def test_each_kind_s_key_covers_every_replication_module_its_drawing_can_import():
     for stem, kind in redraw._kinds().items():
-        modules = redraw_record.drawing_modules(kind.modules)
-        reached = {name for name in _modules_reached(kind.draw) if name.startswith("replication")}
+        modules = redraw_record.drawing_modules(kind.modules)  # and the kind table's own source:
+        modules[redraw_record.KIND_TABLE] = redraw_record._source(redraw_record.KIND_TABLE)
+        reached = _modules_reached(kind.draw)
         assert reached and reached <= set(modules), (stem, reached - set(modules))
         assert {"replication", "replication.outputs"} <= set(modules) and all(p.is_file() for p in modules.values())
     curves_code = redraw_record.drawing_modules(redraw._kinds()["fig3_reward"].modules)

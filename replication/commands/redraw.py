@@ -58,52 +58,25 @@ def _kinds() -> dict[str, Kind]:
     def kind(source, draw, *modules):
         return Kind(source, draw, tuple(sorted({m.__name__ for m in (outputs, *modules)})))
 
-    def read(module, columns="SOURCE_COLUMNS"):
-        return lambda path: source_data.read(path, getattr(module, columns))
-
-    def curve(kind):
-        return lambda path: curves.draw(read(curves)(path), kind)
+    def tidy(stem, module, draw, columns="SOURCE_COLUMNS"):
+        """A kind drawn by ``draw`` from ``<stem>.source.csv``, read with ``module``'s ``columns``."""
+        read = functools.partial(source_data.read, columns=getattr(module, columns))
+        return kind(f"{stem}.source.csv", lambda path: draw(read(path)), module, source_data)
 
     return {
         **{
-            stem: kind(f"{stem}.source.csv", curve(name), curves, source_data)
+            stem: tidy(stem, curves, lambda frame, name=name: curves.draw(frame, name))
             for stem, name in curves.FIGURE_STEMS.items()
         },
-        "diagnostics": kind(
-            "diagnostics.source.csv", lambda path: diagnostics.draw(read(diagnostics)(path)), diagnostics, source_data
-        ),
-        "fig1_episode": kind(
-            "fig1_episode.source.csv",
-            lambda path: figures.draw_episode(read(figures, "EPISODE_COLUMNS")(path)),
-            figures,
-            source_data,
-        ),
-        "attention_weights": kind(
-            "attention_weights.source.csv",
-            lambda path: figures.draw_attention(read(figures, "ATTENTION_COLUMNS")(path)),
-            figures,
-            source_data,
-        ),
-        "summary_success": kind(
-            "summary_success.source.csv", lambda path: screening.draw(read(screening)(path)), screening, source_data
-        ),
-        "success_vs_n": kind(
-            "success_vs_n.source.csv", lambda path: team_size.draw(read(team_size)(path)), team_size, source_data
-        ),
+        "diagnostics": tidy("diagnostics", diagnostics, diagnostics.draw),
+        "fig1_episode": tidy("fig1_episode", figures, figures.draw_episode, "EPISODE_COLUMNS"),
+        "attention_weights": tidy("attention_weights", figures, figures.draw_attention, "ATTENTION_COLUMNS"),
+        "summary_success": tidy("summary_success", screening, screening.draw),
+        "success_vs_n": tidy("success_vs_n", team_size, team_size.draw),
         "verdicts": kind("verdicts.csv", lambda path: forest.render(verdicts.read(path)), forest, verdicts),
         "critic_adds": kind("critic_adds.csv", lambda path: critic_adds.render(critic_adds.read(path)), critic_adds),
-        "auc_vs_updates": kind(
-            "auc_vs_updates.source.csv",
-            lambda path: critic_bench.draw_updates(read(critic_bench, "UPDATES_COLUMNS")(path)),
-            critic_bench,
-            source_data,
-        ),
-        "auc_vs_data": kind(
-            "auc_vs_data.source.csv",
-            lambda path: critic_bench.draw_data(read(critic_bench, "DATA_COLUMNS")(path)),
-            critic_bench,
-            source_data,
-        ),
+        "auc_vs_updates": tidy("auc_vs_updates", critic_bench, critic_bench.draw_updates, "UPDATES_COLUMNS"),
+        "auc_vs_data": tidy("auc_vs_data", critic_bench, critic_bench.draw_data, "DATA_COLUMNS"),
     }
 
 
