@@ -93,6 +93,11 @@ def drawing_modules(roots: Iterable[str]) -> dict[str, Path]:
     return dict(sorted(modules.items()))
 
 
+def keyed_modules(roots: Iterable[str]) -> dict[str, Path]:
+    """{module: source file} of what a key over ``roots`` covers: every module they can import, and the kind table."""
+    return dict(sorted({KIND_TABLE: _source(KIND_TABLE), **drawing_modules(roots)}.items()))
+
+
 @functools.cache
 def code_key(roots: tuple[str, ...]) -> str:
     """sha256 of the sources of every module ``roots`` can import and of the kind table's own, Python's and the
@@ -101,8 +106,7 @@ def code_key(roots: tuple[str, ...]) -> str:
 
     parts = [f"python {sys.version_info.major}.{sys.version_info.minor}"]
     parts += [f"{lib} {metadata.version(lib)}" for lib in LIBRARIES]
-    modules = {KIND_TABLE: _source(KIND_TABLE), **drawing_modules(roots)}
-    parts += [f"{name} {digest(path.read_bytes())}" for name, path in sorted(modules.items())]
+    parts += [f"{name} {digest(path.read_bytes())}" for name, path in keyed_modules(roots).items()]
     parts.append(f"matplotlibrc {digest(Path(matplotlib.matplotlib_fname()).read_bytes())}")
     return digest("\n".join(parts).encode())
 

@@ -140,11 +140,11 @@ def _modules_reached(function) -> set[str]:
 
 def test_each_kind_s_key_covers_every_replication_module_its_drawing_can_import():
     for stem, kind in redraw._kinds().items():
-        modules = redraw_record.drawing_modules(kind.modules)  # and the kind table's own source:
-        modules[redraw_record.KIND_TABLE] = redraw_record._source(redraw_record.KIND_TABLE)
+        modules = redraw_record.keyed_modules(kind.modules)
         reached = _modules_reached(kind.draw)
         assert reached and reached <= set(modules), (stem, reached - set(modules))
-        assert {"replication", "replication.outputs"} <= set(modules) and all(p.is_file() for p in modules.values())
+        assert {"replication", "replication.outputs", redraw_record.KIND_TABLE} <= set(modules)
+        assert all(path.is_file() for path in modules.values())
     curves_code = redraw_record.drawing_modules(redraw._kinds()["fig3_reward"].modules)
     episode_code = redraw_record.drawing_modules(redraw._kinds()["fig1_episode"].modules)
     assert {"replication.analysis.curves", "replication.source_data"} <= set(curves_code)
